@@ -1,0 +1,3 @@
+"""acdc_drake: language-driven drone cinematography as a Drake systems model."""
+
+__version__ = "0.1.0"
