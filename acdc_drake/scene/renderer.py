@@ -1,0 +1,226 @@
+"""Colour, depth and label images of a scene from any camera pose.
+
+Two `SceneGraph`s hold the scene: one with merged meshes per material and
+the "color" VTK engine (colour and depth), one with merged meshes per object
+instance and the "label" engine.  (pydrake cannot bind the per-geometry
+("renderer", "accepting") set, so each engine gets its own SceneGraph.)  Keeping one diagram
+context alive and rendering through the `QueryObject` at a given camera pose
+avoids rebuilding anything per view (DESIGN.md, section 5).
+"""
+
+from __future__ import annotations
+
+import hashlib
+from pathlib import Path
+
+import numpy as np
+from pydrake.geometry import (
+    ClippingRange,
+    ColorRenderCamera,
+    DepthRange,
+    DepthRenderCamera,
+    GeometryInstance,
+    LightParameter,
+    MakeRenderEngineVtk,
+    Mesh,
+    PerceptionProperties,
+    RenderCameraCore,
+    RenderEngineVtkParams,
+    RenderLabel,
+    Rgba,
+    SceneGraph,
+)
+from pydrake.math import RigidTransform
+from pydrake.systems.framework import DiagramBuilder
+from pydrake.systems.sensors import CameraInfo
+
+from acdc_drake.scene.camera import CameraIntrinsics
+from acdc_drake.scene.meshing import TriMesh, primitive_mesh, write_obj
+from acdc_drake.scene.model import SceneModel
+from acdc_drake.scene.traversability import cache_dir
+
+COLOR_RENDERER = "color"
+LABEL_RENDERER = "label"
+NEAR_M, FAR_M = 0.02, 40.0
+# Drake reserves the top of the 16-bit label range.
+_MAX_INSTANCES = 30000
+
+
+def _tinted_texture(texture_name: str, rgba, out_dir: Path) -> Path:
+    """The procedural texture multiplied by the material colour, cached."""
+    import cv2
+
+    from acdc_drake.scene.textures import texture_path
+
+    src = texture_path(texture_name)
+    key = hashlib.sha1(f"{src}{tuple(np.round(rgba, 4))}".encode()).hexdigest()[:12]
+    out = out_dir / f"{texture_name}_{key}.png"
+    if not out.exists():
+        img = cv2.imread(str(src), cv2.IMREAD_COLOR)
+        if img is None:
+            raise FileNotFoundError(f"texture {texture_name!r} could not be read from {src}")
+        tint = np.array(rgba[:3][::-1], dtype=np.float32)  # BGR
+        tinted = np.clip(img.astype(np.float32) * tint, 0, 255).astype(np.uint8)
+        tmp = out.with_suffix(".tmp.png")
+        cv2.imwrite(str(tmp), tinted)
+        tmp.replace(out)
+    return out
+
+
+class SceneRenderer:
+    """Renders `scene` with Drake's VTK engine, headless."""
+
+    def __init__(self, scene: SceneModel, intrinsics: CameraIntrinsics | None = None):
+        self.scene = scene
+        self.intrinsics = intrinsics or CameraIntrinsics()
+        self._mesh_dir = cache_dir() / "render_meshes" / f"{scene.name}_{scene.content_hash()}"
+        self._mesh_dir.mkdir(parents=True, exist_ok=True)
+
+        builder = DiagramBuilder()
+        self._color_sg = builder.AddSystem(SceneGraph())
+        self._color_sg.set_name("color_scene_graph")
+        self._color_sg.AddRenderer(COLOR_RENDERER, MakeRenderEngineVtk(self._color_params()))
+        self._label_sg = builder.AddSystem(SceneGraph())
+        self._label_sg.set_name("label_scene_graph")
+        self._label_sg.AddRenderer(
+            LABEL_RENDERER, MakeRenderEngineVtk(RenderEngineVtkParams(default_clear_color=[0, 0, 0]))
+        )
+        self._register_color_meshes()
+        self.instances: list[str] = []
+        self._instance_class: list[str] = []
+        self._instance_room: list[str] = []
+        self._register_label_meshes()
+        self._diagram = builder.Build()
+        self._context = self._diagram.CreateDefaultContext()
+        self._color_ctx = self._color_sg.GetMyContextFromRoot(self._context)
+        self._label_ctx = self._label_sg.GetMyContextFromRoot(self._context)
+        self._world = self._color_sg.world_frame_id()
+        self.set_intrinsics(self.intrinsics)
+
+    # ---- construction -------------------------------------------------
+    def _color_params(self) -> RenderEngineVtkParams:
+        lights = []
+        for light in self.scene.lights:
+            lights.append(
+                LightParameter(
+                    type="point",
+                    color=Rgba(1.0, 0.96, 0.9, 1.0),
+                    position=list(light.position),
+                    frame="world",
+                    intensity=float(light.intensity),
+                    # Soft fall-off so that a lamp lights its own room most.
+                    attenuation_values=[1.0, 0.0, 0.06],
+                )
+            )
+        # A dim headlight keeps corners that no ceiling light reaches from
+        # rendering black (real cameras auto-expose).
+        lights.append(
+            LightParameter(type="directional", frame="camera", intensity=0.35, direction=[0, 0, 1])
+        )
+        return RenderEngineVtkParams(default_clear_color=[0.1, 0.1, 0.1], lights=lights)
+
+    def _register_color_meshes(self) -> None:
+        self._color_source = self._color_sg.RegisterSource("scene_materials")
+        by_material: dict[str, list[TriMesh]] = {}
+        for obj in self.scene.objects:
+            material = self.scene.materials.get(obj.material)
+            scale = material.texture_scale_m if material else 1.0
+            by_material.setdefault(obj.material, []).append(primitive_mesh(obj, scale))
+        for name, meshes in sorted(by_material.items()):
+            material = self.scene.materials.get(name)
+            rgba = material.rgba if material else (0.8, 0.8, 0.8, 1.0)
+            obj_path = write_obj(TriMesh.merge(meshes), self._mesh_dir / f"mat_{name}.obj")
+            props = PerceptionProperties()
+            if material and material.texture:
+                tex = _tinted_texture(material.texture, rgba, self._mesh_dir)
+                props.AddProperty("phong", "diffuse_map", str(tex))
+                props.AddProperty("phong", "diffuse", Rgba(1, 1, 1, rgba[3]))
+            else:
+                props.AddProperty("phong", "diffuse", Rgba(*rgba))
+            # Colour images never need labels, but Drake requires one.
+            props.AddProperty("label", "id", RenderLabel.kDontCare)
+            sg = self._color_sg
+            source = self._color_source
+            gid = sg.RegisterAnchoredGeometry(
+                source, GeometryInstance(RigidTransform(), Mesh(str(obj_path)), f"mat/{name}")
+            )
+            sg.AssignRole(source, gid, props)
+
+    def _register_label_meshes(self) -> None:
+        self._label_source = self._label_sg.RegisterSource("scene_instances")
+        by_instance: dict[str, list] = {}
+        for obj in self.scene.objects:
+            by_instance.setdefault(obj.instance, []).append(obj)
+        if len(by_instance) > _MAX_INSTANCES:
+            raise ValueError(f"scene {self.scene.name!r} has too many instances to label")
+        for index, (instance, objs) in enumerate(sorted(by_instance.items())):
+            self.instances.append(instance)
+            self._instance_class.append(objs[0].object_class)
+            self._instance_room.append(objs[0].room)
+            safe = instance.replace("/", "__")
+            obj_path = write_obj(
+                TriMesh.merge([primitive_mesh(o) for o in objs]), self._mesh_dir / f"inst_{safe}.obj"
+            )
+            props = PerceptionProperties()
+            props.AddProperty("phong", "diffuse", Rgba(1, 1, 1, 1))
+            props.AddProperty("label", "id", RenderLabel(index))
+            sg = self._label_sg
+            source = self._label_source
+            gid = sg.RegisterAnchoredGeometry(
+                source, GeometryInstance(RigidTransform(), Mesh(str(obj_path)), f"inst/{instance}")
+            )
+            sg.AssignRole(source, gid, props)
+
+    # ---- cameras -------------------------------------------------------
+    def set_intrinsics(self, intrinsics: CameraIntrinsics) -> None:
+        self.intrinsics = intrinsics
+        K = intrinsics.K()
+        info = CameraInfo(intrinsics.width, intrinsics.height, K[0, 0], K[1, 1], K[0, 2], K[1, 2])
+        clip = ClippingRange(NEAR_M, FAR_M)
+        self._color_camera = ColorRenderCamera(RenderCameraCore(COLOR_RENDERER, info, clip, RigidTransform()))
+        self._label_camera = ColorRenderCamera(RenderCameraCore(LABEL_RENDERER, info, clip, RigidTransform()))
+        self._depth_camera = DepthRenderCamera(
+            RenderCameraCore(COLOR_RENDERER, info, clip, RigidTransform()), DepthRange(NEAR_M + 1e-3, FAR_M - 1)
+        )
+
+    def _query(self, labels: bool = False):
+        if labels:
+            return self._label_sg.get_query_output_port().Eval(self._label_ctx)
+        return self._color_sg.get_query_output_port().Eval(self._color_ctx)
+
+    # ---- images --------------------------------------------------------
+    def render_color(self, X_WC: RigidTransform) -> np.ndarray:
+        """(H, W, 3) uint8 RGB."""
+        image = self._query().RenderColorImage(self._color_camera, self._world, X_WC)
+        return np.array(image.data[:, :, :3], copy=True)
+
+    def render_depth(self, X_WC: RigidTransform) -> np.ndarray:
+        """(H, W) float32 metres along the optical axis; inf where nothing."""
+        image = self._query().RenderDepthImage(self._depth_camera, self._world, X_WC)
+        depth = np.array(image.data[:, :, 0], dtype=np.float32, copy=True)
+        depth[~np.isfinite(depth) | (depth <= 0)] = np.inf
+        return depth
+
+    def render_label(self, X_WC: RigidTransform) -> np.ndarray:
+        """(H, W) int32: index into `instances`, or -1 where no object."""
+        image = self._query(labels=True).RenderLabelImage(self._label_camera, self._world, X_WC)
+        label = np.array(image.data[:, :, 0], dtype=np.int32, copy=True)
+        label[(label < 0) | (label >= len(self.instances))] = -1
+        return label
+
+    # ---- labels --------------------------------------------------------
+    def instance_class(self, index: int) -> str:
+        return self._instance_class[index]
+
+    def instance_room(self, index: int) -> str:
+        return self._instance_room[index]
+
+    def visible_classes(self, label: np.ndarray, min_fraction: float = 0.0) -> dict[str, float]:
+        """Object classes in a label image with their pixel fractions."""
+        ids, counts = np.unique(label[label >= 0], return_counts=True)
+        out: dict[str, float] = {}
+        for i, c in zip(ids, counts):
+            frac = c / label.size
+            cls = self._instance_class[i]
+            out[cls] = out.get(cls, 0.0) + frac
+        return {k: v for k, v in out.items() if v >= min_fraction}
