@@ -1,8 +1,98 @@
-from dataclasses import dataclass
+from dataclasses import dataclass, field
+
+
+@dataclass
+class KernelConfig:
+    """GP prior k = outputscale * k_rot * k_trans + eps * delta (Sec. III-B).
+
+    k_trans is squared-exponential on positions; k_rot is squared-exponential
+    on an embedding of the rotation (yaw -> (cos, sin); 6-DoF: quaternion q ->
+    q q^T), which depends only on the geodesic angle and is positive definite,
+    unlike SE on the geodesic distance itself.  For small angles it behaves
+    like exp(-angle^2 / (2 rot_lengthscale^2)).
+    """
+
+    trans_lengthscale_m: float = 0.4
+    rot_lengthscale_rad: float = 0.35
+    # Prior variance of the latent utility; with the unit-scale Bradley-Terry
+    # likelihood it also sets how many comparisons make the GP confident.
+    outputscale: float = 4.0
+    # White-noise term eps*delta; keeps K positive definite.
+    eps: float = 1e-4
+
+
+@dataclass
+class EvidenceFitConfig:
+    """Fitting the kernel hyperparameters to the Laplace evidence."""
+
+    # Refit every `every` comparisons (0: never, keep the configured values).
+    every: int = 0
+    # Bounds on the fitted values (same units as KernelConfig).
+    trans_lengthscale_bounds_m: list[float] = field(default_factory=lambda: [0.05, 3.0])
+    rot_lengthscale_bounds_rad: list[float] = field(default_factory=lambda: [0.05, 3.0])
+    outputscale_bounds: list[float] = field(default_factory=lambda: [0.1, 50.0])
+    max_iterations: int = 30
+
+
+@dataclass
+class OracleConfig:
+    """Which preference oracle judges the two views."""
+
+    # "description" (encoder score + composition terms), "reference_view"
+    # (cosine similarity to a target view) or "vlm" (OpenAI-compatible API).
+    kind: str = "description"
+    # Description oracle weights: score = text * cos(view, text)
+    #   + center * cos(centre crop, text) - near * near_fraction - flat * flatness.
+    text_weight: float = 1.0
+    center_weight: float = 0.5
+    near_weight: float = 1.0
+    flat_weight: float = 0.5
+    # Depth below which a pixel counts as "facing an obstacle" (m).
+    near_distance_m: float = 0.5
+    # Share of the image (per side) kept in the centre crop.
+    center_crop_fraction: float = 0.6
+    # VLM oracle (empty strings fall back to the environment variables
+    # ACDC_VLM_BASE_URL, ACDC_VLM_MODEL, ACDC_VLM_API_KEY).
+    vlm_base_url: str = ""
+    vlm_model: str = ""
+    vlm_api_key: str = ""
+    vlm_timeout_s: float = 60.0
+    vlm_max_retries: int = 3
+    # Bradley-Terry label noise for testing: 0 disables it; otherwise
+    # P(prefer a) = sigmoid((score_a - score_b) / noise_temperature).
+    noise_temperature: float = 0.0
+    noise_seed: int = 0
 
 
 @dataclass
 class RefinementConfig:
     """Preference-based Bayesian optimisation of each waypoint (Sec. III-B)."""
 
+    # Comparisons (iterations) per waypoint.
     iterations: int = 100
+    # Candidates sampled in the trust region per iteration.
+    candidates: int = 64
+    # Trust region around the incumbent: translation radius and yaw offset.
+    trust_radius_m: float = 1.0
+    trust_rot_deg: float = 30.0
+    # Candidate heights are clamped to [z_min_m, z_max_m].
+    z_min_m: float = 0.4
+    z_max_m: float = 2.3
+    # Candidates closer than this to an obstacle (traversability map
+    # clearance) are rejected and resampled.
+    safety_margin_m: float = 0.25
+    # Attempts to fill the candidate set before giving up on a waypoint.
+    max_resample_rounds: int = 50
+    # 4-DoF (x, y, z, yaw) unless true: 6-DoF with a quaternion rotation.
+    six_dof: bool = False
+    # Trust-region tilt (pitch/roll) offset in the 6-DoF mode.
+    trust_tilt_deg: float = 15.0
+    kernel: KernelConfig = field(default_factory=KernelConfig)
+    evidence_fit: EvidenceFitConfig = field(default_factory=EvidenceFitConfig)
+    oracle: OracleConfig = field(default_factory=OracleConfig)
+    # Render size for the views the oracle compares (0: the camera's).
+    render_width: int = 320
+    render_height: int = 240
+    seed: int = 0
+    # Show a progress bar per waypoint on stderr.
+    progress: bool = True

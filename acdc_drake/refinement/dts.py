@@ -1,0 +1,92 @@
+"""Dueling Thompson Sampling in a trust region (the paper's Algorithm 1).
+
+Each iteration: sample M feasible candidates around the incumbent, draw one
+joint posterior sample over [incumbent, candidates], take the challenger
+with the largest a_m = f(x_m) - f(incumbent), ask `judge(incumbent,
+challenger)` (render + oracle live behind it), add the comparison to the GP,
+and keep the challenger if it won.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+from typing import Callable
+
+import numpy as np
+
+from acdc_drake.refinement.gp import PreferenceGP
+from acdc_drake.refinement.trust_region import TrustRegionSampler
+
+
+@dataclass
+class DuelRecord:
+    incumbent: np.ndarray
+    challenger: np.ndarray
+    challenger_won: bool
+
+
+@dataclass
+class RefinementTrace:
+    """What happened during one refinement."""
+
+    incumbents: list[np.ndarray] = field(default_factory=list)  # after each iteration (index 0: initial)
+    duels: list[DuelRecord] = field(default_factory=list)
+    overhead_ms: list[float] = field(default_factory=list)  # GP update + acquisition per iteration
+    sampling_ms: list[float] = field(default_factory=list)  # candidate sampling per iteration
+    fit_ms: list[float] = field(default_factory=list)  # evidence fits, when enabled
+
+    @property
+    def final(self) -> np.ndarray:
+        return self.incumbents[-1]
+
+
+def choose_challenger(gp: PreferenceGP, incumbent: np.ndarray, candidates: np.ndarray, rng) -> int:
+    """Index of the candidate maximising f(x_m) - f(incumbent) in one joint draw."""
+    draw = gp.sample_joint(np.vstack([incumbent[None, :], candidates]), rng)
+    return int(np.argmax(draw[1:] - draw[0]))
+
+
+def dueling_thompson_refine(
+    initial: np.ndarray,
+    judge: Callable[[np.ndarray, np.ndarray], bool],
+    gp: PreferenceGP,
+    sampler: TrustRegionSampler,
+    iterations: int,
+    candidates: int,
+    rng: np.random.Generator,
+    fit_every: int = 0,
+    fit_kwargs: dict | None = None,
+    on_iteration: Callable[[int, RefinementTrace], None] | None = None,
+) -> RefinementTrace:
+    """Refine `initial`; `judge(a, b)` returns True when b is preferred to a."""
+    incumbent = np.asarray(initial, dtype=float).copy()
+    trace = RefinementTrace(incumbents=[incumbent.copy()])
+    for it in range(iterations):
+        t0 = time.perf_counter()
+        cands = sampler.sample(incumbent, candidates, rng)
+        t1 = time.perf_counter()
+        m = choose_challenger(gp, incumbent, cands, rng)
+        challenger = cands[m]
+        t2 = time.perf_counter()
+        won = bool(judge(incumbent, challenger))
+        t3 = time.perf_counter()
+        if won:
+            gp.add_comparison(challenger, incumbent)
+        else:
+            gp.add_comparison(incumbent, challenger)
+        gp.update()
+        t4 = time.perf_counter()
+        trace.sampling_ms.append(1e3 * (t1 - t0))
+        trace.overhead_ms.append(1e3 * ((t2 - t1) + (t4 - t3)))
+        if fit_every and (it + 1) % fit_every == 0:
+            tf = time.perf_counter()
+            gp.fit_hyperparameters(**(fit_kwargs or {}))
+            trace.fit_ms.append(1e3 * (time.perf_counter() - tf))
+        trace.duels.append(DuelRecord(incumbent.copy(), challenger.copy(), won))
+        if won:
+            incumbent = challenger.copy()
+        trace.incumbents.append(incumbent.copy())
+        if on_iteration is not None:
+            on_iteration(it, trace)
+    return trace

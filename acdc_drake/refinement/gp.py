@@ -1,0 +1,303 @@
+"""Gaussian-process preference model with a Bradley-Terry likelihood.
+
+Latent utility f ~ GP(0, k) with k = s * k_rot * k_trans + eps * delta;
+each comparison "i beat j" has likelihood sigmoid(f_i - f_j).  The posterior
+is approximated by Laplace's method: the mode is found by Newton iterations
+in whitened coordinates f = L v (K = L L^T), where the Hessian
+I + L^T W L has eigenvalues >= 1, so the solve stays well conditioned even
+when one incumbent is compared against many challengers.  Identical points
+are stored once and repeated comparisons of the same pair are merged into a
+count, so the model size grows with distinct points, not with comparisons.
+
+Plain numpy/scipy: a few hundred points cost micro- to milliseconds.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.linalg import cho_solve, cholesky, solve_triangular
+from scipy.optimize import minimize
+from scipy.special import expit, log_expit
+
+
+@dataclass
+class KernelParams:
+    trans_lengthscale: float
+    rot_lengthscale: float
+    outputscale: float
+    eps: float = 1e-4
+
+    def as_log_vector(self) -> np.ndarray:
+        return np.log([self.trans_lengthscale, self.rot_lengthscale, self.outputscale])
+
+    def with_log_vector(self, theta) -> "KernelParams":
+        t = np.exp(np.asarray(theta, dtype=float))
+        return KernelParams(float(t[0]), float(t[1]), float(t[2]), self.eps)
+
+
+class ProductKernel:
+    """k(a, b) = s exp(-|ta - tb|^2 / 2 lt^2) exp(-d_rot(a, b)^2 / 2 lr^2) + eps delta."""
+
+    def __init__(self, space, params: KernelParams):
+        self.space = space
+        self.params = params
+
+    def matrix(self, A: np.ndarray, B: np.ndarray | None = None) -> np.ndarray:
+        """K(A, B); with B omitted, K(A, A) including the eps diagonal."""
+        same = B is None
+        B = A if same else B
+        p = self.params
+        ta, tb = self.space.trans(A), self.space.trans(B)
+        sq = np.maximum(
+            (ta * ta).sum(1)[:, None] + (tb * tb).sum(1)[None, :] - 2.0 * ta @ tb.T, 0.0
+        )
+        expo = sq / (2.0 * p.trans_lengthscale**2)
+        rot = self.space.rot_sqdist(A, B)
+        if rot is not None:
+            expo = expo + rot / (2.0 * p.rot_lengthscale**2)
+        K = p.outputscale * np.exp(-expo)
+        if same:
+            K[np.diag_indices_from(K)] += p.eps
+        elif p.eps > 0:
+            # delta(a, b) = 1 only for the identical point
+            K += p.eps * (np.abs(A[:, None, :] - B[None, :, :]).max(axis=2) == 0.0)
+        return K
+
+
+class PreferenceGP:
+    """Laplace-approximated GP over pairwise comparisons."""
+
+    def __init__(self, kernel: ProductKernel, dedupe_tol: float = 1e-9):
+        self.kernel = kernel
+        self.dedupe_tol = dedupe_tol
+        self.X = np.zeros((0, kernel.space.dim))
+        # merged comparisons: winner index, loser index, count
+        self._pair_index: dict[tuple[int, int], int] = {}
+        self.winners = np.zeros(0, dtype=int)
+        self.losers = np.zeros(0, dtype=int)
+        self.counts = np.zeros(0)
+        self.n_comparisons = 0
+        self._v = np.zeros(0)  # whitened mode, warm start for the next Newton solve
+        self._state = None  # (L, v, R) at the current mode
+
+    # --- data ---------------------------------------------------------------
+    def index_of(self, x: np.ndarray) -> int:
+        """Index of point x, adding it if it is new (merging duplicates)."""
+        x = np.asarray(x, dtype=float).reshape(-1)
+        if len(self.X):
+            d = np.abs(self.X - x).max(axis=1)
+            k = int(np.argmin(d))
+            if d[k] <= self.dedupe_tol:
+                return k
+        self.X = np.vstack([self.X, x])
+        self._v = np.append(self._v, 0.0)
+        return len(self.X) - 1
+
+    def add_comparison(self, winner: np.ndarray, loser: np.ndarray) -> None:
+        i, j = self.index_of(winner), self.index_of(loser)
+        if i == j:
+            return  # a point compared with itself carries no information
+        key = (i, j)
+        if key in self._pair_index:
+            self.counts[self._pair_index[key]] += 1.0
+        else:
+            self._pair_index[key] = len(self.winners)
+            self.winners = np.append(self.winners, i)
+            self.losers = np.append(self.losers, j)
+            self.counts = np.append(self.counts, 1.0)
+        self.n_comparisons += 1
+        self._state = None
+
+    # --- Laplace mode -------------------------------------------------------
+    def _log_lik(self, f: np.ndarray) -> float:
+        return float(self.counts @ log_expit(f[self.winners] - f[self.losers]))
+
+    def _mode(self, K: np.ndarray, v0: np.ndarray, tol: float = 1e-9, max_iter: int = 50):
+        """Newton on psi(v) = |v|^2/2 - loglik(L v).  Returns (L, v, R) with
+        R R^T = I + L^T W L at the mode."""
+        L = cholesky(K, lower=True)
+        v = v0.copy()
+        w, l, c = self.winners, self.losers, self.counts
+        n = len(v)
+        psi = 0.5 * v @ v - self._log_lik(L @ v)
+        R = None
+        for _ in range(max_iter):
+            f = L @ v
+            d = f[w] - f[l]
+            s = expit(d)
+            g_pair = c * (1.0 - s)  # d loglik / d d
+            grad_f = np.bincount(w, g_pair, n) - np.bincount(l, g_pair, n)
+            grad = v - L.T @ grad_f
+            G = (L[w] - L[l]) * np.sqrt(c * s * (1.0 - s))[:, None]
+            H = G.T @ G
+            H[np.diag_indices(n)] += 1.0
+            R = cholesky(H, lower=True)
+            if np.max(np.abs(grad)) < tol:
+                break
+            step = -cho_solve((R, True), grad)
+            # Backtracking keeps the convex objective decreasing.
+            t = 1.0
+            while True:
+                v_new = v + t * step
+                psi_new = 0.5 * v_new @ v_new - self._log_lik(L @ v_new)
+                if psi_new <= psi + 1e-4 * t * (grad @ step) or t < 1e-8:
+                    break
+                t *= 0.5
+            v, psi = v_new, psi_new
+        return L, v, R
+
+    def update(self) -> None:
+        """Recompute the Laplace mode for the current data."""
+        if len(self.X) == 0:
+            self._state = None
+            return
+        L, v, R = self._mode(self.kernel.matrix(self.X), self._v)
+        self._v = v
+        self._state = (L, v, R)
+
+    @property
+    def mode(self) -> np.ndarray:
+        """Latent utilities at the stored points, at the posterior mode."""
+        if self._state is None:
+            self.update()
+        L, v, _ = self._state
+        return L @ v
+
+    # --- posterior ------------------------------------------------------------
+    def posterior(self, Xs: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Laplace posterior mean and covariance of f at Xs."""
+        Xs = np.asarray(Xs, dtype=float)
+        Kss = self.kernel.matrix(Xs)
+        if len(self.X) == 0:
+            return np.zeros(len(Xs)), Kss
+        if self._state is None:
+            self.update()
+        L, v, R = self._state
+        Ks = self.kernel.matrix(self.X, Xs)
+        Q = solve_triangular(L, Ks, lower=True)  # L^-1 K*
+        mean = Q.T @ v
+        S = solve_triangular(R, Q, lower=True)
+        cov = Kss - Q.T @ Q + S.T @ S
+        return mean, cov
+
+    def sample_joint(self, Xs: np.ndarray, rng: np.random.Generator) -> np.ndarray:
+        """One joint draw of f over all rows of Xs."""
+        mean, cov = self.posterior(Xs)
+        cov = 0.5 * (cov + cov.T)
+        jitter = 1e-10 * max(1.0, float(np.mean(np.diag(cov))))
+        for _ in range(6):
+            try:
+                C = cholesky(cov + jitter * np.eye(len(cov)), lower=True)
+                break
+            except np.linalg.LinAlgError:
+                jitter *= 100.0
+        else:
+            # Numerically indefinite: fall back to the eigendecomposition.
+            vals, vecs = np.linalg.eigh(cov)
+            C = vecs * np.sqrt(np.maximum(vals, 0.0))
+        return mean + C @ rng.standard_normal(len(mean))
+
+    # --- evidence -------------------------------------------------------------
+    def log_evidence(self, params: KernelParams | None = None) -> float:
+        """Laplace approximation of log p(comparisons | hyperparameters)."""
+        if len(self.X) == 0:
+            return 0.0
+        params = self.kernel.params if params is None else params
+        return self._evidence_and_grad(params, with_grad=False)[0]
+
+    def _sq_dists(self):
+        ts = self.kernel.space.trans(self.X)
+        sq_t = np.maximum((ts * ts).sum(1)[:, None] + (ts * ts).sum(1)[None, :] - 2 * ts @ ts.T, 0.0)
+        sq_r = self.kernel.space.rot_sqdist(self.X, self.X)
+        return sq_t, sq_r
+
+    def _evidence_and_grad(self, params: KernelParams, with_grad: bool = True, sq=None):
+        """log Z and its gradient in (log lt, log lr, log s).
+
+        log Z = loglik(f) - f^T K^-1 f / 2 - log|I + K W| / 2 at the mode f.
+        The gradient adds the implicit term through the mode's dependence
+        on K (Rasmussen & Williams, Sec. 5.5.1, with a non-diagonal W)."""
+        sq_t, sq_r = self._sq_dists() if sq is None else sq
+        expo = sq_t / (2 * params.trans_lengthscale**2)
+        if sq_r is not None:
+            expo = expo + sq_r / (2 * params.rot_lengthscale**2)
+        K0 = params.outputscale * np.exp(-expo)  # K without the eps diagonal
+        K = K0.copy()
+        K[np.diag_indices_from(K)] += params.eps
+        L, v, R = self._mode(K, self._v)
+        self._v = v  # warm start for the next evaluation
+        f = L @ v
+        w, l, c = self.winners, self.losers, self.counts
+        logz = self._log_lik(f) - 0.5 * v @ v - float(np.sum(np.log(np.diag(R))))
+        if not with_grad:
+            return logz, None
+        n = len(f)
+        s = expit(f[w] - f[l])
+        g_pair = c * (1.0 - s)
+        g = np.bincount(w, g_pair, n) - np.bincount(l, g_pair, n)  # = K^-1 f at the mode
+        U = L[w] - L[l]  # A L
+        V = solve_triangular(R, U.T, lower=True)
+        diag_APA = (V * V).sum(axis=0)  # diag(A (K^-1 + W)^-1 A^T)
+        d3 = c * s * (1.0 - s) * (1.0 - 2.0 * s)  # d W_pair / d (f_i - f_j)
+        t_pair = -0.5 * diag_APA * d3
+        dlogz_df = np.bincount(w, t_pair, n) - np.bincount(l, t_pair, n)
+        # u = (I + K W)^-T dlogz_df,  (I + K W)^-1 = L H^-1 L^-1
+        u = solve_triangular(L, cho_solve((R, True), L.T @ dlogz_df), lower=True, trans="T")
+        # Z = W (I + K W)^-1 = B^T (I + G G^T)^-1 B with B = D^1/2 A, G = B L
+        sqrt_d = np.sqrt(c * s * (1.0 - s))
+        G = U * sqrt_d[:, None]
+        M = G @ G.T
+        M[np.diag_indices_from(M)] += 1.0
+        B = np.zeros((len(w), n))
+        rows = np.arange(len(w))
+        B[rows, w] = sqrt_d
+        B[rows, l] -= sqrt_d
+        Z = B.T @ cho_solve((cholesky(M, lower=True), True), B)
+        grads = []
+        for dK in (
+            K0 * (sq_t / params.trans_lengthscale**2),
+            None if sq_r is None else K0 * (sq_r / params.rot_lengthscale**2),
+            K0,
+        ):
+            if dK is None:
+                grads.append(0.0)
+                continue
+            dKg = dK @ g
+            grads.append(0.5 * g @ dKg + u @ dKg - 0.5 * float(np.sum(Z * dK)))
+        return logz, np.array(grads)
+
+    def fit_hyperparameters(
+        self,
+        trans_bounds=(0.05, 3.0),
+        rot_bounds=(0.05, 3.0),
+        outputscale_bounds=(0.1, 50.0),
+        max_iterations: int = 30,
+    ) -> KernelParams:
+        """Maximise the Laplace evidence over (lengthscales, outputscale)
+        with L-BFGS-B in log space and analytic gradients; sets and returns
+        the fitted values."""
+        if self.n_comparisons == 0:
+            return self.kernel.params
+        base = self.kernel.params
+        sq = self._sq_dists()
+        bounds = [tuple(np.log(b)) for b in (trans_bounds, rot_bounds, outputscale_bounds)]
+        if sq[1] is None:
+            bounds[1] = (float(np.log(base.rot_lengthscale)),) * 2  # no rotation part
+
+        def objective(theta):
+            val, grad = self._evidence_and_grad(base.with_log_vector(theta), sq=sq)
+            if not np.isfinite(val):
+                return 1e10, np.zeros(3)
+            return -val, -grad
+
+        theta0 = np.clip(base.as_log_vector(), [b[0] for b in bounds], [b[1] for b in bounds])
+        res = minimize(
+            objective, theta0, jac=True, method="L-BFGS-B", bounds=bounds,
+            options={"maxiter": max_iterations},
+        )
+        self.kernel = ProductKernel(self.kernel.space, base.with_log_vector(res.x))
+        self._state = None
+        self.update()
+        return self.kernel.params
