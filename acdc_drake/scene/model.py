@@ -202,3 +202,14 @@ class SceneModel:
         for light in self.lights:
             h.update(np.round(np.array(light.position + (light.intensity,)), 6).tobytes())
         return h.hexdigest()[:16]
+
+
+def nearest_obstacle(scene: SceneModel, point) -> tuple[SceneObject, float]:
+    """The obstacle closest to `point` and its signed distance (m)."""
+    p = np.asarray(point, dtype=float).reshape(1, 3)
+    best, best_d = None, np.inf
+    for obj in scene.obstacles():
+        d = float(obj.signed_distance(p)[0])
+        if d < best_d:
+            best, best_d = obj, d
+    return best, best_d

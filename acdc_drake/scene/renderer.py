@@ -121,6 +121,8 @@ class SceneRenderer:
 
     def _register_color_meshes(self) -> None:
         self._color_source = self._color_sg.RegisterSource("scene_materials")
+        # material name -> merged OBJ, reused by the Meshcat view.
+        self.material_meshes: dict[str, Path] = {}
         by_material: dict[str, list[TriMesh]] = {}
         for obj in self.scene.objects:
             material = self.scene.materials.get(obj.material)
@@ -130,6 +132,7 @@ class SceneRenderer:
             material = self.scene.materials.get(name)
             rgba = material.rgba if material else (0.8, 0.8, 0.8, 1.0)
             obj_path = write_obj(TriMesh.merge(meshes), self._mesh_dir / f"mat_{name}.obj")
+            self.material_meshes[name] = obj_path
             props = PerceptionProperties()
             if material and material.texture:
                 tex = _tinted_texture(material.texture, rgba, self._mesh_dir)

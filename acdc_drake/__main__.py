@@ -1,0 +1,5 @@
+import sys
+
+from acdc_drake.cli import main
+
+sys.exit(main())
