@@ -40,9 +40,9 @@ def camera_rotation(yaw: float, pitch: float = 0.0, roll: float = 0.0) -> np.nda
     # Level camera looking along world +x: C_z = W_x, C_x = -W_y, C_y = -W_z.
     R_level = np.array([[0.0, 0.0, 1.0], [-1.0, 0.0, 0.0], [0.0, -1.0, 0.0]])
     R_yaw = RotationMatrix.MakeZRotation(yaw).matrix()
-    # Pitch up is a rotation about the world-level camera's -x axis (its
-    # "right" axis points along C_x).
-    R_pitch = RotationMatrix.MakeXRotation(-pitch).matrix()
+    # With C_y pointing down, a positive rotation about C_x (image right)
+    # tilts the optical axis up.
+    R_pitch = RotationMatrix.MakeXRotation(pitch).matrix()
     R_roll = RotationMatrix.MakeZRotation(roll).matrix()
     return R_yaw @ R_level @ R_pitch @ R_roll
 

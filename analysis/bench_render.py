@@ -1,0 +1,78 @@
+"""Rendering throughput of SceneRenderer at 640x480.
+
+    python analysis/bench_render.py --out bench_render.json [--cores 1] [--scene cottage]
+
+Pins the process (and Mesa llvmpipe's thread pool) to `--cores` CPUs, renders
+views from every room's overview pose with small perturbations, and reports
+the median frames per second over repeated timed batches.
+"""
+
+import argparse
+import json
+import os
+import sys
+import time
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--out", required=True)
+    parser.add_argument("--cores", type=int, default=1)
+    parser.add_argument("--scene", default="cottage")
+    parser.add_argument("--frames", type=int, default=60, help="frames per timed batch")
+    parser.add_argument("--batches", type=int, default=5)
+    args = parser.parse_args()
+
+    # Must happen before VTK creates its GL context.
+    os.environ["LP_NUM_THREADS"] = str(args.cores)
+    os.sched_setaffinity(0, set(sorted(os.sched_getaffinity(0))[: args.cores]))
+
+    import numpy as np
+
+    from acdc_drake.scene import load_scene
+    from acdc_drake.scene.camera import CameraIntrinsics, pose_from_transform, camera_pose
+    from acdc_drake.scene.renderer import SceneRenderer
+    from acdc_drake.scene.traversability import load_or_compute_traversability
+    from acdc_drake.scene.views import room_overview_pose
+
+    scene = load_scene(args.scene)
+    tmap = load_or_compute_traversability(scene)
+    renderer = SceneRenderer(scene, CameraIntrinsics(640, 480, 90.0))
+    base = [pose_from_transform(room_overview_pose(r, tmap)) for r in scene.rooms]
+    rng = np.random.default_rng(0)
+    poses = []
+    for i in range(args.frames):
+        x, y, z, yaw, pitch, _ = base[i % len(base)]
+        poses.append(camera_pose(x, y, z, yaw + rng.uniform(-0.3, 0.3), pitch))
+
+    def fps(render) -> float:
+        render(poses[0])  # warm-up (shader compilation, texture upload)
+        rates = []
+        for _ in range(args.batches):
+            t = time.perf_counter()
+            for X in poses:
+                render(X)
+            rates.append(len(poses) / (time.perf_counter() - t))
+        return float(np.median(rates))
+
+    result = {
+        "fps_color_640x480": round(fps(renderer.render_color), 2),
+        "fps_depth_640x480": round(fps(renderer.render_depth), 2),
+        "fps_label_640x480": round(fps(renderer.render_label), 2),
+        "cores": len(os.sched_getaffinity(0)),
+        "scene": args.scene,
+        "primitives": len(scene.objects),
+        "materials": len(renderer.material_meshes),
+        "instances": len(renderer.instances),
+        "frames_per_batch": args.frames,
+        "batches": args.batches,
+        "statistic": "median over batches",
+    }
+    with open(args.out, "w") as f:
+        json.dump(result, f, indent=2)
+    print(json.dumps(result, indent=2))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
