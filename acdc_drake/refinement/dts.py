@@ -14,6 +14,7 @@ from dataclasses import dataclass, field
 from typing import Callable
 
 import numpy as np
+from threadpoolctl import threadpool_limits
 
 from acdc_drake.refinement.gp import PreferenceGP
 from acdc_drake.refinement.trust_region import TrustRegionSampler
@@ -60,6 +61,15 @@ def dueling_thompson_refine(
     on_iteration: Callable[[int, RefinementTrace], None] | None = None,
 ) -> RefinementTrace:
     """Refine `initial`; `judge(a, b)` returns True when b is preferred to a."""
+    # The GP's matrices are a few hundred wide: multithreaded BLAS only adds
+    # contention (10x slower on a shared 2-core machine).
+    with threadpool_limits(1, user_api="blas"):
+        return _refine_loop(
+            initial, judge, gp, sampler, iterations, candidates, rng, fit_every, fit_kwargs, on_iteration
+        )
+
+
+def _refine_loop(initial, judge, gp, sampler, iterations, candidates, rng, fit_every, fit_kwargs, on_iteration):
     incumbent = np.asarray(initial, dtype=float).copy()
     trace = RefinementTrace(incumbents=[incumbent.copy()])
     for it in range(iterations):

@@ -17,9 +17,25 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.linalg import cho_solve, cholesky, solve_triangular
+from scipy import linalg as sla
+from scipy.linalg.blas import dsyrk
 from scipy.optimize import minimize
 from scipy.special import expit, log_expit
+from threadpoolctl import threadpool_limits
+
+
+# The matrices are built here and always finite: skip scipy's finite checks,
+# which cost as much as the factorisation at this size.
+def cholesky(A: np.ndarray, lower: bool = True) -> np.ndarray:
+    return sla.cholesky(A, lower=lower, check_finite=False)
+
+
+def cho_solve(c_and_lower, b: np.ndarray) -> np.ndarray:
+    return sla.cho_solve(c_and_lower, b, check_finite=False)
+
+
+def solve_triangular(a, b, lower: bool = True, trans: str = "N") -> np.ndarray:
+    return sla.solve_triangular(a, b, lower=lower, trans=trans, check_finite=False)
 
 
 @dataclass
@@ -61,15 +77,17 @@ class ProductKernel:
         if same:
             K[np.diag_indices_from(K)] += p.eps
         elif p.eps > 0:
-            # delta(a, b) = 1 only for the identical point
-            K += p.eps * (np.abs(A[:, None, :] - B[None, :, :]).max(axis=2) == 0.0)
+            # delta(a, b) = 1 only for the same point (stored points are
+            # merged within 1e-6, far above the rounding of sq here)
+            total = sq if rot is None else sq + rot
+            K += p.eps * (total < 1e-13)
         return K
 
 
 class PreferenceGP:
     """Laplace-approximated GP over pairwise comparisons."""
 
-    def __init__(self, kernel: ProductKernel, dedupe_tol: float = 1e-9):
+    def __init__(self, kernel: ProductKernel, dedupe_tol: float = 1e-6):
         self.kernel = kernel
         self.dedupe_tol = dedupe_tol
         self.X = np.zeros((0, kernel.space.dim))
@@ -81,6 +99,7 @@ class PreferenceGP:
         self.n_comparisons = 0
         self._v = np.zeros(0)  # whitened mode, warm start for the next Newton solve
         self._state = None  # (L, v, R) at the current mode
+        self._L = np.zeros((0, 0))  # Cholesky factor of K(X, X), grown row by row
 
     # --- data ---------------------------------------------------------------
     def index_of(self, x: np.ndarray) -> int:
@@ -110,14 +129,38 @@ class PreferenceGP:
         self.n_comparisons += 1
         self._state = None
 
+    def set_params(self, params: KernelParams) -> None:
+        self.kernel = ProductKernel(self.kernel.space, params)
+        self._L = np.zeros((0, 0))
+        self._state = None
+
+    def _train_cholesky(self) -> np.ndarray:
+        """chol K(X, X); new points only append rows (O(n^2) each)."""
+        n_old, n = len(self._L), len(self.X)
+        if n_old == n:
+            return self._L
+        if n_old == 0:
+            self._L = cholesky(self.kernel.matrix(self.X))
+            return self._L
+        new = self.X[n_old:]
+        K_cross = self.kernel.matrix(self.X[:n_old], new)
+        K_new = self.kernel.matrix(new)
+        B = solve_triangular(self._L, K_cross, lower=True)
+        C = cholesky(K_new - B.T @ B)
+        L = np.zeros((n, n))
+        L[:n_old, :n_old] = self._L
+        L[n_old:, :n_old] = B.T
+        L[n_old:, n_old:] = C
+        self._L = L
+        return L
+
     # --- Laplace mode -------------------------------------------------------
     def _log_lik(self, f: np.ndarray) -> float:
         return float(self.counts @ log_expit(f[self.winners] - f[self.losers]))
 
-    def _mode(self, K: np.ndarray, v0: np.ndarray, tol: float = 1e-9, max_iter: int = 50):
-        """Newton on psi(v) = |v|^2/2 - loglik(L v).  Returns (L, v, R) with
-        R R^T = I + L^T W L at the mode."""
-        L = cholesky(K, lower=True)
+    def _mode(self, L: np.ndarray, v0: np.ndarray, tol: float = 1e-6, max_iter: int = 50):
+        """Newton on psi(v) = |v|^2/2 - loglik(L v) with K = L L^T.  Returns
+        (L, v, R) with R R^T = I + L^T W L at the mode."""
         v = v0.copy()
         w, l, c = self.winners, self.losers, self.counts
         n = len(v)
@@ -131,9 +174,9 @@ class PreferenceGP:
             grad_f = np.bincount(w, g_pair, n) - np.bincount(l, g_pair, n)
             grad = v - L.T @ grad_f
             G = (L[w] - L[l]) * np.sqrt(c * s * (1.0 - s))[:, None]
-            H = G.T @ G
+            H = dsyrk(1.0, G, trans=1, lower=1)  # lower triangle of G^T G
             H[np.diag_indices(n)] += 1.0
-            R = cholesky(H, lower=True)
+            R = cholesky(H, lower=True)  # reads the lower triangle only
             if np.max(np.abs(grad)) < tol:
                 break
             step = -cho_solve((R, True), grad)
@@ -153,7 +196,7 @@ class PreferenceGP:
         if len(self.X) == 0:
             self._state = None
             return
-        L, v, R = self._mode(self.kernel.matrix(self.X), self._v)
+        L, v, R = self._mode(self._train_cholesky(), self._v)
         self._v = v
         self._state = (L, v, R)
 
@@ -226,7 +269,7 @@ class PreferenceGP:
         K0 = params.outputscale * np.exp(-expo)  # K without the eps diagonal
         K = K0.copy()
         K[np.diag_indices_from(K)] += params.eps
-        L, v, R = self._mode(K, self._v)
+        L, v, R = self._mode(cholesky(K), self._v)
         self._v = v  # warm start for the next evaluation
         f = L @ v
         w, l, c = self.winners, self.losers, self.counts
@@ -293,11 +336,11 @@ class PreferenceGP:
             return -val, -grad
 
         theta0 = np.clip(base.as_log_vector(), [b[0] for b in bounds], [b[1] for b in bounds])
-        res = minimize(
-            objective, theta0, jac=True, method="L-BFGS-B", bounds=bounds,
-            options={"maxiter": max_iterations},
-        )
-        self.kernel = ProductKernel(self.kernel.space, base.with_log_vector(res.x))
-        self._state = None
+        with threadpool_limits(1, user_api="blas"):  # small matrices: threads only contend
+            res = minimize(
+                objective, theta0, jac=True, method="L-BFGS-B", bounds=bounds,
+                options={"maxiter": max_iterations},
+            )
+        self.set_params(base.with_log_vector(res.x))
         self.update()
         return self.kernel.params

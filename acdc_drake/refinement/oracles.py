@@ -1,0 +1,307 @@
+"""Preference oracles: which of two rendered views better fits a description.
+
+All oracles share one interface, `prefer(a, b, description) -> int`, the
+index (0 or 1) of the preferred view.  Scored oracles also expose
+`score(view, description)`, which the Bradley-Terry noise wrapper uses.
+
+* `DescriptionOracle`: encoder similarity of the view (and of its centre
+  crop, so the subject is framed rather than cut off at the border) to the
+  description, minus composition penalties computed from the rendered images:
+  the share of the view closer than `near_distance_m` (facing a wall at
+  20 cm) and the share of textureless blocks (a blank surface).
+* `ReferenceViewOracle`: cosine similarity of image embeddings to a target
+  view (the paper's robustness study).
+* `VlmOracle`: asks a vision-language model behind an OpenAI-compatible
+  chat-completions API (OpenAI, Gemini's OpenAI endpoint, Ollama, vLLM,
+  llama.cpp server) for a JSON answer.
+* `NoisyOracle`: wraps any oracle with seeded Bradley-Terry label noise.
+"""
+
+from __future__ import annotations
+
+import base64
+import json
+import os
+import re
+import time
+import urllib.error
+import urllib.request
+from dataclasses import dataclass, field
+from typing import Protocol, Sequence, runtime_checkable
+
+import numpy as np
+
+from acdc_drake.errors import AcdcInputError
+
+
+@dataclass
+class View:
+    """A rendered view: colour (H, W, 3) uint8, optional depth (H, W) metres."""
+
+    color: np.ndarray
+    depth: np.ndarray | None = None
+    pose: np.ndarray | None = None
+    # Per-view memo (embeddings), so a kept incumbent is embedded once.
+    cache: dict = field(default_factory=dict, repr=False, compare=False)
+
+
+class ImageEmbedder(Protocol):
+    def embed_images(self, images: Sequence[np.ndarray]) -> np.ndarray: ...
+
+
+@runtime_checkable
+class PreferenceOracle(Protocol):
+    def prefer(self, a: View, b: View, description: str) -> int:
+        """0 if view a fits `description` better, 1 if view b does."""
+        ...
+
+
+@runtime_checkable
+class ScoredOracle(PreferenceOracle, Protocol):
+    def score(self, view: View, description: str) -> float: ...
+
+
+def _embed(embedder, view: View, key: str, image: np.ndarray | None = None) -> np.ndarray:
+    if key not in view.cache:
+        img = view.color if image is None else image
+        view.cache[key] = np.asarray(embedder.embed_images([img]), dtype=np.float64)[0]
+    return view.cache[key]
+
+
+# --- image-only composition terms ------------------------------------------------
+
+
+def near_fraction(depth: np.ndarray | None, near_distance_m: float) -> float:
+    """Share of pixels closer than `near_distance_m` (0 without depth)."""
+    if depth is None:
+        return 0.0
+    d = np.asarray(depth, dtype=float)
+    return float(np.mean(np.isfinite(d) & (d < near_distance_m)))
+
+
+def flat_fraction(color: np.ndarray, block: int = 16, min_std: float = 3.0) -> float:
+    """Share of block x block tiles whose grey-level standard deviation is
+    below `min_std`: high when the camera faces a blank surface."""
+    gray = np.asarray(color, dtype=float).mean(axis=2)
+    h, w = (gray.shape[0] // block) * block, (gray.shape[1] // block) * block
+    if h == 0 or w == 0:
+        return 0.0
+    tiles = gray[:h, :w].reshape(h // block, block, w // block, block)
+    return float(np.mean(tiles.std(axis=(1, 3)) < min_std))
+
+
+def center_crop(color: np.ndarray, fraction: float) -> np.ndarray:
+    h, w = color.shape[:2]
+    ch, cw = max(1, int(round(h * fraction))), max(1, int(round(w * fraction)))
+    y0, x0 = (h - ch) // 2, (w - cw) // 2
+    return np.ascontiguousarray(color[y0 : y0 + ch, x0 : x0 + cw])
+
+
+class DescriptionOracle:
+    """Encoder score against the description plus composition terms."""
+
+    def __init__(
+        self,
+        encoder,
+        text_weight: float = 1.0,
+        center_weight: float = 0.5,
+        near_weight: float = 1.0,
+        flat_weight: float = 0.5,
+        near_distance_m: float = 0.5,
+        center_crop_fraction: float = 0.6,
+    ):
+        if not 0.0 < center_crop_fraction <= 1.0:
+            raise AcdcInputError(
+                f"refinement.oracle.center_crop_fraction must be in (0, 1], got {center_crop_fraction}"
+            )
+        self.encoder = encoder
+        self.text_weight, self.center_weight = text_weight, center_weight
+        self.near_weight, self.flat_weight = near_weight, flat_weight
+        self.near_distance_m = near_distance_m
+        self.center_crop_fraction = center_crop_fraction
+        self._texts: dict[str, np.ndarray] = {}
+
+    def _text(self, description: str) -> np.ndarray:
+        if not description or not description.strip():
+            raise AcdcInputError("the waypoint description is empty: give each waypoint a description")
+        if description not in self._texts:
+            self._texts[description] = np.asarray(self.encoder.embed_texts([description]), dtype=np.float64)[0]
+        return self._texts[description]
+
+    def terms(self, view: View, description: str) -> dict[str, float]:
+        t = self._text(description)
+        full = _embed(self.encoder, view, "full")
+        out = {"text": float(full @ t)}
+        if self.center_weight:
+            crop = center_crop(view.color, self.center_crop_fraction)
+            out["center"] = float(_embed(self.encoder, view, "center", crop) @ t)
+        out["near"] = near_fraction(view.depth, self.near_distance_m)
+        out["flat"] = flat_fraction(view.color)
+        return out
+
+    def score(self, view: View, description: str) -> float:
+        k = self.terms(view, description)
+        return (
+            self.text_weight * k["text"]
+            + self.center_weight * k.get("center", 0.0)
+            - self.near_weight * k["near"]
+            - self.flat_weight * k["flat"]
+        )
+
+    def prefer(self, a: View, b: View, description: str) -> int:
+        return int(self.score(b, description) > self.score(a, description))
+
+
+class ReferenceViewOracle:
+    """Prefers the view whose embedding is closer (cosine) to the target view's."""
+
+    def __init__(self, embedder, target_image: np.ndarray):
+        self.embedder = embedder
+        t = np.asarray(embedder.embed_images([target_image]), dtype=np.float64)[0]
+        self.target = t / np.linalg.norm(t)
+
+    def similarity(self, view: View) -> float:
+        e = _embed(self.embedder, view, "full")
+        return float(e @ self.target / np.linalg.norm(e))
+
+    def score(self, view: View, description: str = "") -> float:
+        return self.similarity(view)
+
+    def prefer(self, a: View, b: View, description: str = "") -> int:
+        return int(self.similarity(b) > self.similarity(a))
+
+
+class NoisyOracle:
+    """Seeded Bradley-Terry label noise around any oracle.
+
+    For a scored oracle, view b wins with probability
+    sigmoid((score_b - score_a) / temperature); for an oracle without scores
+    the base answer is flipped with probability `flip_probability`."""
+
+    def __init__(self, base, temperature: float = 0.05, seed: int = 0, flip_probability: float = 0.2):
+        if temperature <= 0:
+            raise AcdcInputError(f"refinement.oracle.noise_temperature must be positive, got {temperature}")
+        self.base = base
+        self.temperature = float(temperature)
+        self.flip_probability = float(flip_probability)
+        self.rng = np.random.default_rng(seed)
+
+    def prefer(self, a: View, b: View, description: str) -> int:
+        if hasattr(self.base, "score"):
+            z = (self.base.score(b, description) - self.base.score(a, description)) / self.temperature
+            p_b = 1.0 / (1.0 + np.exp(-np.clip(z, -50, 50)))
+            return int(self.rng.uniform() < p_b)
+        answer = self.base.prefer(a, b, description)
+        return 1 - answer if self.rng.uniform() < self.flip_probability else answer
+
+
+# --- VLM over an OpenAI-compatible chat-completions API -----------------------------
+
+VLM_PROMPT = (
+    "You are a film director choosing a camera view for a drone shot. "
+    "The shot should show: {description}\n"
+    "Image 1 and image 2 are two candidate views from the same place. "
+    "Which one fits the shot better (subject visible and framed, not cut off, "
+    "not facing a wall up close)? Answer only with JSON: "
+    '{{"preferred": 1 or 2, "reason": "<one short sentence>"}}'
+)
+
+
+def image_data_url(color: np.ndarray) -> str:
+    """PNG data URL of an RGB uint8 image."""
+    import cv2
+
+    ok, buf = cv2.imencode(".png", np.ascontiguousarray(color[:, :, ::-1]))
+    if not ok:
+        raise AcdcInputError("could not encode a rendered view as PNG for the VLM oracle")
+    return "data:image/png;base64," + base64.b64encode(buf.tobytes()).decode("ascii")
+
+
+def parse_vlm_answer(text: str) -> int:
+    """0/1 from a reply holding {"preferred": 1|2}; ValueError otherwise."""
+    match = re.search(r"\{.*\}", text or "", flags=re.S)
+    if not match:
+        raise ValueError(f"no JSON object in the answer {text!r:.200}")
+    data = json.loads(match.group(0))
+    pref = data.get("preferred") if isinstance(data, dict) else None
+    if isinstance(pref, str) and pref.strip() in ("1", "2"):
+        pref = int(pref.strip())
+    if pref not in (1, 2) or isinstance(pref, bool):
+        raise ValueError(f'"preferred" must be 1 or 2, got {pref!r}')
+    return pref - 1
+
+
+class VlmOracle:
+    """Preference from a vision-language model (OpenAI-compatible API)."""
+
+    def __init__(
+        self,
+        base_url: str = "",
+        model: str = "",
+        api_key: str = "",
+        timeout_s: float = 60.0,
+        max_retries: int = 3,
+        retry_backoff_s: float = 0.5,
+    ):
+        self.base_url = (base_url or os.environ.get("ACDC_VLM_BASE_URL", "")).rstrip("/")
+        self.model = model or os.environ.get("ACDC_VLM_MODEL", "")
+        self.api_key = api_key or os.environ.get("ACDC_VLM_API_KEY", "")
+        if not self.base_url or not self.model:
+            raise AcdcInputError(
+                "the VLM oracle needs a base URL and a model: set refinement.oracle.vlm_base_url and "
+                "refinement.oracle.vlm_model (or ACDC_VLM_BASE_URL / ACDC_VLM_MODEL), e.g. "
+                "http://127.0.0.1:11434/v1 for Ollama"
+            )
+        if max_retries < 0:
+            raise AcdcInputError(f"refinement.oracle.vlm_max_retries must be >= 0, got {max_retries}")
+        self.timeout_s = float(timeout_s)
+        self.max_retries = int(max_retries)
+        self.retry_backoff_s = float(retry_backoff_s)
+
+    def _request(self, a: View, b: View, description: str) -> str:
+        body = {
+            "model": self.model,
+            "temperature": 0,
+            "messages": [
+                {
+                    "role": "user",
+                    "content": [
+                        {"type": "text", "text": VLM_PROMPT.format(description=description)},
+                        {"type": "text", "text": "Image 1:"},
+                        {"type": "image_url", "image_url": {"url": image_data_url(a.color)}},
+                        {"type": "text", "text": "Image 2:"},
+                        {"type": "image_url", "image_url": {"url": image_data_url(b.color)}},
+                    ],
+                }
+            ],
+        }
+        headers = {"Content-Type": "application/json"}
+        if self.api_key:
+            headers["Authorization"] = f"Bearer {self.api_key}"
+        req = urllib.request.Request(
+            self.base_url + "/chat/completions", data=json.dumps(body).encode(), headers=headers, method="POST"
+        )
+        with urllib.request.urlopen(req, timeout=self.timeout_s) as resp:
+            reply = json.loads(resp.read().decode("utf-8"))
+        return reply["choices"][0]["message"]["content"]
+
+    def prefer(self, a: View, b: View, description: str) -> int:
+        last = ""
+        for attempt in range(self.max_retries + 1):
+            try:
+                return parse_vlm_answer(self._request(a, b, description))
+            except urllib.error.HTTPError as e:
+                last = f"HTTP {e.code} {e.reason}"
+                if e.code in (400, 401, 403, 404):
+                    break  # retrying cannot fix a bad request, key or model name
+            except (urllib.error.URLError, TimeoutError, OSError) as e:
+                last = f"no answer ({e})"
+            except (ValueError, KeyError, IndexError, TypeError) as e:
+                last = f"invalid answer: {e}"
+            if attempt < self.max_retries:
+                time.sleep(self.retry_backoff_s * (2**attempt))
+        raise AcdcInputError(
+            f"the VLM oracle at {self.base_url} (model {self.model!r}) gave no valid preference after "
+            f"{self.max_retries + 1} attempts: {last}; check the endpoint, model and key, or choose "
+            "refinement.oracle.kind: description"
+        )

@@ -1,0 +1,213 @@
+"""Refining one waypoint: config -> space, GP, sampler, oracle; the loop.
+
+`refine_pose` is the pure entry point (no diagram): give it an initial pose
+row, a description, something that renders views, an oracle and the
+config.  `PoseRefiner` (system.py) calls it for every waypoint.
+"""
+
+from __future__ import annotations
+
+import math
+import sys
+from dataclasses import dataclass
+from typing import Protocol
+
+import numpy as np
+
+from acdc_drake.errors import AcdcInputError
+from acdc_drake.refinement.config import RefinementConfig
+from acdc_drake.refinement.dts import RefinementTrace, dueling_thompson_refine
+from acdc_drake.refinement.gp import KernelParams, PreferenceGP, ProductKernel
+from acdc_drake.refinement.oracles import (
+    DescriptionOracle,
+    NoisyOracle,
+    ReferenceViewOracle,
+    View,
+    VlmOracle,
+)
+from acdc_drake.refinement.spaces import SixDofPoseSpace, YawPoseSpace
+from acdc_drake.refinement.trust_region import TrustRegionSampler, clearance_feasibility
+
+ORACLE_KINDS = ("description", "reference_view", "vlm")
+
+
+def validate_config(config: RefinementConfig) -> None:
+    """Raise AcdcInputError naming the first bad refinement field."""
+    checks = [
+        (config.iterations >= 1, "iterations", "at least 1"),
+        (config.candidates >= 1, "candidates", "at least 1"),
+        (config.trust_radius_m > 0, "trust_radius_m", "positive"),
+        (0 < config.trust_rot_deg <= 180, "trust_rot_deg", "in (0, 180]"),
+        (config.z_min_m < config.z_max_m, "z_min_m", "below z_max_m"),
+        (config.safety_margin_m >= 0, "safety_margin_m", "non-negative"),
+        (config.max_resample_rounds >= 1, "max_resample_rounds", "at least 1"),
+        (config.kernel.trans_lengthscale_m > 0, "kernel.trans_lengthscale_m", "positive"),
+        (config.kernel.rot_lengthscale_rad > 0, "kernel.rot_lengthscale_rad", "positive"),
+        (config.kernel.outputscale > 0, "kernel.outputscale", "positive"),
+        (config.kernel.eps > 0, "kernel.eps", "positive (it keeps K positive definite)"),
+        (config.evidence_fit.every >= 0, "evidence_fit.every", "0 (off) or a positive count"),
+        (config.oracle.kind in ORACLE_KINDS, "oracle.kind", f"one of {', '.join(ORACLE_KINDS)}"),
+        (config.oracle.noise_temperature >= 0, "oracle.noise_temperature", "non-negative"),
+    ]
+    for b in ("trans_lengthscale_bounds_m", "rot_lengthscale_bounds_rad", "outputscale_bounds"):
+        v = getattr(config.evidence_fit, b)
+        checks.append((len(v) == 2 and 0 < v[0] < v[1], f"evidence_fit.{b}", "[low, high] with 0 < low < high"))
+    for ok, name, what in checks:
+        if not ok:
+            raise AcdcInputError(f"refinement.{name} must be {what}")
+
+
+def make_space(config: RefinementConfig):
+    return SixDofPoseSpace() if config.six_dof else YawPoseSpace()
+
+
+def make_gp(config: RefinementConfig, space) -> PreferenceGP:
+    k = config.kernel
+    return PreferenceGP(
+        ProductKernel(space, KernelParams(k.trans_lengthscale_m, k.rot_lengthscale_rad, k.outputscale, k.eps))
+    )
+
+
+def make_sampler(config: RefinementConfig, space, tmap=None) -> TrustRegionSampler:
+    return TrustRegionSampler(
+        space,
+        radius=config.trust_radius_m,
+        rot_radius=math.radians(config.trust_rot_deg),
+        lower=[-np.inf, -np.inf, config.z_min_m],
+        upper=[np.inf, np.inf, config.z_max_m],
+        feasible=None if tmap is None else clearance_feasibility(tmap, config.safety_margin_m),
+        tilt_radius=math.radians(config.trust_tilt_deg),
+        max_rounds=config.max_resample_rounds,
+    )
+
+
+def make_oracle(config: RefinementConfig, encoder=None, reference_image=None, embedder=None):
+    """The oracle named by `config.oracle.kind`, noise-wrapped if asked."""
+    o = config.oracle
+    if o.kind == "description":
+        if encoder is None:
+            raise AcdcInputError("refinement.oracle.kind 'description' needs an image-text encoder (perception)")
+        oracle = DescriptionOracle(
+            encoder, o.text_weight, o.center_weight, o.near_weight, o.flat_weight, o.near_distance_m,
+            o.center_crop_fraction,
+        )
+    elif o.kind == "reference_view":
+        if reference_image is None:
+            raise AcdcInputError("refinement.oracle.kind 'reference_view' needs a target view image")
+        oracle = ReferenceViewOracle(embedder if embedder is not None else encoder, reference_image)
+    elif o.kind == "vlm":
+        oracle = VlmOracle(o.vlm_base_url, o.vlm_model, o.vlm_api_key, o.vlm_timeout_s, o.vlm_max_retries)
+    else:
+        raise AcdcInputError(f"refinement.oracle.kind must be one of {', '.join(ORACLE_KINDS)}, got {o.kind!r}")
+    if o.noise_temperature > 0:
+        oracle = NoisyOracle(oracle, o.noise_temperature, o.noise_seed)
+    return oracle
+
+
+class ViewSource(Protocol):
+    def render(self, pose: np.ndarray) -> View: ...
+
+
+class RendererViews:
+    """Views of a pose row from one long-lived `SceneRenderer`."""
+
+    def __init__(self, renderer, space, with_depth: bool = True):
+        self.renderer, self.space, self.with_depth = renderer, space, with_depth
+        self.renders = 0
+
+    def render(self, pose: np.ndarray) -> View:
+        X_WC = self.space.to_transform(pose)
+        self.renders += 1
+        depth = self.renderer.render_depth(X_WC) if self.with_depth else None
+        return View(self.renderer.render_color(X_WC), depth, np.asarray(pose, dtype=float).copy())
+
+
+def check_initial_pose(pose: np.ndarray, space, tmap, what: str = "initial pose") -> None:
+    """Errors for a non-finite pose or one in collision / outside the map."""
+    pose = np.asarray(pose, dtype=float)
+    if pose.shape != (space.dim,) or not np.all(np.isfinite(pose)):
+        raise AcdcInputError(f"{what} must be {space.dim} finite numbers, got {pose.tolist()}")
+    if tmap is None:
+        return
+    p = pose[:3]
+    if not tmap.is_free(p[None])[0]:
+        raise AcdcInputError(
+            f"{what} at ({p[0]:.2f}, {p[1]:.2f}, {p[2]:.2f}) is in collision or outside the flyable map; "
+            "move the waypoint into free space"
+        )
+
+
+@dataclass
+class RefinementResult:
+    initial: np.ndarray
+    refined: np.ndarray
+    trace: RefinementTrace
+    renders: int
+
+
+def refine_pose(
+    initial: np.ndarray,
+    description: str,
+    views: ViewSource,
+    oracle,
+    config: RefinementConfig,
+    tmap=None,
+    rng: np.random.Generator | None = None,
+    label: str = "waypoint",
+    on_iteration=None,
+) -> RefinementResult:
+    """Algorithm 1 for one waypoint; returns the final incumbent."""
+    validate_config(config)
+    space = make_space(config)
+    initial = np.asarray(initial, dtype=float)
+    check_initial_pose(initial, space, tmap, f"{label} initial pose")
+    rng = np.random.default_rng(config.seed) if rng is None else rng
+    gp = make_gp(config, space)
+    sampler = make_sampler(config, space, tmap)
+    held: dict[bytes, View] = {}  # the incumbent's view is rendered once
+    renders = [0]
+
+    def view_of(pose: np.ndarray) -> View:
+        key = pose.tobytes()
+        if key not in held:
+            held[key] = views.render(pose)
+            renders[0] += 1
+        return held[key]
+
+    def judge(incumbent: np.ndarray, challenger: np.ndarray) -> bool:
+        a, b = view_of(incumbent), view_of(challenger)
+        won = oracle.prefer(a, b, description) == 1
+        keep = challenger if won else incumbent
+        for k in [k for k in held if k != keep.tobytes()]:
+            del held[k]
+        return won
+
+    bar = None
+    if config.progress:
+        from tqdm import tqdm
+
+        bar = tqdm(total=config.iterations, desc=f"refining {label}", file=sys.stderr, leave=False)
+
+    def step(it, trace):
+        if bar is not None:
+            bar.update(1)
+        if on_iteration is not None:
+            on_iteration(it, trace)
+
+    fit = config.evidence_fit
+    try:
+        trace = dueling_thompson_refine(
+            initial, judge, gp, sampler, config.iterations, config.candidates, rng,
+            fit_every=fit.every,
+            fit_kwargs=dict(
+                trans_bounds=tuple(fit.trans_lengthscale_bounds_m),
+                rot_bounds=tuple(fit.rot_lengthscale_bounds_rad),
+                outputscale_bounds=tuple(fit.outputscale_bounds),
+                max_iterations=fit.max_iterations,
+            ),
+            on_iteration=step,
+        )
+    finally:
+        if bar is not None:
+            bar.close()
+    return RefinementResult(initial.copy(), trace.final.copy(), trace, renders[0])

@@ -1,0 +1,118 @@
+"""`PoseRefiner`: the refinement stage as a Drake LeafSystem.
+
+Input port `initial_waypoints` carries the ordered waypoints chosen by the
+retrieval stage (an abstract `list[InitialWaypoint]`); output port
+`refined_waypoints` carries the same waypoints after preference-based
+refinement (`list[RefinedWaypoint]`).  The output is cached by Drake and
+recomputed only when the input changes; each waypoint shows a progress bar
+on stderr.
+"""
+
+from __future__ import annotations
+
+import sys
+from dataclasses import dataclass, field
+
+import numpy as np
+from pydrake.common.value import AbstractValue
+from pydrake.math import RigidTransform
+from pydrake.systems.framework import LeafSystem
+
+from acdc_drake.errors import AcdcInputError
+from acdc_drake.refinement.config import RefinementConfig
+from acdc_drake.refinement.refiner import RefinementResult, make_space, refine_pose, validate_config
+from acdc_drake.refinement.spaces import SixDofPoseSpace, YawPoseSpace
+from acdc_drake.scene.camera import camera_pose, pose_from_transform
+
+
+@dataclass
+class InitialWaypoint:
+    """A posed waypoint with the description it should show."""
+
+    description: str
+    x: float
+    y: float
+    z: float
+    yaw: float  # rad, heading of the optical axis (camera.py convention)
+    pitch: float = 0.0
+    roll: float = 0.0
+    name: str = ""
+
+    def X_WC(self) -> RigidTransform:
+        return camera_pose(self.x, self.y, self.z, self.yaw, self.pitch, self.roll)
+
+
+@dataclass
+class RefinedWaypoint(InitialWaypoint):
+    """The refined pose plus where it started and how the duels went."""
+
+    initial: InitialWaypoint | None = None
+    comparisons: int = 0
+    challenger_wins: int = 0
+    renders: int = 0
+    incumbents: list = field(default_factory=list, repr=False)  # pose rows per iteration
+
+
+def waypoint_to_row(wp: InitialWaypoint, six_dof: bool) -> np.ndarray:
+    if six_dof:
+        return SixDofPoseSpace.from_xyz_ypr(wp.x, wp.y, wp.z, wp.yaw, wp.pitch, wp.roll)
+    return YawPoseSpace.from_xyz_yaw(wp.x, wp.y, wp.z, wp.yaw)
+
+
+def row_to_waypoint(row: np.ndarray, source: InitialWaypoint, six_dof: bool, result: RefinementResult) -> RefinedWaypoint:
+    if six_dof:
+        x, y, z, yaw, pitch, roll = pose_from_transform(SixDofPoseSpace.to_transform(row))
+    else:
+        (x, y, z, yaw), pitch, roll = row, 0.0, 0.0  # the 4-DoF pose is level
+    return RefinedWaypoint(
+        description=source.description, x=float(x), y=float(y), z=float(z), yaw=float(yaw),
+        pitch=float(pitch), roll=float(roll), name=source.name, initial=source,
+        comparisons=len(result.trace.duels),
+        challenger_wins=int(sum(d.challenger_won for d in result.trace.duels)),
+        renders=result.renders,
+        incumbents=[r.tolist() for r in result.trace.incumbents],
+    )
+
+
+def refine_waypoints(
+    waypoints: list[InitialWaypoint], views, oracle, config: RefinementConfig, tmap=None
+) -> list[RefinedWaypoint]:
+    """Refine every waypoint in order (pure function behind the system)."""
+    validate_config(config)
+    out = []
+    for k, wp in enumerate(waypoints):
+        if not isinstance(wp, InitialWaypoint):
+            raise AcdcInputError(f"waypoint {k} is a {type(wp).__name__}, expected an InitialWaypoint")
+        label = wp.name or f"waypoint {k + 1}/{len(waypoints)}"
+        row = waypoint_to_row(wp, config.six_dof)
+        rng = np.random.default_rng([config.seed, k])
+        result = refine_pose(row, wp.description, views, oracle, config, tmap, rng, label=label)
+        out.append(row_to_waypoint(result.refined, wp, config.six_dof, result))
+        if config.progress:
+            print(f"[refinement] {label}: {out[-1].challenger_wins}/{out[-1].comparisons} challengers kept", file=sys.stderr)
+    return out
+
+
+class PoseRefiner(LeafSystem):
+    """Preference-based BO of each initial waypoint (paper Sec. III-B).
+
+    `views` renders a pose row (e.g. `RendererViews` around one
+    `SceneRenderer`), `oracle` judges two views against a description,
+    `tmap` (a `TraversabilityMap`, optional) rejects unsafe candidates."""
+
+    def __init__(self, config: RefinementConfig, views, oracle, tmap=None):
+        super().__init__()
+        validate_config(config)
+        self.config, self.views, self.oracle, self.tmap = config, views, oracle, tmap
+        self.space = make_space(config)
+        self._in = self.DeclareAbstractInputPort("initial_waypoints", AbstractValue.Make([InitialWaypoint("", 0, 0, 0, 0)]))
+        self.DeclareAbstractOutputPort(
+            "refined_waypoints",
+            lambda: AbstractValue.Make([RefinedWaypoint("", 0, 0, 0, 0)]),
+            self._calc_refined,
+            prerequisites_of_calc={self.input_port_ticket(self._in.get_index())},
+        )
+
+    def _calc_refined(self, context, output) -> None:
+        waypoints = list(self._in.Eval(context))
+        output.set_value(refine_waypoints(waypoints, self.views, self.oracle, self.config, self.tmap))

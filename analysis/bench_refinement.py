@@ -1,0 +1,481 @@
+"""Benchmark of pose refinement (issue 5).
+
+Part 1 (`--parts 1`): the paper's robustness study on our scenes.  A target
+pose T* is picked in a scene; 7 initial poses within 1 m of it with
+arbitrary yaw are refined for 100 iterations with the reference-view oracle
+(cosine similarity of image embeddings to the target view).  Records the
+cosine similarity per iteration, the iteration at which it first reaches
+0.95, and the final position / yaw error to T*.  Writes a PNG with the 7
+curves and before/after thumbnails.
+
+Part 2 (`--parts 2`): our numpy preference GP against BoTorch's PairwiseGP
+(PairwiseLogitLikelihood), with the same trust-region candidates and the
+same incumbent-vs-Thompson-sample duel, on a 4-D pose utility and on
+Hartmann-6 with logistic comparison noise calibrated to 20% wrong answers
+near the optimum; regret per comparison, per-iteration overhead at fixed
+hyperparameters, evidence-fit time, and overhead against the number of
+comparisons.
+
+    python analysis/bench_refinement.py --out /tmp/bench_refinement.json
+"""
+
+from __future__ import annotations
+
+import argparse
+import copy
+import json
+import os
+import sys
+import time
+from pathlib import Path
+
+
+def _set_threads(n: int) -> None:
+    # Before numpy/torch load: the GP matrices are small, and threads only
+    # contend on the shared 2-core machine.
+    for var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
+        os.environ[var] = str(n)
+
+
+if __name__ == "__main__":
+    _pre = argparse.ArgumentParser(add_help=False)
+    _pre.add_argument("--threads", type=int, default=1)
+    _set_threads(_pre.parse_known_args()[0].threads)
+
+import numpy as np  # noqa: E402
+
+REPO = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(REPO))
+
+from acdc_drake.refinement.dts import choose_challenger, dueling_thompson_refine  # noqa: E402
+from acdc_drake.refinement.gp import KernelParams, PreferenceGP, ProductKernel  # noqa: E402
+from acdc_drake.refinement.spaces import EuclideanSpace, YawPoseSpace, wrap_angle  # noqa: E402
+from acdc_drake.refinement.trust_region import TrustRegionSampler  # noqa: E402
+
+FIGURES = REPO / "analysis" / "figures" / "refinement"
+
+
+# ---------------------------------------------------------------------------
+# Part 2: synthetic problems
+# ---------------------------------------------------------------------------
+
+HARTMANN_A = np.array(
+    [[10, 3, 17, 3.5, 1.7, 8], [0.05, 10, 17, 0.1, 8, 14], [3, 3.5, 1.7, 10, 17, 8], [17, 8, 0.05, 10, 0.1, 14]]
+)
+HARTMANN_P = 1e-4 * np.array(
+    [
+        [1312, 1696, 5569, 124, 8283, 5886],
+        [2329, 4135, 8307, 3736, 1004, 9991],
+        [2348, 1451, 3522, 2883, 3047, 6650],
+        [4047, 8828, 8732, 5743, 1091, 381],
+    ]
+)
+HARTMANN_ALPHA = np.array([1.0, 1.2, 3.0, 3.2])
+HARTMANN_OPT = np.array([0.20169, 0.150011, 0.476874, 0.275332, 0.311652, 0.6573])
+
+
+def hartmann6(x: np.ndarray) -> float:
+    x = np.asarray(x).reshape(6)
+    return float(HARTMANN_ALPHA @ np.exp(-(HARTMANN_A * (x - HARTMANN_P) ** 2).sum(axis=1)))
+
+
+POSE_TARGET = np.array([2.0, 1.0, 1.3, 0.7])
+POSE_DISTRACTOR = np.array([2.8, 0.4, 1.0, -2.0])
+
+
+def pose_utility(p: np.ndarray) -> float:
+    """A 4-D view utility: a sharp peak at the target pose (Gaussian in
+    position, von Mises in yaw) plus a weaker local optimum."""
+
+    def bump(c, sigma_m, kappa):
+        d2 = float(np.sum((p[:3] - c[:3]) ** 2))
+        return np.exp(-d2 / (2 * sigma_m**2)) * np.exp(kappa * (np.cos(p[3] - c[3]) - 1.0))
+
+    return float(bump(POSE_TARGET, 0.5, 4.0) + 0.5 * bump(POSE_DISTRACTOR, 0.4, 4.0))
+
+
+def make_problem(name: str):
+    if name == "pose4d":
+        space = YawPoseSpace()
+        sampler_kw = dict(radius=1.0, rot_radius=np.radians(30.0), lower=[-np.inf, -np.inf, 0.4], upper=[np.inf, np.inf, 2.3])
+        params = KernelParams(0.4, 0.35, 4.0, 1e-6)
+        f, f_opt, x_opt = pose_utility, pose_utility(POSE_TARGET), POSE_TARGET
+
+        def initial(rng):
+            u = rng.standard_normal(3)
+            u /= np.linalg.norm(u)
+            p = POSE_TARGET[:3] + rng.uniform(0.3, 1.0) * u
+            p[2] = np.clip(p[2], 0.4, 2.3)
+            return np.array([*p, rng.uniform(-np.pi, np.pi)])
+
+        def features(X):  # BoTorch gets the same embedding our kernel uses
+            X = np.atleast_2d(X)
+            return np.column_stack([X[:, :3], np.cos(X[:, 3]), np.sin(X[:, 3])])
+
+        lengthscales = [params.trans_lengthscale] * 3 + [params.rot_lengthscale] * 2
+    elif name == "hartmann6":
+        space = EuclideanSpace(6)
+        sampler_kw = dict(radius=0.2, rot_radius=0.0, lower=np.zeros(6), upper=np.ones(6))
+        params = KernelParams(0.2, 1.0, 4.0, 1e-6)
+        f, f_opt, x_opt = hartmann6, hartmann6(HARTMANN_OPT), HARTMANN_OPT
+
+        def initial(rng):
+            return rng.uniform(0.0, 1.0, 6)
+
+        def features(X):
+            return np.atleast_2d(X)
+
+        lengthscales = [params.trans_lengthscale] * 6
+    else:
+        raise ValueError(name)
+    return dict(
+        name=name, space=space, sampler_kw=sampler_kw, params=params, f=f, f_opt=f_opt,
+        x_opt=x_opt, initial=initial, features=features, lengthscales=lengthscales,
+    )
+
+
+def calibrate_noise(problem, wrong_rate: float = 0.2, pairs: int = 4000, seed: int = 123) -> float:
+    """Temperature tau of P(b beats a) = sigmoid((f(b) - f(a)) / tau) such
+    that comparisons of the optimum against trust-region candidates around
+    it are answered wrongly `wrong_rate` of the time."""
+    rng = np.random.default_rng(seed)
+    sampler = TrustRegionSampler(problem["space"], **problem["sampler_kw"])
+    x_opt = problem["x_opt"]
+    cands = sampler.sample(x_opt, pairs, rng)
+    gaps = np.abs(np.array([problem["f"](c) for c in cands]) - problem["f"](x_opt))
+    lo, hi = 1e-6, 1e3
+    for _ in range(100):
+        tau = np.sqrt(lo * hi)
+        rate = np.mean(1.0 / (1.0 + np.exp(gaps / tau)))
+        lo, hi = (tau, hi) if rate < wrong_rate else (lo, tau)
+    return float(tau)
+
+
+class NoisyJudge:
+    """b beats a with probability sigmoid((f(b) - f(a)) / tau); seeded."""
+
+    def __init__(self, f, tau: float, seed: int):
+        self.f, self.tau = f, tau
+        self.rng = np.random.default_rng([seed, 1])
+
+    def __call__(self, a, b) -> bool:
+        z = (self.f(b) - self.f(a)) / self.tau
+        return bool(self.rng.uniform() < 1.0 / (1.0 + np.exp(-z)))
+
+
+class BotorchDuel:
+    """BoTorch PairwiseGP (logit likelihood) driven through the same loop."""
+
+    def __init__(self, problem, params: KernelParams | None, seed: int):
+        import torch
+        from botorch.models.likelihoods.pairwise import PairwiseLogitLikelihood
+
+        self.problem = problem
+        self.params = params
+        self.likelihood = PairwiseLogitLikelihood()
+        self.generator = torch.Generator().manual_seed(seed)
+        self.points: list[np.ndarray] = []
+        self.comparisons: list[tuple[int, int]] = []
+        self.model = None
+
+    def _index(self, x) -> int:
+        for k, p in enumerate(self.points):
+            if np.max(np.abs(p - x)) <= 1e-9:
+                return k
+        self.points.append(np.array(x, dtype=float))
+        return len(self.points) - 1
+
+    def _covar(self):
+        from gpytorch.kernels import RBFKernel, ScaleKernel
+
+        import torch
+
+        d = len(self.problem["lengthscales"])
+        k = ScaleKernel(RBFKernel(ard_num_dims=d)).to(torch.float64)
+        k.base_kernel.lengthscale = torch.tensor(self.problem["lengthscales"], dtype=torch.float64)
+        k.outputscale = torch.tensor(self.params.outputscale, dtype=torch.float64)
+        for prm in k.parameters():
+            prm.requires_grad_(False)  # held fixed
+        return k
+
+    def tensors(self):
+        import torch
+
+        X = torch.tensor(self.problem["features"](np.array(self.points)), dtype=torch.float64)
+        C = torch.tensor(self.comparisons, dtype=torch.long)
+        return X, C
+
+    def add_comparison(self, winner, loser) -> None:
+        self.comparisons.append((self._index(winner), self._index(loser)))
+
+    def update(self) -> None:
+        from botorch.models import PairwiseGP
+
+        X, C = self.tensors()
+        if self.model is None:
+            self.model = PairwiseGP(X, C, likelihood=self.likelihood, covar_module=self._covar())
+        else:
+            self.model.set_train_data(X, C, update_model=True)
+
+    def choose(self, incumbent, candidates) -> int:
+        import torch
+
+        Xs = torch.tensor(self.problem["features"](np.vstack([incumbent[None], candidates])), dtype=torch.float64)
+        if self.model is None:
+            k = self._covar()
+            cov = k(Xs).to_dense() + 1e-6 * torch.eye(len(Xs), dtype=torch.float64)
+            draw = torch.linalg.cholesky(cov) @ torch.randn(len(Xs), generator=self.generator, dtype=torch.float64)
+        else:
+            self.model.eval()
+            with torch.no_grad():
+                post = self.model.posterior(Xs)
+                mvn = post.distribution
+                L = torch.linalg.cholesky(mvn.covariance_matrix + 1e-8 * torch.eye(len(Xs), dtype=torch.float64))
+                draw = mvn.mean + L @ torch.randn(len(Xs), generator=self.generator, dtype=torch.float64)
+        a = draw[1:] - draw[0]
+        return int(torch.argmax(a))
+
+
+def run_ours(problem, seed: int, iterations: int, tau: float):
+    rng = np.random.default_rng([seed, 0])
+    init = problem["initial"](np.random.default_rng([seed, 9]))
+    gp = PreferenceGP(ProductKernel(problem["space"], problem["params"]))
+    sampler = TrustRegionSampler(problem["space"], **problem["sampler_kw"])
+    trace = dueling_thompson_refine(init, NoisyJudge(problem["f"], tau, seed), gp, sampler, iterations, 64, rng)
+    regret = [problem["f_opt"] - problem["f"](x) for x in trace.incumbents[1:]]
+    return regret, trace.overhead_ms, gp
+
+
+def run_botorch(problem, seed: int, iterations: int, tau: float):
+    rng = np.random.default_rng([seed, 0])
+    init = problem["initial"](np.random.default_rng([seed, 9]))
+    duel = BotorchDuel(problem, problem["params"], seed)
+    sampler = TrustRegionSampler(problem["space"], **problem["sampler_kw"])
+    judge = NoisyJudge(problem["f"], tau, seed)
+    incumbent = init.copy()
+    regret, overhead = [], []
+    for _ in range(iterations):
+        cands = sampler.sample(incumbent, 64, rng)
+        t1 = time.perf_counter()
+        challenger = cands[duel.choose(incumbent, cands)]
+        t2 = time.perf_counter()
+        won = judge(incumbent, challenger)
+        t3 = time.perf_counter()
+        if won:
+            duel.add_comparison(challenger, incumbent)
+        else:
+            duel.add_comparison(incumbent, challenger)
+        duel.update()
+        t4 = time.perf_counter()
+        overhead.append(1e3 * ((t2 - t1) + (t4 - t3)))
+        if won:
+            incumbent = challenger.copy()
+        regret.append(problem["f_opt"] - problem["f"](incumbent))
+    return regret, overhead, duel
+
+
+def comparison_chain(problem, n: int, tau: float, seed: int):
+    """n comparisons of a DTS-like chain (incumbent vs trust-region
+    challenger, noisy answers), without a model in the loop."""
+    rng = np.random.default_rng([seed, 5])
+    sampler = TrustRegionSampler(problem["space"], **problem["sampler_kw"])
+    judge = NoisyJudge(problem["f"], tau, seed)
+    inc = problem["initial"](rng)
+    pairs = []
+    for _ in range(n):
+        ch = sampler.sample(inc, 1, rng)[0]
+        if judge(inc, ch):
+            pairs.append((ch, inc))
+            inc = ch
+        else:
+            pairs.append((inc, ch))
+    return pairs, inc
+
+
+def overhead_by_comparisons(problem, counts, tau: float, repeats: int = 5):
+    """ms for one iteration (add the n-th comparison, Laplace update, joint
+    draw over incumbent + 64 candidates) with n-1 comparisons already in."""
+    import torch
+
+    out = {}
+    for n in counts:
+        pairs, inc = comparison_chain(problem, n, tau, seed=n)
+        cands = TrustRegionSampler(problem["space"], **problem["sampler_kw"]).sample(inc, 64, np.random.default_rng(n))
+        ours_gp = PreferenceGP(ProductKernel(problem["space"], problem["params"]))
+        bo = BotorchDuel(problem, problem["params"], seed=n)
+        for w, l in pairs[:-1]:
+            ours_gp.add_comparison(w, l)
+            bo.add_comparison(w, l)
+        ours_gp.update()
+        bo.update()
+        t_ours, t_bo = [], []
+        for r in range(repeats):
+            g = copy.deepcopy(ours_gp)
+            rng = np.random.default_rng(r)
+            t0 = time.perf_counter()
+            g.add_comparison(*pairs[-1])
+            g.update()
+            choose_challenger(g, inc, cands, rng)
+            t_ours.append(1e3 * (time.perf_counter() - t0))
+            b = copy.deepcopy(bo)
+            t0 = time.perf_counter()
+            b.add_comparison(*pairs[-1])
+            b.update()
+            b.choose(inc, cands)
+            t_bo.append(1e3 * (time.perf_counter() - t0))
+        out[str(n)] = {"ours": float(np.median(t_ours)), "botorch": float(np.median(t_bo))}
+        print(f"  overhead at {n} comparisons: ours {out[str(n)]['ours']:.2f} ms, botorch {out[str(n)]['botorch']:.2f} ms", flush=True)
+    del torch
+    return out
+
+
+def fit_times(problem, n: int, tau: float, seeds):
+    """Evidence fit on n comparisons: ours (L-BFGS-B on the Laplace evidence
+    with analytic gradients) against BoTorch's fit_gpytorch_mll on
+    PairwiseLaplaceMarginalLogLikelihood (its default covariance and priors)."""
+    import torch
+    from botorch.fit import fit_gpytorch_mll
+    from botorch.models import PairwiseGP
+    from botorch.models.likelihoods.pairwise import PairwiseLogitLikelihood
+    from botorch.models.pairwise_gp import PairwiseLaplaceMarginalLogLikelihood
+
+    ours, theirs = [], []
+    for seed in seeds:
+        pairs, _ = comparison_chain(problem, n, tau, seed=1000 + seed)
+        gp = PreferenceGP(ProductKernel(problem["space"], problem["params"]))
+        bo = BotorchDuel(problem, problem["params"], seed)
+        for w, l in pairs:
+            gp.add_comparison(w, l)
+            bo.add_comparison(w, l)
+        gp.update()
+        t0 = time.perf_counter()
+        gp.fit_hyperparameters()
+        ours.append(1e3 * (time.perf_counter() - t0))
+        X, C = bo.tensors()
+        t0 = time.perf_counter()
+        model = PairwiseGP(X, C, likelihood=PairwiseLogitLikelihood())
+        mll = PairwiseLaplaceMarginalLogLikelihood(model.likelihood, model)
+        fit_gpytorch_mll(mll)
+        theirs.append(1e3 * (time.perf_counter() - t0))
+        print(f"  fit at {n} comparisons (seed {seed}): ours {ours[-1]:.1f} ms, botorch {theirs[-1]:.1f} ms", flush=True)
+    del torch
+    return {"ours": float(np.median(ours)), "botorch": float(np.median(theirs)), "seeds": len(seeds)}
+
+
+def part2(args) -> dict:
+    import torch
+    import warnings
+
+    torch.set_num_threads(args.threads)
+    warnings.filterwarnings("ignore")  # BoTorch's input-scaling advisories
+    result = {"threads": args.threads, "seeds": args.seeds, "comparisons": args.iterations, "problems": {}}
+    for name in ("pose4d", "hartmann6"):
+        problem = make_problem(name)
+        tau = calibrate_noise(problem)
+        print(f"[part 2] {name}: noise temperature {tau:.4g} (20% wrong near the optimum)", flush=True)
+        R_ours, R_bo, O_ours, O_bo = [], [], [], []
+        for seed in range(args.seeds):
+            r1, o1, _ = run_ours(problem, seed, args.iterations, tau)
+            r2, o2, _ = run_botorch(problem, seed, args.iterations, tau)
+            R_ours.append(r1), R_bo.append(r2), O_ours.append(o1), O_bo.append(o2)
+            print(f"  seed {seed}: final regret ours {r1[-1]:.4f} botorch {r2[-1]:.4f}; "
+                  f"overhead at last iter ours {o1[-1]:.2f} ms botorch {o2[-1]:.2f} ms", flush=True)
+        R_ours, R_bo, O_ours, O_bo = map(np.array, (R_ours, R_bo, O_ours, O_bo))
+        # Overhead "at 100 comparisons": iterations 91-100 of every seed.
+        tail = slice(max(0, args.iterations - 10), args.iterations)
+        entry = {
+            "noise_temperature": tau,
+            "regret_median": {"ours": np.median(R_ours, axis=0).tolist(), "botorch": np.median(R_bo, axis=0).tolist()},
+            "final_regret_median": {"ours": float(np.median(R_ours[:, -1])), "botorch": float(np.median(R_bo[:, -1]))},
+            "final_regret_per_seed": {"ours": R_ours[:, -1].tolist(), "botorch": R_bo[:, -1].tolist()},
+            "overhead_ms_per_iter": {
+                "ours_median_all": float(np.median(O_ours)),
+                "botorch_median_all": float(np.median(O_bo)),
+                "ours_median_last10": float(np.median(O_ours[:, tail])),
+                "botorch_median_last10": float(np.median(O_bo[:, tail])),
+            },
+        }
+        result["problems"][name] = entry
+        print(f"  {name}: final regret median ours {entry['final_regret_median']['ours']:.4f} "
+              f"botorch {entry['final_regret_median']['botorch']:.4f}; overhead last 10 iters median "
+              f"ours {entry['overhead_ms_per_iter']['ours_median_last10']:.2f} ms "
+              f"botorch {entry['overhead_ms_per_iter']['botorch_median_last10']:.2f} ms", flush=True)
+    pose = make_problem("pose4d")
+    tau = result["problems"]["pose4d"]["noise_temperature"]
+    print("[part 2] overhead by number of comparisons (pose4d)", flush=True)
+    result["overhead_ms_by_comparisons"] = overhead_by_comparisons(pose, args.by_comparisons, tau)
+    print("[part 2] evidence fit times (pose4d)", flush=True)
+    result["fit_ms"] = {
+        "100": fit_times(pose, 100, tau, range(args.fit_seeds)),
+        "200": fit_times(pose, 200, tau, range(max(1, args.fit_seeds // 2))),
+    }
+    _plot_regret(result)
+    o = result["problems"]["pose4d"]["overhead_ms_per_iter"]
+    fit = result["fit_ms"]["100"]
+    result["targets"] = {
+        "final_regret_no_worse": {
+            k: v["final_regret_median"]["ours"] <= v["final_regret_median"]["botorch"] for k, v in result["problems"].items()
+        },
+        "overhead_at_most_one_fifth": o["ours_median_last10"] <= 0.2 * o["botorch_median_last10"],
+        "overhead_under_5ms_at_100": o["ours_median_last10"] < 5.0,
+        "fit_10x_faster": fit["ours"] * 10.0 <= fit["botorch"],
+    }
+    return result
+
+
+def _plot_regret(result) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    FIGURES.mkdir(parents=True, exist_ok=True)
+    fig, axes = plt.subplots(1, 2, figsize=(10, 3.8))
+    for ax, (name, entry) in zip(axes, result["problems"].items()):
+        for who, style in (("ours", "-"), ("botorch", "--")):
+            r = entry["regret_median"][who]
+            ax.plot(np.arange(1, len(r) + 1), r, style, label=who)
+        ax.set_yscale("log")
+        ax.set_xlabel("comparison")
+        ax.set_ylabel("regret (median over seeds)")
+        ax.set_title(name)
+        ax.legend()
+    fig.tight_layout()
+    fig.savefig(FIGURES / "regret_vs_botorch.png", dpi=120)
+    plt.close(fig)
+
+
+def part1(args) -> dict:
+    raise NotImplementedError
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--out", required=True, help="JSON file for the results")
+    ap.add_argument("--parts", default="1,2", help="comma-separated parts to run (1, 2)")
+    ap.add_argument("--threads", type=int, default=1, help="BLAS/torch threads for both GPs")
+    ap.add_argument("--seeds", type=int, default=10)
+    ap.add_argument("--iterations", type=int, default=100)
+    ap.add_argument("--fit-seeds", type=int, default=4)
+    ap.add_argument("--by-comparisons", type=int, nargs="+", default=[25, 50, 100, 200, 400])
+    ap.add_argument("--scene", default="cottage")
+    ap.add_argument("--runs", type=int, default=7, help="initial poses in part 1")
+    ap.add_argument("--width", type=int, default=320)
+    ap.add_argument("--height", type=int, default=240)
+    args = ap.parse_args(argv)
+    parts = {p.strip() for p in args.parts.split(",")}
+    out = {}
+    t0 = time.perf_counter()
+    if "1" in parts:
+        out["part1"] = part1(args)
+    if "2" in parts:
+        out["part2"] = part2(args)
+    out["wall_s"] = time.perf_counter() - t0
+    Path(args.out).parent.mkdir(parents=True, exist_ok=True)
+    Path(args.out).write_text(json.dumps(out, indent=1))
+    print(json.dumps({k: v for k, v in out.get("part2", {}).items() if k in ("targets", "fit_ms", "overhead_ms_by_comparisons")}, indent=1))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,101 @@
+"""Dueling Thompson sampling: determinism, progress on a known utility, errors."""
+
+import numpy as np
+import pytest
+
+from acdc_drake.errors import AcdcInputError
+from acdc_drake.refinement.config import RefinementConfig
+from acdc_drake.refinement.oracles import View
+from acdc_drake.refinement.refiner import refine_pose, validate_config
+
+TARGET = np.array([2.5, 1.5, 1.3, 0.8])
+
+
+def utility(p):
+    d2 = np.sum((p[:3] - TARGET[:3]) ** 2)
+    return np.exp(-d2 / (2 * 0.5**2)) * np.exp(3.0 * (np.cos(p[3] - TARGET[3]) - 1))
+
+
+class PoseViews:
+    """Stands in for the renderer: the 'image' carries the pose."""
+
+    def __init__(self):
+        self.renders = 0
+
+    def render(self, pose):
+        self.renders += 1
+        return View(np.zeros((4, 4, 3), np.uint8), None, np.array(pose, dtype=float))
+
+
+class UtilityOracle:
+    def score(self, view, description):
+        return utility(view.pose)
+
+    def prefer(self, a, b, description):
+        return int(self.score(b, description) > self.score(a, description))
+
+
+def config(**kw):
+    c = RefinementConfig(iterations=40, progress=False)
+    for k, v in kw.items():
+        setattr(c, k, v)
+    return c
+
+
+def run(seed, tmap=None, initial=(1.4, 2.7, 1.0, -2.0), **kw):
+    return refine_pose(np.array(initial), "a view", PoseViews(), UtilityOracle(), config(seed=seed, **kw), tmap)
+
+
+def test_deterministic_by_seed(box_map):
+    a, b, c = run(3, box_map), run(3, box_map), run(4, box_map)
+    assert np.array_equal(a.refined, b.refined)
+    assert [d.challenger_won for d in a.trace.duels] == [d.challenger_won for d in b.trace.duels]
+    assert not np.array_equal(a.refined, c.refined)
+
+
+def test_improves_a_known_utility_and_stays_safe(box_map):
+    res = run(0, box_map, iterations=60)
+    assert utility(res.refined) > utility(res.initial) + 0.5
+    path = np.array(res.trace.incumbents)
+    assert np.all(box_map.clearance(path[:, :3]) >= 0.25)
+    # the incumbent is rendered once while it is kept, the challenger every time
+    assert res.renders <= 60 + 1 + sum(d.challenger_won for d in res.trace.duels)
+
+
+def test_incumbent_utility_never_drops_with_a_noise_free_oracle():
+    res = run(1, iterations=30)
+    u = [utility(p) for p in res.trace.incumbents]
+    assert all(b >= a for a, b in zip(u, u[1:]))
+
+
+def test_initial_pose_in_collision_is_a_clear_error(box_map):
+    with pytest.raises(AcdcInputError, match="in collision"):
+        run(0, box_map, initial=(2.0, 2.0, 1.0, 0.0))  # inside the pillar
+    with pytest.raises(AcdcInputError, match="finite"):
+        run(0, box_map, initial=(np.nan, 2.0, 1.0, 0.0))
+
+
+def test_six_dof_mode_runs():
+    from acdc_drake.refinement.spaces import SixDofPoseSpace
+
+    init = SixDofPoseSpace.from_xyz_ypr(2.0, 1.0, 1.2, 0.0)
+
+    class YawOracle(UtilityOracle):
+        def score(self, view, description):
+            from acdc_drake.scene.camera import pose_from_transform
+
+            x, y, z, yaw, pitch, roll = pose_from_transform(SixDofPoseSpace.to_transform(view.pose))
+            return utility(np.array([x, y, z, yaw])) - abs(roll)
+
+    res = refine_pose(init, "a view", PoseViews(), YawOracle(), config(six_dof=True, iterations=25, seed=0))
+    assert YawOracle().score(View(None, None, res.refined), "") > YawOracle().score(View(None, None, init), "")
+    assert np.linalg.norm(res.refined[3:]) == pytest.approx(1.0)
+
+
+@pytest.mark.parametrize(
+    "field,value,match",
+    [("iterations", 0, "iterations"), ("trust_radius_m", -1.0, "trust_radius_m"), ("z_min_m", 5.0, "z_min_m")],
+)
+def test_bad_config_names_the_field(field, value, match):
+    with pytest.raises(AcdcInputError, match=match):
+        validate_config(config(**{field: value}))

@@ -1,0 +1,196 @@
+"""Oracles: description, reference view, noise wrapper, VLM over HTTP."""
+
+import json
+import threading
+from http.server import BaseHTTPRequestHandler, HTTPServer
+
+import numpy as np
+import pytest
+
+from acdc_drake.errors import AcdcInputError
+from acdc_drake.refinement.oracles import (
+    DescriptionOracle,
+    NoisyOracle,
+    ReferenceViewOracle,
+    View,
+    VlmOracle,
+    flat_fraction,
+    near_fraction,
+    parse_vlm_answer,
+)
+
+
+class ColourEncoder:
+    """Fake image-text encoder: images embed as their mean colour, texts as
+    the colour they name."""
+
+    dim = 3
+    COLOURS = {"red": [1, 0, 0], "green": [0, 1, 0], "blue": [0, 0, 1]}
+
+    def embed_images(self, images):
+        e = np.array([np.asarray(im, float).reshape(-1, 3).mean(0) + 1e-6 for im in images])
+        return e / np.linalg.norm(e, axis=1, keepdims=True)
+
+    def embed_texts(self, texts):
+        e = np.array([[self.COLOURS.get(w, [0, 0, 0]) for w in t.split() if w in self.COLOURS][0] for t in texts], float)
+        return e / np.linalg.norm(e, axis=1, keepdims=True)
+
+
+def noisy_image(rgb, rng, h=48, w=64):
+    img = np.clip(np.array(rgb, float)[None, None] + rng.normal(0, 20, (h, w, 3)), 0, 255)
+    return img.astype(np.uint8)
+
+
+def test_description_oracle_prefers_the_matching_view():
+    rng = np.random.default_rng(0)
+    red, blue = View(noisy_image([200, 30, 30], rng)), View(noisy_image([30, 30, 200], rng))
+    o = DescriptionOracle(ColourEncoder())
+    assert o.prefer(red, blue, "the red sofa") == 0
+    assert o.prefer(red, blue, "the blue wall") == 1
+
+
+def test_subject_cut_off_at_the_border_loses_to_a_centred_one():
+    rng = np.random.default_rng(1)
+    centred = noisy_image([30, 30, 200], rng)
+    centred[12:36, 16:48] = [200, 30, 30]
+    edge = noisy_image([30, 30, 200], rng)
+    edge[:, :8] = [200, 30, 30]  # a sliver of the red subject at the border
+    edge[:24, :32] = [200, 30, 30]
+    o = DescriptionOracle(ColourEncoder(), center_weight=1.0)
+    assert o.terms(View(centred), "red")["center"] > o.terms(View(edge), "red")["center"]
+
+
+def test_facing_a_wall_up_close_is_penalised():
+    rng = np.random.default_rng(2)
+    img = noisy_image([200, 30, 30], rng)
+    far = View(img, np.full(img.shape[:2], 3.0, np.float32))
+    close = View(img.copy(), np.full(img.shape[:2], 0.2, np.float32))
+    assert near_fraction(close.depth, 0.5) == 1.0 and near_fraction(far.depth, 0.5) == 0.0
+    assert DescriptionOracle(ColourEncoder()).prefer(close, far, "red") == 1
+    blank = np.full((48, 64, 3), 128, np.uint8)
+    assert flat_fraction(blank) == 1.0 and flat_fraction(img) < 0.1
+
+
+def test_empty_description_is_an_input_error():
+    with pytest.raises(AcdcInputError, match="description"):
+        DescriptionOracle(ColourEncoder()).score(View(np.zeros((8, 8, 3), np.uint8)), "  ")
+
+
+def test_reference_view_oracle_prefers_the_closer_embedding():
+    rng = np.random.default_rng(3)
+    target = noisy_image([200, 100, 30], rng)
+    o = ReferenceViewOracle(ColourEncoder(), target)
+    near, far = View(noisy_image([190, 110, 40], rng)), View(noisy_image([30, 100, 200], rng))
+    assert o.similarity(near) > 0.99 > o.similarity(far)
+    assert o.prefer(far, near) == 1 and o.prefer(near, far) == 0
+
+
+def test_noisy_oracle_is_seeded_and_follows_bradley_terry():
+    class Fixed:
+        def score(self, view, description):
+            return float(view.pose[0])
+
+        def prefer(self, a, b, description):
+            return int(self.score(b, description) > self.score(a, description))
+
+    a, b = View(None, None, np.array([0.0])), View(None, None, np.array([0.1]))
+    answers1 = [NoisyOracle(Fixed(), 0.1, seed=7).prefer(a, b, "") for _ in range(1)]
+    n1 = NoisyOracle(Fixed(), 0.1, seed=7)
+    n2 = NoisyOracle(Fixed(), 0.1, seed=7)
+    s1 = [n1.prefer(a, b, "") for _ in range(4000)]
+    s2 = [n2.prefer(a, b, "") for _ in range(4000)]
+    assert s1 == s2 and answers1[0] == s1[0]
+    # P(b) = sigmoid(0.1 / 0.1) = 0.731
+    assert np.mean(s1) == pytest.approx(1 / (1 + np.exp(-1.0)), abs=0.025)
+
+
+# --- VLM over a local HTTP server ---------------------------------------------
+
+
+class FakeVlm(BaseHTTPRequestHandler):
+    answers: list = []
+    requests: list = []
+
+    def do_POST(self):
+        body = json.loads(self.rfile.read(int(self.headers["Content-Length"])))
+        FakeVlm.requests.append((self.path, self.headers.get("Authorization"), body))
+        status, content = FakeVlm.answers.pop(0) if FakeVlm.answers else (200, "no more answers")
+        payload = json.dumps({"choices": [{"message": {"role": "assistant", "content": content}}]}).encode()
+        self.send_response(status)
+        self.send_header("Content-Type", "application/json")
+        self.send_header("Content-Length", str(len(payload)))
+        self.end_headers()
+        self.wfile.write(payload)
+
+    def log_message(self, *args):
+        pass
+
+
+@pytest.fixture
+def vlm_server():
+    server = HTTPServer(("127.0.0.1", 0), FakeVlm)
+    thread = threading.Thread(target=server.serve_forever, daemon=True)
+    thread.start()
+    FakeVlm.answers, FakeVlm.requests = [], []
+    yield f"http://127.0.0.1:{server.server_address[1]}/v1"
+    server.shutdown()
+    server.server_close()
+    thread.join()
+
+
+def views():
+    rng = np.random.default_rng(0)
+    return View(noisy_image([200, 0, 0], rng, 24, 32)), View(noisy_image([0, 0, 200], rng, 24, 32))
+
+
+def test_vlm_oracle_sends_images_and_reads_json(vlm_server):
+    FakeVlm.answers = [(200, 'Sure! ```json\n{"preferred": 2, "reason": "the sofa is framed"}\n```')]
+    o = VlmOracle(vlm_server, "test-model", "secret", timeout_s=5, max_retries=0)
+    assert o.prefer(*views(), "the living room sofa") == 1
+    path, auth, body = FakeVlm.requests[0]
+    assert path == "/v1/chat/completions" and auth == "Bearer secret" and body["model"] == "test-model"
+    parts = body["messages"][0]["content"]
+    urls = [p["image_url"]["url"] for p in parts if p["type"] == "image_url"]
+    assert len(urls) == 2 and all(u.startswith("data:image/png;base64,") for u in urls)
+    assert "living room sofa" in parts[0]["text"]
+
+
+def test_vlm_oracle_retries_invalid_answers(vlm_server):
+    FakeVlm.answers = [(200, "I like the first one"), (500, "oops"), (200, '{"preferred": "1"}')]
+    o = VlmOracle(vlm_server, "m", timeout_s=5, max_retries=3, retry_backoff_s=0.0)
+    assert o.prefer(*views(), "x") == 0
+    assert len(FakeVlm.requests) == 3
+
+
+def test_vlm_oracle_gives_a_clear_error_when_answers_stay_invalid(vlm_server):
+    FakeVlm.answers = [(200, '{"preferred": 3}')] * 3
+    o = VlmOracle(vlm_server, "m", timeout_s=5, max_retries=2, retry_backoff_s=0.0)
+    with pytest.raises(AcdcInputError, match="no valid preference after 3 attempts"):
+        o.prefer(*views(), "x")
+
+
+def test_vlm_oracle_needs_an_endpoint(monkeypatch):
+    monkeypatch.delenv("ACDC_VLM_BASE_URL", raising=False)
+    monkeypatch.delenv("ACDC_VLM_MODEL", raising=False)
+    with pytest.raises(AcdcInputError, match="vlm_base_url"):
+        VlmOracle()
+
+
+def test_vlm_oracle_times_out_on_a_silent_server():
+    import socket
+
+    silent = socket.socket()
+    silent.bind(("127.0.0.1", 0))
+    silent.listen(1)  # accepts the connection, never answers
+    try:
+        o = VlmOracle(f"http://127.0.0.1:{silent.getsockname()[1]}/v1", "m", timeout_s=0.3, max_retries=1, retry_backoff_s=0.0)
+        with pytest.raises(AcdcInputError, match="no answer"):
+            o.prefer(*views(), "x")
+    finally:
+        silent.close()
+
+
+@pytest.mark.parametrize("text", ['{"preferred": 0}', '{"choice": 1}', "[1]", '{"preferred": true}'])
+def test_parse_rejects_malformed_answers(text):
+    with pytest.raises(ValueError):
+        parse_vlm_answer(text)
