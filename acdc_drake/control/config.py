@@ -29,6 +29,7 @@ class MpccWeights:
     thrust_hover: float = 0.02  # 1/N^2, keeps commands near hover when nothing else matters
     progress_speed: float = 20.0  # weight on (progress speed - 1)^2: follow the plan's timing
     progress_reward: float = 0.5  # linear reward on progress speed (MPCC progress term)
+    schedule: float = 50.0  # 1/s^2, progress minus the clock: keep to the plan's timing
     quaternion_norm: float = 100.0  # keeps the linearised quaternion on the unit sphere
     terminal_scale: float = 3.0  # multiplies the position/yaw weights at the last node
 
@@ -58,7 +59,7 @@ class ControllerConfig:
     disturbance_observer_time_constant_s: float = 0.25
     disturbance_accel_max: float = 4.0  # m/s^2, observer saturation
     osqp_eps: float = 1e-4  # OSQP absolute and relative tolerance
-    osqp_max_iter: int = 400
+    osqp_max_iter: int = 2000
     # After this many consecutive QP failures the controller gives up and
     # hovers, then lands, with a geometric fallback controller.
     max_consecutive_solver_failures: int = 3
