@@ -1,0 +1,142 @@
+"""Prompt-to-frame retrieval (paper Sec. III-A): for each waypoint
+description, the k frames of highest cosine similarity form its candidate
+set C_k.
+
+`FrameRetriever` is the pure core; `FrameRetrievalSystem` is its Drake
+wrapper.  Frame embeddings of a scan are cached on disk, keyed by the
+frames' content and the encoder's identity, so that changing either one
+recomputes them.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import os
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Sequence
+
+import numpy as np
+
+from acdc_drake.errors import AcdcInputError
+from acdc_drake.perception.encoder import ImageTextEncoder, check_images, check_texts
+from acdc_drake.scene.traversability import cache_dir
+
+
+@dataclass
+class RetrievedFrame:
+    index: int  # index of the frame in the scan
+    similarity: float  # cosine similarity to the description
+    X_WC: object = None  # the frame's camera pose (RigidTransform), if known
+
+
+@dataclass
+class CandidateSet:
+    description: str
+    frames: list[RetrievedFrame] = field(default_factory=list)
+
+
+def cosine_similarities(text_embeddings: np.ndarray, frame_embeddings: np.ndarray) -> np.ndarray:
+    """(T, N) cosine similarities of unit-norm embeddings."""
+    t = np.asarray(text_embeddings, dtype=np.float32)
+    f = np.asarray(frame_embeddings, dtype=np.float32)
+    if t.ndim != 2 or f.ndim != 2 or t.shape[1] != f.shape[1]:
+        raise ValueError(f"embedding shapes {t.shape} and {f.shape} do not match")
+    return t @ f.T
+
+
+def top_k_indices(similarities: np.ndarray, k: int) -> np.ndarray:
+    """(T, min(k, N)) frame indices by decreasing similarity; ties go to
+    the earlier frame."""
+    if k < 1:
+        raise AcdcInputError(f"perception.top_k: {k}; retrieve at least one frame")
+    s = np.asarray(similarities)
+    k = min(k, s.shape[1])
+    return np.argsort(-s, axis=1, kind="stable")[:, :k]
+
+
+def scan_cache_key(encoder_identity: str, frames: Sequence[np.ndarray]) -> str:
+    """Hash of the encoder identity and every frame's shape and pixels."""
+    h = hashlib.sha256(encoder_identity.encode())
+    for f in frames:
+        a = np.ascontiguousarray(f)
+        h.update(repr((a.shape, str(a.dtype))).encode())
+        h.update(a.tobytes())
+    return h.hexdigest()[:24]
+
+
+def embed_frames_cached(
+    encoder: ImageTextEncoder, frames: Sequence[np.ndarray], enabled: bool = True, root: Path | None = None
+) -> np.ndarray:
+    """Frame embeddings, read from or written to
+    `cache_dir()/embeddings/<hash>.npy`."""
+    frames = check_images(frames, "scan frames")
+    if not enabled:
+        return encoder.embed_images(frames)
+    root = Path(root) if root is not None else cache_dir() / "embeddings"
+    path = root / f"{scan_cache_key(encoder.identity(), frames)}.npy"
+    if path.exists():
+        try:
+            cached = np.load(path)
+            if cached.shape == (len(frames), encoder.dim):
+                return cached
+        except Exception:
+            pass
+        path.unlink(missing_ok=True)  # unreadable or stale entry
+    emb = np.asarray(encoder.embed_images(frames), dtype=np.float32)
+    root.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_name(f"{path.stem}.{os.getpid()}.tmp.npy")
+    np.save(tmp, emb)
+    os.replace(tmp, path)
+    return emb
+
+
+class FrameRetriever:
+    """The frames of one scan, embedded once, queried by descriptions."""
+
+    def __init__(
+        self,
+        encoder: ImageTextEncoder,
+        frames: Sequence[np.ndarray],
+        poses: Sequence | None = None,
+        cache: bool = True,
+    ):
+        if poses is not None and len(poses) != len(frames):
+            raise AcdcInputError(f"scan: {len(frames)} frames but {len(poses)} poses; give one pose per frame")
+        self.encoder = encoder
+        self.poses = list(poses) if poses is not None else None
+        self.frame_embeddings = embed_frames_cached(encoder, frames, enabled=cache)
+
+    def similarities(self, descriptions: Sequence[str]) -> np.ndarray:
+        texts = check_texts(descriptions, "descriptions")
+        return cosine_similarities(self.encoder.embed_texts(texts), self.frame_embeddings)
+
+    def retrieve(self, descriptions: Sequence[str], k: int = 3) -> list[CandidateSet]:
+        texts = check_texts(descriptions, "descriptions")
+        sims = self.similarities(texts)
+        out = []
+        for j, row in enumerate(top_k_indices(sims, k)):
+            frames = [RetrievedFrame(int(i), float(sims[j, i]), self.poses[i] if self.poses else None) for i in row]
+            out.append(CandidateSet(texts[j], frames))
+        return out
+
+
+def make_frame_retrieval_system(retriever: FrameRetriever, k: int = 3):
+    """A LeafSystem: input port "descriptions" (list[str]) -> output port
+    "candidate_sets" (list[CandidateSet]) over the retriever's scan."""
+    from pydrake.common.value import AbstractValue
+    from pydrake.systems.framework import LeafSystem
+
+    class FrameRetrievalSystem(LeafSystem):
+        def __init__(self):
+            super().__init__()
+            self.DeclareAbstractInputPort("descriptions", AbstractValue.Make(list()))
+            self.DeclareAbstractOutputPort(
+                "candidate_sets", lambda: AbstractValue.Make(list()), self._calc_candidates
+            )
+
+        def _calc_candidates(self, context, output):
+            descriptions = self.get_input_port(0).Eval(context)
+            output.set_value(retriever.retrieve(descriptions, k) if descriptions else [])
+
+    return FrameRetrievalSystem()
