@@ -84,14 +84,15 @@ POSE_DISTRACTOR = np.array([2.8, 0.4, 1.0, -2.0])
 
 
 def pose_utility(p: np.ndarray) -> float:
-    """A 4-D view utility: a sharp peak at the target pose (Gaussian in
-    position, von Mises in yaw) plus a weaker local optimum."""
+    """A 4-D view utility: a peak at the target pose (Gaussian in position
+    times a raised cosine in yaw that never drops to zero, so position is
+    informative even when facing away) plus a weaker local optimum."""
 
-    def bump(c, sigma_m, kappa):
+    def bump(c, sigma_m):
         d2 = float(np.sum((p[:3] - c[:3]) ** 2))
-        return np.exp(-d2 / (2 * sigma_m**2)) * np.exp(kappa * (np.cos(p[3] - c[3]) - 1.0))
+        return np.exp(-d2 / (2 * sigma_m**2)) * (0.25 + 0.75 * (0.5 + 0.5 * np.cos(p[3] - c[3])))
 
-    return float(bump(POSE_TARGET, 0.5, 4.0) + 0.5 * bump(POSE_DISTRACTOR, 0.4, 4.0))
+    return float(bump(POSE_TARGET, 1.0) + 0.4 * bump(POSE_DISTRACTOR, 0.4))
 
 
 def make_problem(name: str):
@@ -173,7 +174,10 @@ class BotorchDuel:
         self.problem = problem
         self.params = params
         self.likelihood = PairwiseLogitLikelihood()
-        self.generator = torch.Generator().manual_seed(seed)
+        # Same standard-normal stream as ours (common random numbers): with
+        # the same model both pick the same challengers until rounding
+        # differences flip an argmax.
+        self.draw_rng = np.random.default_rng([seed, 2])
         self.points: list[np.ndarray] = []
         self.comparisons: list[tuple[int, int]] = []
         self.model = None
@@ -221,17 +225,20 @@ class BotorchDuel:
         import torch
 
         Xs = torch.tensor(self.problem["features"](np.vstack([incumbent[None], candidates])), dtype=torch.float64)
-        if self.model is None:
-            k = self._covar()
-            cov = k(Xs).to_dense() + 1e-6 * torch.eye(len(Xs), dtype=torch.float64)
-            draw = torch.linalg.cholesky(cov) @ torch.randn(len(Xs), generator=self.generator, dtype=torch.float64)
-        else:
-            self.model.eval()
-            with torch.no_grad():
-                post = self.model.posterior(Xs)
-                mvn = post.distribution
-                L = torch.linalg.cholesky(mvn.covariance_matrix + 1e-8 * torch.eye(len(Xs), dtype=torch.float64))
-                draw = mvn.mean + L @ torch.randn(len(Xs), generator=self.generator, dtype=torch.float64)
+        z = torch.from_numpy(self.draw_rng.standard_normal(len(Xs)))
+        with torch.no_grad():
+            if self.model is None:
+                mean, cov = torch.zeros(len(Xs), dtype=torch.float64), self._covar()(Xs).to_dense()
+            else:
+                self.model.eval()
+                mvn = self.model.posterior(Xs).distribution
+                mean, cov = mvn.mean, mvn.covariance_matrix
+            cov = 0.5 * (cov + cov.T)
+            jitter = 1e-6 * max(1e-12, float(torch.diagonal(cov).mean()))  # as ours
+            L, info = torch.linalg.cholesky_ex(cov + jitter * torch.eye(len(Xs), dtype=torch.float64))
+            if info != 0:
+                L = torch.linalg.cholesky(cov + 1e-6 * torch.eye(len(Xs), dtype=torch.float64))
+            draw = mean + L @ z
         a = draw[1:] - draw[0]
         return int(torch.argmax(a))
 
@@ -241,7 +248,10 @@ def run_ours(problem, seed: int, iterations: int, tau: float):
     init = problem["initial"](np.random.default_rng([seed, 9]))
     gp = PreferenceGP(ProductKernel(problem["space"], problem["params"]))
     sampler = TrustRegionSampler(problem["space"], **problem["sampler_kw"])
-    trace = dueling_thompson_refine(init, NoisyJudge(problem["f"], tau, seed), gp, sampler, iterations, 64, rng)
+    trace = dueling_thompson_refine(
+        init, NoisyJudge(problem["f"], tau, seed), gp, sampler, iterations, 64, rng,
+        draw_rng=np.random.default_rng([seed, 2]),
+    )
     regret = [problem["f_opt"] - problem["f"](x) for x in trace.incumbents[1:]]
     return regret, trace.overhead_ms, gp
 

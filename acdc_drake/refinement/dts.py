@@ -59,24 +59,28 @@ def dueling_thompson_refine(
     fit_every: int = 0,
     fit_kwargs: dict | None = None,
     on_iteration: Callable[[int, RefinementTrace], None] | None = None,
+    draw_rng: np.random.Generator | None = None,
 ) -> RefinementTrace:
-    """Refine `initial`; `judge(a, b)` returns True when b is preferred to a."""
+    """Refine `initial`; `judge(a, b)` returns True when b is preferred to a.
+    `rng` samples candidates and, unless `draw_rng` is given, the Thompson
+    draws (a separate stream lets benchmarks share draws across models)."""
     # The GP's matrices are a few hundred wide: multithreaded BLAS only adds
     # contention (10x slower on a shared 2-core machine).
     with threadpool_limits(1, user_api="blas"):
         return _refine_loop(
-            initial, judge, gp, sampler, iterations, candidates, rng, fit_every, fit_kwargs, on_iteration
+            initial, judge, gp, sampler, iterations, candidates, rng, fit_every, fit_kwargs, on_iteration,
+            rng if draw_rng is None else draw_rng,
         )
 
 
-def _refine_loop(initial, judge, gp, sampler, iterations, candidates, rng, fit_every, fit_kwargs, on_iteration):
+def _refine_loop(initial, judge, gp, sampler, iterations, candidates, rng, fit_every, fit_kwargs, on_iteration, draw_rng):
     incumbent = np.asarray(initial, dtype=float).copy()
     trace = RefinementTrace(incumbents=[incumbent.copy()])
     for it in range(iterations):
         t0 = time.perf_counter()
         cands = sampler.sample(incumbent, candidates, rng)
         t1 = time.perf_counter()
-        m = choose_challenger(gp, incumbent, cands, rng)
+        m = choose_challenger(gp, incumbent, cands, draw_rng)
         challenger = cands[m]
         t2 = time.perf_counter()
         won = bool(judge(incumbent, challenger))

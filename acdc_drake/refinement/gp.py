@@ -229,7 +229,10 @@ class PreferenceGP:
         """One joint draw of f over all rows of Xs."""
         mean, cov = self.posterior(Xs)
         cov = 0.5 * (cov + cov.T)
-        jitter = 1e-10 * max(1.0, float(np.mean(np.diag(cov))))
+        # The 65 trust-region points are strongly correlated, so cov is
+        # near-singular; a relative jitter of 1e-6 (noise of 1e-3 prior sd)
+        # keeps the factor, and hence the draw, stable under rounding.
+        jitter = 1e-6 * max(1e-12, float(np.mean(np.diag(cov))))
         for _ in range(6):
             try:
                 C = cholesky(cov + jitter * np.eye(len(cov)), lower=True)

@@ -1,0 +1,74 @@
+"""PoseRefiner as a Drake system: ports, refinement of every waypoint, caching."""
+
+import numpy as np
+import pytest
+from pydrake.systems.framework import DiagramBuilder
+
+from acdc_drake.errors import AcdcInputError
+from acdc_drake.refinement.config import RefinementConfig
+from acdc_drake.refinement.oracles import View
+from acdc_drake.refinement.system import InitialWaypoint, PoseRefiner, RefinedWaypoint
+
+GOALS = {"the fireplace": np.array([2.8, 1.2, 1.4, 0.5]), "the window": np.array([1.0, 3.0, 1.1, 2.5])}
+
+
+class PoseViews:
+    def __init__(self):
+        self.renders = 0
+
+    def render(self, pose):
+        self.renders += 1
+        return View(np.zeros((4, 4, 3), np.uint8), None, np.array(pose, dtype=float))
+
+
+class GoalOracle:
+    """Prefers the view whose pose is nearer the described goal."""
+
+    def score(self, view, description):
+        g = GOALS[description]
+        p = view.pose
+        return -np.sum((p[:3] - g[:3]) ** 2) + 0.5 * np.cos(p[3] - g[3])
+
+    def prefer(self, a, b, description):
+        return int(self.score(b, description) > self.score(a, description))
+
+
+def build(box_map, **cfg):
+    config = RefinementConfig(iterations=30, progress=False)
+    for k, v in cfg.items():
+        setattr(config, k, v)
+    views = PoseViews()
+    builder = DiagramBuilder()
+    refiner = builder.AddSystem(PoseRefiner(config, views, GoalOracle(), box_map))
+    builder.ExportInput(refiner.GetInputPort("initial_waypoints"), "initial_waypoints")
+    builder.ExportOutput(refiner.GetOutputPort("refined_waypoints"), "refined_waypoints")
+    diagram = builder.Build()
+    return diagram, diagram.CreateDefaultContext(), views
+
+
+def test_refines_every_waypoint_in_order(box_map):
+    diagram, context, views = build(box_map)
+    wps = [
+        InitialWaypoint("the fireplace", 2.9, 0.6, 1.0, -1.0, name="fireplace"),
+        InitialWaypoint("the window", 0.7, 3.3, 1.4, 1.5, name="window"),
+    ]
+    diagram.get_input_port(0).FixValue(context, wps)
+    out = diagram.get_output_port(0).Eval(context)
+    assert [w.name for w in out] == ["fireplace", "window"]
+    assert all(isinstance(w, RefinedWaypoint) and w.comparisons == 30 for w in out)
+    oracle = GoalOracle()
+    for wp, before in zip(out, wps):
+        score = lambda w: oracle.score(View(None, None, np.array([w.x, w.y, w.z, w.yaw])), w.description)
+        assert score(wp) > score(before)
+        assert wp.initial == before and wp.pitch == 0.0 and wp.roll == 0.0
+        assert box_map.clearance(np.array([[wp.x, wp.y, wp.z]]))[0] >= 0.25
+    renders = views.renders
+    diagram.get_output_port(0).Eval(context)  # cached: no new renders
+    assert views.renders == renders
+
+
+def test_waypoint_in_collision_is_reported(box_map):
+    diagram, context, _ = build(box_map)
+    diagram.get_input_port(0).FixValue(context, [InitialWaypoint("the window", 2.0, 2.0, 1.0, 0.0, name="window")])
+    with pytest.raises(AcdcInputError, match="window initial pose .* in collision"):
+        diagram.get_output_port(0).Eval(context)
