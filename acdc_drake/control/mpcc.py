@@ -11,7 +11,9 @@ is solved with OSQP:
             + q_w |w|^2 + q_du |u_k - u_{k-1}|^2 + q_s (v_theta - 1)^2 - rho v_theta
   s.t. x_{k+1} = A_k x_k + B_k u_k + c_k,  x_0 = estimate,
        T_min <= T_cmd <= T_max, |T_cmd,k - T_cmd,k-1| <= slew * h,
-       |w| <= w_max, 0 <= v_theta <= v_max, theta <= plan end.
+       |w| <= w_max, 0 <= v_theta <= v_max.
+A schedule term q_t (theta_k - t_k)^2 keeps progress near the clock, since a
+cinematographic plan is timed.
 
 Contour and lag errors are the components of p - p_ref(theta) across and
 along the path tangent; the progress reward pushes theta forward, the lag
@@ -138,13 +140,13 @@ class MpccSolver:
         for k in range(1, N):
             prog.AddLinearConstraint(D, -slew * np.ones(4), slew * np.ones(4), np.concatenate([self.U[k - 1, :4], self.U[k, :4]]))
         self._slew_first = cfg.thrust_slew_n_per_s * max(cfg.control_period_s, h)
-        # Body-rate limits and the end of the plan.  Node 1 is left free so
+        # Body-rate limits.  (Progress is not bounded by the plan's end: past
+        # it the reference holds its last point, and a bound there makes the
+        # QP degenerate and slow.)  Node 1 is left free so
         # that a disturbed initial rate cannot make the QP infeasible.
         w_max = np.asarray(veh.body_rate_max_rad_s, float)
         for k in range(2, N + 1):
             prog.AddBoundingBoxConstraint(-w_max, w_max, self.X[k, 10:13])
-        for k in range(1, N + 1):
-            prog.AddBoundingBoxConstraint(-np.inf, self.reference.t_end, self.X[k, THETA])
 
         # Constant costs.
         hover = veh.hover_thrust_n()
@@ -178,7 +180,7 @@ class MpccSolver:
             d = np.linalg.norm(ref.position(window) - x0[:3], axis=1)
             theta0 = float(window[int(np.argmin(d))])
         X = np.tile(np.concatenate([x0, [theta0]]), (self.N + 1, 1))
-        X[:, THETA] = np.minimum(theta0 + self.h * np.arange(self.N + 1), self.reference.t_end)
+        X[:, THETA] = theta0 + self.h * np.arange(self.N + 1)
         U = np.tile(np.concatenate([np.full(4, self.vehicle.hover_thrust_n()), [1.0]]), (self.N, 1))
         self.X_nom, self.U_nom = X, U
 
@@ -268,7 +270,7 @@ class MpccSolver:
         # Schedule: progress should stay near the clock (the plan is timed).
         M[:, 8, 10] = 1.0
         if plan_time is not None:
-            m[:, 8] = -np.minimum(plan_time + self.h * np.arange(1, N + 1), self.reference.t_end)
+            m[:, 8] = -(plan_time + self.h * np.arange(1, N + 1))
         # Row weights: position rows use the contour/lag matrix.
         Wp = q_c * (np.eye(3)[None] - np.einsum("ki,kj->kij", tangent, tangent)) + q_l * np.einsum("ki,kj->kij", tangent, tangent)
         Wp[~moving] = q_c * np.eye(3)

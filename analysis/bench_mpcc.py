@@ -1,0 +1,183 @@
+"""Benchmark of the MPCC on the ideal simulation and the hardware-like rig.
+
+    OMP_NUM_THREADS=1 python analysis/bench_mpcc.py --out F.json
+
+Pins itself to one CPU core.  Flies 5 indoor trajectories (<= 2 m/s, the
+default indoor quadrotor) and one fast racing curve (the CPC quadrotor),
+each in the ideal simulation and on the hardware-like plant, and writes the
+metrics plus PNG figures.  Solve times are reported as wall clock and as
+the thread's CPU time (the two differ when other processes share the core).
+"""
+
+from __future__ import annotations
+
+import os
+
+os.environ.setdefault("OMP_NUM_THREADS", "1")
+
+import argparse  # noqa: E402
+import json  # noqa: E402
+import platform  # noqa: E402
+import sys  # noqa: E402
+import time  # noqa: E402
+from pathlib import Path  # noqa: E402
+
+import numpy as np  # noqa: E402
+
+REPO = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(REPO))
+
+from acdc_drake.control import reference as refs  # noqa: E402
+from acdc_drake.control.config import ControllerConfig, HardwareConfig  # noqa: E402
+from acdc_drake.control.figures import plot_flights, plot_hil_summary  # noqa: E402
+from acdc_drake.control.flight import fly, tracking_metrics  # noqa: E402
+from acdc_drake.control.reference import ReferencePath  # noqa: E402
+from acdc_drake.control.vehicle import load_vehicle  # noqa: E402
+
+TARGETS = {"solve_ms_median": 10.0, "solve_ms_p99": 25.0, "indoor_hardware_rmse_m": 0.05, "indoor_hardware_max_err_m": 0.15}
+
+
+def scene_trajectory():
+    """An orbit inside the largest room of the cottage scene, sized so that
+    the plan keeps 0.3 m beyond the vehicle radius from every obstacle
+    (checked with SceneModel.signed_distance).  Returns (NamedReference,
+    scene) or (None, reason)."""
+    try:
+        from acdc_drake.scene import load_scene
+
+        scene = load_scene("cottage")
+    except Exception as exc:  # the generator may not be ready
+        return None, f"load_scene('cottage') failed: {type(exc).__name__}: {exc}"
+    vehicle = load_vehicle("indoor_quad")
+    rooms = sorted(scene.rooms, key=lambda r: -(r.xy_max[0] - r.xy_min[0]) * (r.xy_max[1] - r.xy_min[1]))
+    for room in rooms:
+        c = room.center
+        for z in (1.2, 1.5, 0.9):
+            for radius in (1.2, 1.0, 0.8, 0.6, 0.45):
+                cand = refs.circle(radius=radius, speed=1.2, center=(c[0], c[1], z), laps=1.0)
+                path = ReferencePath(cand.position, cand.yaw)
+                clearance = scene.signed_distance(path.p[::10]).min()
+                if clearance >= vehicle.collision_radius_m + 0.3:
+                    cand.name = f"cottage_{room.name}_orbit"
+                    cand.description = (f"orbit r={radius} m at z={z} m around the centre of room {room.name!r} of "
+                                        f"the cottage scene, plan clearance {clearance:.2f} m")
+                    return cand, scene
+    return None, "no collision-free orbit found in any cottage room"
+
+
+def hil_difference(a, b) -> dict:
+    n = min(len(a.times), len(b.times))
+    d = np.linalg.norm(a.positions[:n] - b.positions[:n], axis=1)
+    return {"rms_m": float(np.sqrt(np.mean(d**2))), "max_m": float(d.max())}
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__)
+    ap.add_argument("--out", required=True, help="JSON file to write")
+    ap.add_argument("--figures", default=str(REPO / "analysis" / "figures" / "control"), help="folder for PNGs")
+    ap.add_argument("--only", default="", help="comma-separated trajectory names (default: all)")
+    ap.add_argument("--no-scene", action="store_true", help="skip the cottage scene trajectory")
+    args = ap.parse_args(argv)
+    try:
+        os.sched_setaffinity(0, {sorted(os.sched_getaffinity(0))[0]})
+    except (AttributeError, OSError):
+        pass
+    figures = Path(args.figures)
+    figures.mkdir(parents=True, exist_ok=True)
+
+    indoor = [refs.circle(), refs.figure_eight(), refs.lemniscate(), refs.helix_orbit(), refs.minimum_jerk()]
+    cases = [(r, "indoor_quad", "indoor") for r in indoor]
+    cases.append((refs.racing_ellipse(), "cpc_quad", "racing"))
+    scene_note = "skipped (--no-scene)"
+    scene = None
+    if not args.no_scene:
+        cand, scene_or_reason = scene_trajectory()
+        if cand is None:
+            scene_note = scene_or_reason
+        else:
+            scene = scene_or_reason
+            cases.append((cand, "indoor_quad", "indoor_scene"))
+            scene_note = cand.description
+    if args.only:
+        keep = set(args.only.split(","))
+        cases = [c for c in cases if c[0].name in keep]
+
+    hw = HardwareConfig()
+    rows, all_solve, all_solve_cpu, all_step, all_step_cpu = [], [], [], [], []
+    load_before = os.getloadavg()
+    t_start = time.time()
+    for ref, vehicle_name, kind in cases:
+        vehicle = load_vehicle(vehicle_name)
+        path = ReferencePath(ref.position, ref.yaw)
+        row = {"trajectory": ref.name, "kind": kind, "vehicle": vehicle_name, "description": ref.description,
+               "duration_s": path.duration, "plan_max_speed_m_s": path.max_speed()}
+        flights = []
+        for label, hardware in (("ideal", None), ("hardware", hw)):
+            cfg = ControllerConfig()
+            cfg.latency_compensation_s = 0.0 if hardware is None else hardware.latency_s
+            flight = fly(path, vehicle, cfg, hardware, label=label)
+            metrics = tracking_metrics(flight, scene if kind == "indoor_scene" else None)
+            row[label] = metrics
+            flights.append(flight)
+            all_solve += flight.log.solve_ms
+            all_solve_cpu += flight.log.solve_cpu_ms
+            all_step += flight.log.step_ms
+            all_step_cpu += flight.log.step_cpu_ms
+            print(f"{ref.name:>22s} {label:>8s}: rmse {100*metrics['rmse_m']:.2f} cm, max {100*metrics['max_err_m']:.2f} cm, "
+                  f"thrust ratio {metrics['max_rotor_thrust_ratio']:.2f}, solve median {metrics['solve_ms_median']:.2f} ms "
+                  f"(cpu {metrics['solve_cpu_ms_median']:.2f}), collisions {metrics['collisions']}", flush=True)
+        row["sim_vs_hardware"] = hil_difference(flights[0], flights[1])
+        row["figure"] = str(plot_flights(flights, figures / f"mpcc_{ref.name}.png",
+                                         f"{ref.name} ({vehicle_name}): {ref.description}").relative_to(REPO)) if figures.is_relative_to(REPO) else str(figures / f"mpcc_{ref.name}.png")
+        rows.append(row)
+    summary_png = plot_hil_summary(rows, figures / "mpcc_hil_summary.png")
+
+    def pct(values, q):
+        return float(np.percentile(values, q)) if values else float("nan")
+
+    indoor_hw = [r["hardware"] for r in rows if r["kind"].startswith("indoor")]
+    result = {
+        "machine": {"platform": platform.platform(), "cpu_affinity": sorted(os.sched_getaffinity(0)),
+                    "load_average_before": load_before, "load_average_after": os.getloadavg(),
+                    "note": "wall-clock times include waiting for the core when other processes share it; "
+                            "cpu times count only this thread's computation"},
+        "controller": {"control_period_s": ControllerConfig().control_period_s,
+                       "horizon_s": ControllerConfig().horizon_steps * ControllerConfig().horizon_step_s,
+                       "horizon_steps": ControllerConfig().horizon_steps, "solver": "OSQP via pydrake OsqpSolver"},
+        "solve_ms_median": pct(all_solve, 50),
+        "solve_ms_p99": pct(all_solve, 99),
+        "solve_cpu_ms_median": pct(all_solve_cpu, 50),
+        "solve_cpu_ms_p99": pct(all_solve_cpu, 99),
+        "step_ms_median": pct(all_step, 50),
+        "step_ms_p99": pct(all_step, 99),
+        "step_cpu_ms_median": pct(all_step_cpu, 50),
+        "step_cpu_ms_p99": pct(all_step_cpu, 99),
+        "solve_ms_definition": "solve = the OsqpSolver.Solve call; step = linearisation + coefficient updates + solve",
+        "indoor_hardware_rmse_m_max": max(r["rmse_m"] for r in indoor_hw) if indoor_hw else None,
+        "indoor_hardware_max_err_m_max": max(r["max_err_m"] for r in indoor_hw) if indoor_hw else None,
+        "collisions_total": int(sum(r[k]["collisions"] for r in rows for k in ("ideal", "hardware"))),
+        "scene_trajectory": scene_note,
+        "hardware_model": {k: v for k, v in vars(hw).items()},
+        "targets": TARGETS,
+        "trajectories": rows,
+        "hil_summary_figure": str(summary_png),
+        "wall_time_s": time.time() - t_start,
+    }
+    result["targets_met"] = {
+        "solve_ms_median": result["solve_ms_median"] <= TARGETS["solve_ms_median"],
+        "solve_ms_p99": result["solve_ms_p99"] <= TARGETS["solve_ms_p99"],
+        "indoor_hardware_rmse_m": bool(indoor_hw) and result["indoor_hardware_rmse_m_max"] <= TARGETS["indoor_hardware_rmse_m"],
+        "indoor_hardware_max_err_m": bool(indoor_hw) and result["indoor_hardware_max_err_m_max"] <= TARGETS["indoor_hardware_max_err_m"],
+        "collisions": result["collisions_total"] == 0,
+    }
+    Path(args.out).parent.mkdir(parents=True, exist_ok=True)
+    Path(args.out).write_text(json.dumps(result, indent=2, default=float))
+    print(json.dumps({k: result[k] for k in ("solve_ms_median", "solve_ms_p99", "solve_cpu_ms_median", "solve_cpu_ms_p99",
+                                             "step_ms_median", "step_ms_p99", "step_cpu_ms_median", "step_cpu_ms_p99",
+                                             "indoor_hardware_rmse_m_max", "indoor_hardware_max_err_m_max",
+                                             "collisions_total", "targets_met", "scene_trajectory")}, indent=1))
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
