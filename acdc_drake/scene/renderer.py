@@ -42,6 +42,10 @@ from acdc_drake.scene.traversability import cache_dir
 COLOR_RENDERER = "color"
 LABEL_RENDERER = "label"
 NEAR_M, FAR_M = 0.02, 40.0
+# Lighting, tuned by eye on the montages in analysis/figures/scenes.
+LIGHT_GAIN = 1.6
+LIGHT_QUADRATIC_ATTENUATION = 0.5
+HEADLIGHT_INTENSITY = 0.45
 # Drake reserves the top of the 16-bit label range.
 _MAX_INSTANCES = 30000
 
@@ -107,15 +111,16 @@ class SceneRenderer:
                     color=Rgba(1.0, 0.96, 0.9, 1.0),
                     position=list(light.position),
                     frame="world",
-                    intensity=float(light.intensity),
-                    # Soft fall-off so that a lamp lights its own room most.
-                    attenuation_values=[1.0, 0.0, 0.06],
+                    intensity=LIGHT_GAIN * float(light.intensity),
+                    # Without shadows every lamp lights every room through
+                    # the walls; a steep fall-off keeps light in its room.
+                    attenuation_values=[1.0, 0.0, LIGHT_QUADRATIC_ATTENUATION],
                 )
             )
         # A dim headlight keeps corners that no ceiling light reaches from
         # rendering black (real cameras auto-expose).
         lights.append(
-            LightParameter(type="directional", frame="camera", intensity=0.35, direction=[0, 0, 1])
+            LightParameter(type="directional", frame="camera", intensity=HEADLIGHT_INTENSITY, direction=[0, 0, 1])
         )
         return RenderEngineVtkParams(default_clear_color=[0.1, 0.1, 0.1], lights=lights)
 
