@@ -1,0 +1,624 @@
+"""Time-optimal traversal of a sequence of convex sets (one Drake
+MathematicalProgram, IPOPT by default).
+
+Decision variables: the knot states (position, velocity, acceleration,
+jerk) of a C3 chain of degree-7 Hermite pieces (see `polynomial.py`) and
+the piece durations.  Cost: total time, plus an optional jerk-integral
+weight.  Constraints:
+
+- knot 0 at the start at rest, the last knot at the end at rest;
+- knots in their crossing sets (gate polygons, tolerance balls, tunnel
+  prisms, corridor-box intersections);
+- each piece's Bezier control points inside its region (a corridor box or
+  a tunnel prism), hence the whole piece inside it;
+- at dense samples of every piece, through differential flatness: each
+  rotor thrust in [min, max], |w_x|, |w_y|, |w_z| within their limits,
+  speed, acceleration and tilt limits.
+
+The dynamic constraint is one vectorised evaluator over all samples.  Its
+Jacobian is exact: the flatness map is differentiated per sample by the
+complex-step method and chained with the (analytic) derivatives of the
+samples with respect to the knots and durations; the evaluator declares its
+sparsity so IPOPT sees a banded Jacobian.
+
+The warm start is convex: for a fixed time allocation, a minimum-snap QP
+under the same linear set constraints (balls replaced by inscribed cubes)
+solved with Drake's default QP solver; the allocation is slowed down until
+the QP solution meets every dynamic limit, so the nonlinear solve starts
+feasible.
+"""
+
+from __future__ import annotations
+
+import logging
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+from pydrake.autodiffutils import ExtractGradient, ExtractValue, InitializeAutoDiff
+from pydrake.solvers import IpoptSolver, MathematicalProgram, SnoptSolver, SolverOptions, Solve
+
+from acdc_drake.errors import AcdcInputError, AcdcSolverError
+from acdc_drake.planning.polynomial import (
+    HERMITE_TO_BEZIER,
+    KNOT_ORDERS,
+    PiecewiseHermite,
+    basis_derivatives,
+    basis_gram,
+)
+from acdc_drake.planning.quadrotor import QuadrotorModel, flat_to_inputs, transport_bounds
+from acdc_drake.planning.sets import Ball, HPolytope
+
+log = logging.getLogger(__name__)
+
+
+@dataclass
+class DynamicLimits:
+    """Hard limits.  Values <= 0 disable speed, acceleration and tilt."""
+
+    thrust_min_N: float
+    thrust_max_N: float
+    body_rate_xy: float
+    body_rate_z: float
+    speed_max: float = 0.0
+    acc_max: float = 0.0
+    tilt_max_deg: float = 0.0
+
+
+@dataclass
+class TraversalProblem:
+    """start -> knot sets -> end, at rest at both ends.
+
+    knot_sets[i] lists the sets knot i must lie in (knots 0 and K are
+    fixed to start / end); piece_regions[k] is the polytope piece k must
+    stay in (or None); knot_guess (K+1, 3) seeds the warm start.
+    """
+
+    start: np.ndarray
+    end: np.ndarray
+    knot_sets: list
+    piece_regions: list
+    knot_guess: np.ndarray
+    yaw: float = 0.0  # yaw held during the optimisation
+    chart: str = "zxy"  # attitude chart the yaw refers to (see quadrotor.flat_to_inputs)
+    min_durations: np.ndarray | None = None  # per-piece lower bounds (s)
+
+    @property
+    def num_pieces(self) -> int:
+        return len(self.piece_regions)
+
+
+@dataclass
+class TraversalResult:
+    trajectory: PiecewiseHermite
+    solve_s: float
+    optimal: bool  # the nonlinear solve succeeded (else: feasible warm start)
+    status: str
+    max_violation_ratio: float  # at check_rate_hz, over the hard limits
+    warm_start_duration: float
+    attempts: list = field(default_factory=list)
+
+
+@dataclass
+class PlannerOptions:
+    solver: str = "ipopt"
+    samples_per_piece: int = 12
+    constraint_margin: float = 0.01
+    smoothness_weight: float = 0.0
+    max_iterations: int = 600
+    tolerance: float = 1e-6
+    min_piece_s: float = 0.02
+    max_piece_s: float = 60.0
+    warm_start_speed_mps: float = 1.0
+    refine_rounds: int = 3
+    retries: int = 2
+    check_rate_hz: float = 1000.0
+
+
+_COMPLEX_STEP = 1e-30
+# Smallest thrust / mass (m/s^2) in the non-spinning chart: keeps the thrust
+# direction defined (it is undefined in free fall).
+MIN_COLLECTIVE_ACC = 1.0
+
+
+class DynamicsEvaluator:
+    """Flatness outputs at fixed normalised sample times of every piece,
+    with exact Jacobians with respect to (knots, durations)."""
+
+    def __init__(self, model: QuadrotorModel, limits: DynamicLimits, num_pieces: int,
+                 samples_per_piece: int, yaw: float, margin: float, chart: str = "zxy"):
+        self.model, self.limits, self.K, self.S = model, limits, num_pieces, samples_per_piece
+        self.yaw, self.chart = yaw, chart
+        self.sigma = (np.arange(samples_per_piece) + 1.0) / samples_per_piece
+        # Basis derivatives of orders 1..4 at the samples: (4, S, 8).
+        self.H = np.stack([basis_derivatives(self.sigma, m) for m in range(1, 5)])
+        lo, hi = [], []
+        shrink = 1.0 - margin
+        mid = 0.5 * (limits.thrust_min_N + limits.thrust_max_N)
+        half = 0.5 * (limits.thrust_max_N - limits.thrust_min_N) * shrink
+        if chart == "transport":
+            # Sufficient conditions for the non-spinning frame (see
+            # quadrotor.transport_bounds); w_z = 0 by construction.
+            self.outputs = ["rotor_upper", "rotor_lower", "rate_xy2", "collective_acc"]
+            lo += [-np.inf, mid - half, -np.inf, MIN_COLLECTIVE_ACC]
+            hi += [mid + half, np.inf, (limits.body_rate_xy * shrink) ** 2, np.inf]
+        else:
+            lo += [mid - half] * 4
+            hi += [mid + half] * 4
+            lo += [-limits.body_rate_xy * shrink] * 2 + [-limits.body_rate_z * shrink]
+            hi += [limits.body_rate_xy * shrink] * 2 + [limits.body_rate_z * shrink]
+            self.outputs = ["f1", "f2", "f3", "f4", "wx", "wy", "wz"]
+        if limits.speed_max > 0:
+            self.outputs.append("speed2")
+            lo.append(-np.inf)
+            hi.append((limits.speed_max * shrink) ** 2)
+        if limits.acc_max > 0:
+            self.outputs.append("acc2")
+            lo.append(-np.inf)
+            hi.append((limits.acc_max * shrink) ** 2)
+        if 0 < limits.tilt_max_deg < 180:
+            self.outputs.append("cos_tilt")
+            lo.append(np.cos(np.deg2rad(limits.tilt_max_deg * shrink)))
+            hi.append(np.inf)
+        self.O = len(self.outputs)
+        self.lower = np.tile(np.array(lo), self.K * self.S)
+        self.upper = np.tile(np.array(hi), self.K * self.S)
+
+    @property
+    def num_rows(self) -> int:
+        return self.K * self.S * self.O
+
+    def sparsity(self) -> list[tuple[int, int]]:
+        n_knot = 12 * (self.K + 1)
+        pattern = []
+        for k in range(self.K):
+            cols = list(range(12 * k, 12 * k + 24)) + [n_knot + k]
+            for row in range(k * self.S * self.O, (k + 1) * self.S * self.O):
+                pattern.extend((row, c) for c in cols)
+        return pattern
+
+    def _outputs(self, D):
+        """D: (..., 4, 3) velocity, acceleration, jerk, snap -> (..., O)."""
+        shape = D.shape[:-2]
+        if self.chart == "transport":
+            r = transport_bounds(self.model, D[..., 1, :], D[..., 2, :], D[..., 3, :])
+            cols = [r["rotor_upper"], r["rotor_lower"], r["rate_xy2"], r["collective_acc"]]
+            first_optional = 4
+        else:
+            yaw = np.full(shape, self.yaw)
+            zero = np.zeros(shape)
+            r = flat_to_inputs(self.model, D[..., 1, :], D[..., 2, :], D[..., 3, :], yaw, zero, zero, self.chart)
+            cols = [r["rotor_thrusts"][..., i] for i in range(4)] + [r["body_rates"][..., i] for i in range(3)]
+            first_optional = 7
+        for name in self.outputs[first_optional:]:
+            if name == "speed2":
+                cols.append(np.sum(D[..., 0, :] ** 2, axis=-1))
+            elif name == "acc2":
+                cols.append(np.sum(D[..., 1, :] ** 2, axis=-1))
+            elif name == "cos_tilt":
+                cols.append(r["z_body"][..., 2])
+        return np.stack(cols, axis=-1)
+
+    def evaluate(self, knots: np.ndarray, durations: np.ndarray, jacobian: bool):
+        K, S, O = self.K, self.S, self.O
+        Xp = np.concatenate([knots[:-1], knots[1:]], axis=1)  # (K, 8, 3)
+        T = durations
+        # W[m, k, s, r] = H_m[s, r] * T_k^(k_r - m), m = 1..4
+        orders = np.arange(1, 5)
+        pw = T[None, :, None] ** (KNOT_ORDERS[None, None, :] - orders[:, None, None])  # (4, K, 8)
+        W = self.H[:, None, :, :] * pw[:, :, None, :]  # (4, K, S, 8)
+        D = np.einsum("mksr,krc->ksmc", W, Xp)  # (K, S, 4, 3)
+        if not jacobian:
+            return self._outputs(D).reshape(-1), None
+        # Complex step in all 12 (order, coordinate) directions at once.
+        E = np.eye(12).reshape(12, 1, 1, 4, 3)
+        Dc = D[None].astype(complex) + 1j * _COMPLEX_STEP * E
+        out = self._outputs(Dc)  # (12, K, S, O)
+        value = out[0].real.reshape(-1)
+        G = (out.imag / _COMPLEX_STEP).transpose(1, 2, 3, 0).reshape(K, S, O, 4, 3)
+        J_X = np.einsum("ksomc,mksr->ksorc", G, W)  # (K, S, O, 8, 3)
+        # dD/dT[m, k, s, c] = sum_r H_m[s,r] (k_r - m) T^(k_r - m - 1) X[k, r, c]
+        dpw = (KNOT_ORDERS[None, None, :] - orders[:, None, None]) * T[None, :, None] ** (
+            KNOT_ORDERS[None, None, :] - orders[:, None, None] - 1
+        )
+        dW = self.H[:, None, :, :] * dpw[:, :, None, :]
+        dD = np.einsum("mksr,krc->ksmc", dW, Xp)
+        J_T = np.einsum("ksomc,ksmc->kso", G, dD)
+        n_knot = 12 * (K + 1)
+        J = np.zeros((K, S * O, n_knot + K))
+        blocks = J_X.reshape(K, S * O, 24)
+        for k in range(K):
+            J[k, :, 12 * k: 12 * k + 24] = blocks[k]
+            J[k, :, n_knot + k] = J_T[k].reshape(-1)
+        return value, J.reshape(K * S * O, n_knot + K)
+
+
+class RegionEvaluator:
+    """A_k b_{k,i} <= h_k for the Bezier control points of constrained pieces."""
+
+    def __init__(self, regions: list):
+        self.K = len(regions)
+        self.pieces = [k for k, r in enumerate(regions) if r is not None]
+        F = max((len(regions[k].b) for k in self.pieces), default=0)
+        self.F = F
+        self.A = np.zeros((len(self.pieces), F, 3))
+        self.h = np.ones((len(self.pieces), F))
+        for n, k in enumerate(self.pieces):
+            reg = regions[k]
+            self.A[n, : len(reg.b)] = reg.A
+            self.h[n, : len(reg.b)] = reg.b
+        self.upper = np.repeat(self.h[:, None, :], 8, axis=1).reshape(-1)
+        self.lower = np.full_like(self.upper, -np.inf)
+
+    @property
+    def num_rows(self) -> int:
+        return len(self.pieces) * 8 * self.F
+
+    def sparsity(self):
+        n_knot = 12 * (self.K + 1)
+        pattern = []
+        rows_per = 8 * self.F
+        for n, k in enumerate(self.pieces):
+            cols = list(range(12 * k, 12 * k + 24)) + [n_knot + k]
+            for row in range(n * rows_per, (n + 1) * rows_per):
+                pattern.extend((row, c) for c in cols)
+        return pattern
+
+    def evaluate(self, knots, durations, jacobian: bool):
+        idx = np.array(self.pieces)
+        Xp = np.concatenate([knots[idx], knots[idx + 1]], axis=1)  # (P, 8, 3)
+        T = durations[idx]
+        scale = T[:, None] ** KNOT_ORDERS[None, :]  # (P, 8)
+        Bz = HERMITE_TO_BEZIER[None] * scale[:, None, :]  # (P, 8 ctrl, 8 data)
+        b = np.einsum("pir,prc->pic", Bz, Xp)
+        val = np.einsum("pfc,pic->pif", self.A, b).reshape(-1)
+        if not jacobian:
+            return val, None
+        P = len(idx)
+        n_knot = 12 * (self.K + 1)
+        # d val[p,i,f] / d X[p,r,c] = A[p,f,c] * Bz[p,i,r]
+        J_X = np.einsum("pfc,pir->pifrc", self.A, Bz)
+        dscale = KNOT_ORDERS[None, :] * T[:, None] ** np.maximum(KNOT_ORDERS[None, :] - 1, 0)
+        dBz = HERMITE_TO_BEZIER[None] * dscale[:, None, :]
+        J_T = np.einsum("pfc,pir,prc->pif", self.A, dBz, Xp)
+        J = np.zeros((P, 8 * self.F, n_knot + self.K))
+        for n, k in enumerate(idx):
+            J[n, :, 12 * k: 12 * k + 24] = J_X[n].reshape(8 * self.F, 24)
+            J[n, :, n_knot + k] = J_T[n].reshape(-1)
+        return val, J.reshape(P * 8 * self.F, n_knot + self.K)
+
+
+def _as_drake_function(evaluate, K, scale):
+    """Wrap evaluate(knots, durations, jacobian) as a Drake constraint function
+    of the scaled decision vector [knots / scale, durations]."""
+    n_knot = 12 * (K + 1)
+
+    def split(x):
+        return (x[:n_knot] * scale).reshape(K + 1, 4, 3), x[n_knot:]
+
+    col_scale = np.concatenate([scale, np.ones(K)])
+
+    def function(x):
+        if x.dtype == object:
+            xv = ExtractValue(x).reshape(-1)
+            value, J = evaluate(*split(xv), True)
+            J = J * col_scale[None, :]
+            dx = ExtractGradient(x)
+            if dx.shape[0] == dx.shape[1] and np.array_equal(dx, np.eye(dx.shape[0])):
+                return InitializeAutoDiff(value, J)
+            return InitializeAutoDiff(value, J @ dx)
+        return evaluate(*split(np.asarray(x, dtype=float)), False)[0]
+
+    return function
+
+
+def _jerk_cost_function(K, weight, scale):
+    Q = basis_gram(3)
+    n_knot = 12 * (K + 1)
+    e = KNOT_ORDERS[:, None] + KNOT_ORDERS[None, :] - 5  # T exponent of each Q entry
+
+    def value_and_grad(x):
+        X = (x[:n_knot] * scale).reshape(K + 1, 4, 3)
+        T = x[n_knot:]
+        Xp = np.concatenate([X[:-1], X[1:]], axis=1)  # (K, 8, 3)
+        Tp = T[:, None, None] ** e[None]  # (K, 8, 8)
+        M = Q[None] * Tp
+        cost = weight * np.einsum("krc,krs,ksc->", Xp, M, Xp)
+        gX = 2 * weight * np.einsum("krs,ksc->krc", M, Xp)
+        dM = Q[None] * e[None] * T[:, None, None] ** (e[None] - 1)
+        gT = weight * np.einsum("krc,krs,ksc->k", Xp, dM, Xp)
+        grad = np.zeros_like(x)
+        g = grad[:n_knot].reshape(K + 1, 4, 3)
+        g[:-1] += gX[:, :4]
+        g[1:] += gX[:, 4:]
+        grad[:n_knot] *= scale
+        grad[n_knot:] = gT
+        return cost, grad
+
+    def function(x):
+        if x.dtype == object:
+            xv = ExtractValue(x).reshape(-1)
+            c, g = value_and_grad(xv)
+            return InitializeAutoDiff(np.array([c]), g[None, :] @ ExtractGradient(x))[0, 0]
+        return value_and_grad(np.asarray(x, dtype=float))[0]
+
+    return function
+
+
+def violation_ratio(values: np.ndarray, lower: np.ndarray, upper: np.ndarray, scale: np.ndarray) -> float:
+    """Largest violation of lower <= values <= upper, over each row's scale."""
+    over = np.maximum(values - upper, 0.0)
+    under = np.maximum(lower - values, 0.0)
+    v = np.maximum(over, under) / scale
+    v = v[np.isfinite(v)]
+    return float(v.max()) if v.size else 0.0
+
+
+class TimeOptimalPlanner:
+    def __init__(self, model: QuadrotorModel, limits: DynamicLimits, options: PlannerOptions | None = None):
+        self.model, self.limits = model, limits
+        self.options = options or PlannerOptions()
+        if self.options.solver not in ("ipopt", "snopt"):
+            raise AcdcInputError(f"planning.solver.solver = {self.options.solver!r}: choose 'ipopt' or 'snopt'")
+        self._check_hover_feasible()
+
+    def _check_hover_feasible(self):
+        hover = self.model.mass_kg * self.model.gravity / 4.0
+        if not (self.limits.thrust_min_N < hover < self.limits.thrust_max_N):
+            raise AcdcInputError(
+                f"rotor thrust limits [{self.limits.thrust_min_N}, {self.limits.thrust_max_N}] N cannot hold "
+                f"the {self.model.mass_kg} kg vehicle in hover (needs {hover:.3f} N per rotor): "
+                "raise rotor_thrust_max_N or lower the mass"
+            )
+
+    # ----- problem pieces -----------------------------------------------
+    def _validate(self, problem: TraversalProblem):
+        K = problem.num_pieces
+        if K < 1 or len(problem.knot_sets) != K + 1 or problem.knot_guess.shape != (K + 1, 3):
+            raise ValueError("inconsistent TraversalProblem sizes")
+
+    def _check_limits_scale(self):
+        L = self.limits
+        scale = [L.thrust_max_N] * 4 + [L.body_rate_xy] * 2 + [L.body_rate_z]
+        return scale
+
+    def _add_set_constraints(self, prog, p, sets, for_qp: bool):
+        for s in sets:
+            if isinstance(s, HPolytope):
+                if len(s.b):
+                    prog.AddLinearConstraint(s.A, np.full(len(s.b), -np.inf), s.b, p)
+                if len(s.b_eq):
+                    prog.AddLinearEqualityConstraint(s.A_eq, s.b_eq, p)
+            elif isinstance(s, Ball):
+                if for_qp:
+                    h = s.radius / np.sqrt(3.0)
+                    prog.AddBoundingBoxConstraint(s.center - h, s.center + h, p)
+                else:
+                    # |p - c|^2 <= r^2
+                    prog.AddQuadraticConstraint(2 * np.eye(3), -2 * s.center, -np.inf,
+                                                s.radius**2 - s.center @ s.center, p)
+            else:
+                raise TypeError(f"unsupported set {type(s)}")
+
+    def _boundary(self, prog, X, problem):
+        K = problem.num_pieces
+        prog.AddBoundingBoxConstraint(problem.start, problem.start, X[0, 0])
+        prog.AddBoundingBoxConstraint(problem.end, problem.end, X[K, 0])
+        for d in (1, 2, 3):
+            prog.AddBoundingBoxConstraint(np.zeros(3), np.zeros(3), X[0, d])
+            prog.AddBoundingBoxConstraint(np.zeros(3), np.zeros(3), X[K, d])
+
+    def warm_start_qp(self, problem: TraversalProblem, durations: np.ndarray) -> np.ndarray:
+        """Minimum-snap knots for fixed durations (a convex QP)."""
+        K = problem.num_pieces
+        prog = MathematicalProgram()
+        x = prog.NewContinuousVariables(12 * (K + 1), "knot")
+        X = x.reshape(K + 1, 4, 3)
+        self._boundary(prog, X, problem)
+        for i in range(1, K):
+            self._add_set_constraints(prog, X[i, 0], problem.knot_sets[i], for_qp=True)
+        Qs = basis_gram(4)
+        H = np.zeros((12 * (K + 1), 12 * (K + 1)))
+        for k in range(K):
+            T = durations[k]
+            D = T ** KNOT_ORDERS.astype(float)
+            Mk = (D[:, None] * Qs * D[None, :]) / T**7
+            blk = np.kron(Mk, np.eye(3))  # layout: (datum r, coordinate c)
+            H[12 * k: 12 * k + 24, 12 * k: 12 * k + 24] += blk
+            reg = problem.piece_regions[k]
+            if reg is not None:
+                Bz = HERMITE_TO_BEZIER * D[None, :]  # (8 ctrl, 8 data)
+                # rows: (ctrl i, face f); cols: (datum r, coord c)
+                Arow = np.einsum("ir,fc->ifrc", Bz, reg.A).reshape(8 * len(reg.b), 24)
+                prog.AddLinearConstraint(Arow, np.full(8 * len(reg.b), -np.inf), np.tile(reg.b, 8),
+                                         x[12 * k: 12 * k + 24])
+        scale = max(np.abs(H).max(), 1e-12)
+        prog.AddQuadraticCost(H / scale + 1e-9 * np.eye(len(x)), np.zeros(len(x)), x, is_convex=True)
+        guess = np.zeros((K + 1, 4, 3))
+        guess[:, 0] = problem.knot_guess
+        prog.SetInitialGuess(x, guess.reshape(-1))
+        result = Solve(prog)
+        if not result.is_success():
+            raise AcdcSolverError(
+                "the warm-start QP has no solution: the crossing sets / corridor boxes admit no "
+                f"trajectory ({result.get_solution_result()}); check that consecutive sets overlap"
+            )
+        return result.GetSolution(x).reshape(K + 1, 4, 3)
+
+    def _dense_check(self, traj: PiecewiseHermite, problem: TraversalProblem, exact: bool = False) -> float:
+        """Largest limit violation at the check rate (0 when feasible).  For the
+        non-spinning chart the fast check uses its sufficient bounds."""
+        from acdc_drake.planning.checks import evaluate_limits
+
+        chart = problem.chart
+        if chart == "transport" and not exact:
+            chart = "transport_bounds"
+        return evaluate_limits(traj, self.model, self.limits, self.options.check_rate_hz, yaw=problem.yaw,
+                               chart=chart)["violation_ratio"]
+
+    def feasible_warm_start(self, problem: TraversalProblem):
+        """Slow a min-snap allocation down until it meets every limit at the samples."""
+        K = problem.num_pieces
+        dist = np.linalg.norm(np.diff(problem.knot_guess, axis=0), axis=1)
+        T = np.maximum(dist / self.options.warm_start_speed_mps, 0.2)
+        if problem.min_durations is not None:
+            T = np.maximum(T, problem.min_durations)
+        dyn = DynamicsEvaluator(self.model, self.limits, K, self.options.samples_per_piece * 2,
+                                problem.yaw, self.options.constraint_margin, problem.chart)
+        for _ in range(40):
+            knots = self.warm_start_qp(problem, T)
+            val, _ = dyn.evaluate(knots, T, False)
+            if violation_ratio(val, dyn.lower, dyn.upper, np.ones_like(val)) == 0.0:
+                traj = PiecewiseHermite(knots, T.copy())
+                if self._dense_check(traj, problem) == 0.0:
+                    return traj
+            T = T * 1.3
+        raise AcdcSolverError(
+            "no feasible warm start: even a 3000x slowed-down minimum-snap trajectory breaks a limit; "
+            "the limits (rotor thrusts, body rates, speed, acceleration) are too tight for this vehicle"
+        )
+
+    # ----- the nonlinear program ------------------------------------------
+    def _solve_nlp(self, problem, start: PiecewiseHermite, samples: int, margin: float):
+        K = problem.num_pieces
+        o = self.options
+        # Scale the knot derivatives so that the decision variables are O(1):
+        # the optimum flies faster than the warm start, so allow for it.
+        peak = np.abs(start.knots).max(axis=(0, 2))
+        datum_scale = np.array([1.0, 2.0 * peak[1], 4.0 * peak[2], 8.0 * peak[3]])
+        datum_scale[1:] = np.maximum(datum_scale[1:], 0.1)
+        scale = np.tile(np.repeat(datum_scale, 3), K + 1)
+        prog = MathematicalProgram()
+        x = prog.NewContinuousVariables(12 * (K + 1) + K, "z")
+        X = x[: 12 * (K + 1)].reshape(K + 1, 4, 3)  # knots / datum_scale
+        Tv = x[12 * (K + 1):]
+        self._boundary(prog, X, problem)
+        for i in range(1, K):
+            self._add_set_constraints(prog, X[i, 0], problem.knot_sets[i], for_qp=False)
+        tmin = np.full(K, o.min_piece_s)
+        if problem.min_durations is not None:
+            tmin = np.maximum(tmin, problem.min_durations)
+        prog.AddBoundingBoxConstraint(tmin, np.full(K, o.max_piece_s), Tv)
+        if self.limits.speed_max > 0:
+            v = self.limits.speed_max / datum_scale[1]
+            prog.AddBoundingBoxConstraint(-v, v, X[:, 1].reshape(-1))
+        if self.limits.acc_max > 0:
+            a = self.limits.acc_max / datum_scale[2]
+            prog.AddBoundingBoxConstraint(-a, a, X[:, 2].reshape(-1))
+        dyn = DynamicsEvaluator(self.model, self.limits, K, samples, problem.yaw, margin, problem.chart)
+        b = prog.AddConstraint(_as_drake_function(dyn.evaluate, K, scale), dyn.lower, dyn.upper, x,
+                               description="flatness_limits")
+        b.evaluator().SetGradientSparsityPattern(dyn.sparsity())
+        regions = RegionEvaluator(problem.piece_regions)
+        if regions.num_rows:
+            b = prog.AddConstraint(_as_drake_function(regions.evaluate, K, scale), regions.lower,
+                                   regions.upper, x, description="piece_in_region")
+            b.evaluator().SetGradientSparsityPattern(regions.sparsity())
+        prog.AddLinearCost(np.ones(K), 0.0, Tv)
+        if o.smoothness_weight > 0:
+            prog.AddCost(_jerk_cost_function(K, o.smoothness_weight, scale), x, description="jerk")
+        prog.SetInitialGuess(x, np.concatenate([start.knots.reshape(-1) / scale, start.durations]))
+        opts = SolverOptions()
+        if o.solver == "ipopt":
+            solver = IpoptSolver()
+            sid = solver.solver_id()
+            opts.SetOption(sid, "max_iter", int(o.max_iterations))
+            opts.SetOption(sid, "tol", float(o.tolerance))
+            opts.SetOption(sid, "acceptable_tol", 1e-4)
+            opts.SetOption(sid, "print_level", 0)
+            opts.SetOption(sid, "mu_strategy", "adaptive")
+        else:
+            solver = SnoptSolver()
+            sid = solver.solver_id()
+            opts.SetOption(sid, "Major iterations limit", int(o.max_iterations))
+            opts.SetOption(sid, "Major optimality tolerance", float(o.tolerance))
+        result = solver.Solve(prog, None, opts)
+        sol = result.GetSolution(x)
+        knots = (sol[: 12 * (K + 1)] * scale).reshape(K + 1, 4, 3)
+        traj = PiecewiseHermite(knots, sol[12 * (K + 1):].copy())
+        return traj, result.is_success(), str(result.get_solution_result())
+
+    def _set_residual(self, traj: PiecewiseHermite, problem: TraversalProblem) -> float:
+        worst = 0.0
+        for i, sets in enumerate(problem.knot_sets):
+            p = traj.knots[i, 0]
+            for s in sets:
+                if isinstance(s, HPolytope):
+                    worst = max(worst, np.max(s.A @ p - s.b, initial=0.0),
+                                np.max(np.abs(s.A_eq @ p - s.b_eq), initial=0.0))
+                else:
+                    worst = max(worst, np.linalg.norm(p - s.center) - s.radius)
+        cps = traj.control_points()
+        for k, reg in enumerate(problem.piece_regions):
+            if reg is not None:
+                worst = max(worst, float(np.max(cps[k] @ reg.A.T - reg.b)))
+        return worst
+
+    def time_scale_to_limits(self, traj: PiecewiseHermite, problem: TraversalProblem,
+                             max_scale: float = 3.0, precision: float = 1e-3):
+        """Smallest uniform slow-down lambda >= 1 after which the trajectory meets
+        every limit at the check rate.  Slowing down by lambda keeps the path
+        (and so every set and region constraint) exactly and scales
+        velocities by 1/lambda, accelerations by 1/lambda^2, ...; gravity
+        makes it not exactly monotone, so the bracket is checked, not assumed."""
+
+        def scaled(lam):
+            return PiecewiseHermite(traj.knots * (1.0 / lam) ** np.arange(4)[None, :, None],
+                                    traj.durations * lam)
+
+        if self._dense_check(traj, problem) == 0.0:
+            return traj, 1.0
+        lo, hi = 1.0, 1.0
+        while True:
+            hi *= 1.05
+            if hi > max_scale:
+                return None, np.inf
+            if self._dense_check(scaled(hi), problem) == 0.0:
+                break
+            lo = hi
+        while hi / lo - 1.0 > precision:
+            mid = 0.5 * (lo + hi)
+            if self._dense_check(scaled(mid), problem) == 0.0:
+                hi = mid
+            else:
+                lo = mid
+        return scaled(hi), hi
+
+    def solve(self, problem: TraversalProblem) -> TraversalResult:
+        """Warm start, nonlinear solve, then (if the 1 kHz check finds the
+        limits broken between samples) the smallest uniform slow-down that
+        meets them.  On solver failure, retry from a slower start; if every
+        try fails, return the feasible warm start and say so."""
+        self._validate(problem)
+        o = self.options
+        t0 = time.perf_counter()
+        start = self.feasible_warm_start(problem)
+        attempts = []
+        best = None
+        for attempt in range(o.retries + 1):
+            lam0 = 1.5**attempt
+            seed = PiecewiseHermite(start.knots * (1.0 / lam0) ** np.arange(4)[None, :, None],
+                                    start.durations * lam0) if attempt else start
+            traj, ok, status = self._solve_nlp(problem, seed, o.samples_per_piece, o.constraint_margin)
+            usable = (np.all(np.isfinite(traj.knots)) and np.all(traj.durations > 0)
+                      and self._set_residual(traj, problem) <= 1e-6)
+            entry = {"attempt": attempt, "status": status, "success": ok, "nlp_duration": traj.duration}
+            attempts.append(entry)
+            if not usable:
+                entry["rejected"] = "breaks a set/region constraint or is not finite"
+                continue
+            fixed, lam = self.time_scale_to_limits(traj, problem)
+            entry["time_scale"] = lam
+            if fixed is not None and fixed.duration < start.duration:
+                best = (fixed, ok and lam == 1.0, status, lam)
+                break
+        solve_s = time.perf_counter() - t0
+        if best is None:
+            msg = "; ".join(f"{a['status']}" + (f" ({a['rejected']})" if "rejected" in a else "") for a in attempts)
+            log.warning("time-optimal solve failed (%s); returning the feasible warm start", msg)
+            return TraversalResult(start, solve_s, False, "warm start only: " + msg,
+                                   self._dense_check(start, problem), start.duration, attempts)
+        traj, converged, status, lam = best
+        note = status if lam == 1.0 else f"{status}; slowed down x{lam:.4f} to meet the limits between samples"
+        return TraversalResult(traj, solve_s, converged, note, self._dense_check(traj, problem, exact=True),
+                               start.duration, attempts)
