@@ -51,8 +51,14 @@ _TEXTURE_WORDS = {
 }
 
 
+# Class identifiers whose plain words are not what people say.
+_CLASS_WORDS = {"tv": "television"}
+
+
 def words(identifier: str) -> str:
     """"dining_table" -> "dining table"; trailing instance numbers dropped."""
+    if identifier in _CLASS_WORDS:
+        return _CLASS_WORDS[identifier]
     parts = [p for p in identifier.replace("-", "_").split("_") if p and not p.isdigit()]
     return " ".join(parts)
 
@@ -87,6 +93,25 @@ def colour_word(rgba) -> str:
     if hue < 295:
         return "purple"
     return "pink"
+
+
+_TEXTURE_MEAN: dict[str, np.ndarray] = {}
+
+
+def albedo(material) -> np.ndarray:
+    """Mean surface colour (RGB in [0, 1]): the texture's mean colour times
+    the material colour, as the renderer multiplies them."""
+    rgb = np.asarray(material.rgba[:3], dtype=float)
+    if material.texture:
+        if material.texture not in _TEXTURE_MEAN:
+            try:
+                from acdc_drake.scene.textures import texture_image
+
+                _TEXTURE_MEAN[material.texture] = texture_image(material.texture).reshape(-1, 3).mean(0) / 255.0
+            except Exception:  # unknown texture: fall back to the tint alone
+                _TEXTURE_MEAN[material.texture] = np.ones(3)
+        rgb = rgb * _TEXTURE_MEAN[material.texture]
+    return rgb
 
 
 def texture_word(texture: str) -> str:
@@ -162,19 +187,30 @@ def instance_infos(scene: SceneModel, instances: list[str]) -> list[InstanceInfo
             continue
         main = max(parts, key=lambda o: float(np.prod(o.size)))
         material = scene.materials.get(main.material)
-        colour = colour_word(material.rgba) if material else ""
+        colour = colour_word(albedo(material)) if material else ""
         texture = texture_word(material.texture or material.name) if material else ""
         lo = np.min([o.aabb()[0] for o in parts], axis=0)
         hi = np.max([o.aabb()[1] for o in parts], axis=0)
         room = scene.room_at(0.5 * (lo + hi))
         floor_z = room.floor_z if room else 0.0
+        # Hanging on a wall: well above the floor, touching a wall, and not
+        # standing on another piece of furniture.
         on_wall = False
-        if main.object_class not in STRUCTURAL_CLASSES and lo[2] - floor_z > 0.5:
+        if main.object_class not in STRUCTURAL_CLASSES and lo[2] - floor_z > 0.8:
             for wlo, whi in walls:
                 gap = np.maximum(np.maximum(wlo - hi, lo - whi), 0.0)
-                if np.linalg.norm(gap[:2]) < 0.2 and gap[2] == 0.0:
+                if np.linalg.norm(gap[:2]) < 0.08 and gap[2] == 0.0:
                     on_wall = True
                     break
+            if on_wall:
+                on_wall = not any(
+                    o.instance != name
+                    and o.object_class not in STRUCTURAL_CLASSES
+                    and abs(o.aabb()[1][2] - lo[2]) < 0.05
+                    and np.all(o.aabb()[0][:2] < hi[:2])
+                    and np.all(o.aabb()[1][:2] > lo[:2])
+                    for o in scene.obstacles()
+                )
         infos.append(InstanceInfo(main.object_class, main.room, colour, texture, on_wall))
     return infos
 

@@ -41,7 +41,7 @@ class EncoderTrainingConfig:
     # Generator seeds of the training scenes (procedural variations).
     scene_seeds: list[int] = field(default_factory=lambda: [1, 2, 3, 4, 5, 6])
     # Camera poses rendered per scene.
-    views_per_scene: int = 160
+    views_per_scene: int = 150
     # Render size of the training images (the tower sees 224x288 anyway).
     render_width: int = 320
     render_height: int = 240

@@ -18,7 +18,6 @@ import hashlib
 import io
 import json
 import os
-import warnings
 from pathlib import Path
 from typing import Sequence
 
@@ -61,7 +60,6 @@ class EfficientNetLiteTower:
         self._net = net.eval().to(memory_format=torch.channels_last).to(self._dtype)
         for p in self._net.parameters():
             p.requires_grad_(False)
-        self._traced = None
 
     @property
     def feature_dim(self) -> int:
@@ -79,20 +77,6 @@ class EfficientNetLiteTower:
         batch = (batch - IMAGENET_MEAN) / IMAGENET_STD
         return batch.transpose(0, 3, 1, 2)
 
-    def _feature_map(self, x):
-        import torch
-
-        if self._traced is None:
-            # A frozen trace fuses batch norms into convolutions: about twice
-            # as fast on CPU.  torch marks jit as deprecated, hence the filter.
-            with warnings.catch_warnings():
-                warnings.simplefilter("ignore")
-                try:
-                    self._traced = torch.jit.freeze(torch.jit.trace(_feature_map_class()(self._net).eval(), x))
-                except Exception:  # pragma: no cover - tracing is an optimisation only
-                    self._traced = _feature_map_class()(self._net).eval()
-        return self._traced(x)
-
     def features(self, images: Sequence[np.ndarray]) -> np.ndarray:
         """(N, feature_dim) float32 pooled features of uint8 RGB images."""
         import torch
@@ -102,23 +86,9 @@ class EfficientNetLiteTower:
             for start in range(0, len(images), self.batch_size):
                 chunk = self.preprocess(images[start : start + self.batch_size])
                 x = torch.from_numpy(chunk).to(self._dtype).contiguous(memory_format=torch.channels_last)
-                fmap = self._feature_map(x).float()
+                fmap = self._net.extract_features(x).float()
                 out.append(pool_feature_map(fmap).numpy())
         return np.concatenate(out, axis=0)
-
-
-def _make_feature_map_module():
-    import torch
-
-    class FeatureMap(torch.nn.Module):
-        def __init__(self, net):
-            super().__init__()
-            self.net = net
-
-        def forward(self, x):
-            return self.net.extract_features(x)
-
-    return FeatureMap
 
 
 def pool_feature_map(fmap):
@@ -178,16 +148,6 @@ def _torch_heads_module():
             self.log_inv_temperature = nn.Parameter(torch.tensor(float(np.log(1.0 / temperature))))
 
     return LitHeads
-
-
-_FeatureMap = None  # built on first use; keeps torch out of module import
-
-
-def _feature_map_class():
-    global _FeatureMap
-    if _FeatureMap is None:
-        _FeatureMap = _make_feature_map_module()
-    return _FeatureMap
 
 
 def make_heads(image_dim: int, text_dim: int = TEXT_DIM, hidden_dim: int = 256, embed_dim: int = 256,

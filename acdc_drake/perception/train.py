@@ -24,7 +24,14 @@ from pathlib import Path
 import numpy as np
 
 from acdc_drake.errors import AcdcInputError
-from acdc_drake.perception.captions import CAPTION_KINDS, caption_set, frame_facts, instance_infos
+from acdc_drake.perception.captions import (
+    CAPTION_KINDS,
+    FrameFacts,
+    VisibleObject,
+    caption_set,
+    frame_facts,
+    instance_infos,
+)
 from acdc_drake.perception.config import EncoderTrainingConfig
 from acdc_drake.perception.lit import (
     HEADS_FILE,
@@ -76,12 +83,20 @@ def validate_training_config(cfg: EncoderTrainingConfig) -> None:
 
 
 def _scene_views(kind: str, seed: int, cfg: EncoderTrainingConfig, tower: EfficientNetLiteTower, tower_id: str):
-    """(features, caption sets) of one scene's views, cached on disk."""
+    """(features, frame facts) of one scene's views, cached on disk; the
+    facts (not the captions) are cached so that caption templates can
+    change without re-rendering."""
     from acdc_drake.perception.views import render_views, sample_view_poses
     from acdc_drake.scene import load_scene
     from acdc_drake.scene.traversability import load_or_compute_traversability
 
-    scene = load_scene(kind, seed)
+    try:
+        scene = load_scene(kind, seed)
+    except AcdcInputError:
+        raise
+    except Exception as exc:  # noqa: BLE001 - a variation the generator cannot build
+        _log(f"{kind} seed {seed}: skipped, the generator failed ({exc})")
+        return None
     view_keys = {
         k: getattr(cfg, k)
         for k in (
@@ -95,12 +110,12 @@ def _scene_views(kind: str, seed: int, cfg: EncoderTrainingConfig, tower: Effici
             "mirror_augment",
         )
     }
-    key = hashlib.sha256(json.dumps([scene.content_hash(), view_keys, tower_id, 2], sort_keys=True).encode())
+    key = hashlib.sha256(json.dumps([scene.content_hash(), view_keys, tower_id, 3], sort_keys=True).encode())
     path = cache_dir() / "encoder_training" / f"{kind}_{seed}_{key.hexdigest()[:16]}.npz"
     if path.exists():
         try:
             with np.load(path, allow_pickle=False) as data:
-                return data["features"], json.loads(str(data["captions"]))
+                return data["features"], [_facts_from_json(f) for f in json.loads(str(data["facts"]))]
         except Exception:
             path.unlink(missing_ok=True)
     t0 = time.time()
@@ -121,18 +136,21 @@ def _scene_views(kind: str, seed: int, cfg: EncoderTrainingConfig, tower: Effici
     t1 = time.time()
     infos = instance_infos(scene, renderer.instances)
     facts = [frame_facts(lab, infos, p.room_type, scene.style) for lab, p in zip(labels, poses)]
-    captions = [caption_set(f) for f in facts]
     features = [tower.features(colors)]
     if cfg.mirror_augment:
         features.append(tower.features([np.ascontiguousarray(c[:, ::-1]) for c in colors]))
-        captions += [caption_set(f.mirrored()) for f in facts]
+        facts += [f.mirrored() for f in facts]
     features = np.concatenate(features).astype(np.float32)
     _log(f"{kind} seed {seed}: {len(colors)} views rendered in {t1 - t0:.0f} s, features in {time.time() - t1:.0f} s")
     path.parent.mkdir(parents=True, exist_ok=True)
     tmp = path.with_suffix(".tmp.npz")
-    np.savez(tmp, features=features.astype(np.float16), captions=json.dumps(captions))
+    np.savez(tmp, features=features.astype(np.float16), facts=json.dumps([dataclasses.asdict(f) for f in facts]))
     tmp.replace(path)
-    return features.astype(np.float16), captions
+    return features.astype(np.float16), facts
+
+
+def _facts_from_json(d: dict) -> FrameFacts:
+    return FrameFacts(d["room_type"], [VisibleObject(**o) for o in d["objects"]], list(d["style"]))
 
 
 def hash_kind(kind: str) -> int:
@@ -143,12 +161,18 @@ def build_training_set(cfg: EncoderTrainingConfig, tower: EfficientNetLiteTower,
     feats, caps, ids, views = [], [], [], []
     for kind in cfg.scene_kinds:
         for seed in cfg.scene_seeds:
-            f, c = _scene_views(kind, seed, cfg, tower, tower_id)
+            got = _scene_views(kind, seed, cfg, tower, tower_id)
+            if got is None:
+                continue
+            f, facts = got
+            c = [caption_set(x) for x in facts]
             feats.append(np.asarray(f, dtype=np.float32))
-            caps += [[tuple(x) for x in cs] for cs in c]
+            caps += c
             ids += [f"{kind}:{seed}"] * len(c)
             first = sum(len(v) for v in views)
             views.append(first + np.arange(len(c)) % cfg.views_per_scene)
+    if not feats:
+        raise AcdcInputError("no training scene could be generated; check scene_kinds and scene_seeds")
     return TrainingSet(np.concatenate(feats), caps, ids, np.concatenate(views))
 
 
@@ -287,7 +311,7 @@ def train_heads(cfg: EncoderTrainingConfig, out_dir: Path, tower_dtype: str = "b
             loss.backward()
             opt.step()
             sched.step()
-            losses.append(float(loss))
+            losses.append(float(loss.detach()))
         history.append(float(np.mean(losses)))
         if epoch % 10 == 0 or epoch == cfg.epochs - 1:
             _log(f"epoch {epoch + 1}/{cfg.epochs} loss {history[-1]:.3f}")
@@ -316,7 +340,7 @@ def train_heads(cfg: EncoderTrainingConfig, out_dir: Path, tower_dtype: str = "b
         "training_scenes": sorted(set(data.scene_ids)),
         "final_train_loss": history[-1],
         "loss_per_epoch": history,
-        "temperature": float(1.0 / math.exp(float(saved.log_inv_temperature))),
+        "temperature": float(1.0 / math.exp(float(saved.log_inv_temperature.detach()))),
         "data_seconds": round(t_data, 1),
         "total_seconds": round(time.time() - t_start, 1),
         "heads_bytes": path.stat().st_size,

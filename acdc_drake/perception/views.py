@@ -93,3 +93,30 @@ def render_views(scene: SceneModel, poses: list[ViewPose], width: int, height: i
         colors.append(renderer.render_color(X_WC))
         labels.append(renderer.render_label(X_WC))
     return colors, labels, renderer
+
+
+@dataclass
+class Scan:
+    """Frames of a scene with their poses and label images."""
+
+    frames: list
+    labels: list
+    poses: list[ViewPose]
+    renderer: object
+
+
+def render_scan(
+    scene: SceneModel,
+    tmap: TraversabilityMap,
+    count: int,
+    seed: int,
+    width: int = 640,
+    height: int = 480,
+    renderer=None,
+) -> Scan:
+    """An exploration-like scan: `count` free poses spread over the floor
+    area (not balanced per room), rendered at full resolution."""
+    rng = np.random.default_rng([seed, 7919])
+    poses = sample_view_poses(scene, tmap, count, rng, balance_rooms=False)
+    frames, labels, renderer = render_views(scene, poses, width, height, renderer)
+    return Scan(frames, labels, poses, renderer)

@@ -1,0 +1,121 @@
+"""The retrieval heat map (paper Fig. 3 style): per-frame cosine similarity
+of one description, drawn at each frame's camera position on the top-down
+floor plan, with the best frames as insets."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Sequence
+
+import numpy as np
+
+from acdc_drake.scene.model import SceneModel
+
+# Obstacles whose footprint is drawn on the plan (floors and ceilings would cover everything).
+_PLAN_SKIP = {"floor", "ceiling"}
+
+
+def _draw_plan(ax, scene: SceneModel) -> None:
+    from matplotlib.patches import Rectangle
+
+    for room in scene.rooms:
+        (x0, y0), (x1, y1) = room.xy_min, room.xy_max
+        ax.add_patch(Rectangle((x0, y0), x1 - x0, y1 - y0, fc="#f4f1ea", ec="none", zorder=0))
+        ax.text(0.5 * (x0 + x1), y1 - 0.25, room.name.replace("_", " "), ha="center", va="top", fontsize=7,
+                color="#555555", zorder=4)
+    for obj in scene.obstacles():
+        if obj.object_class in _PLAN_SKIP:
+            continue
+        lo, hi = obj.aabb()
+        if hi[2] < 0.05 or lo[2] > 2.2:  # rugs and ceiling fixtures
+            continue
+        wall = obj.object_class == "wall"
+        ax.add_patch(
+            Rectangle((lo[0], lo[1]), hi[0] - lo[0], hi[1] - lo[1], fc="#444444" if wall else "#c9c4b8",
+                      ec="none", zorder=1 if not wall else 2)
+        )
+
+
+def plot_retrieval_heatmap(
+    path: Path,
+    description: str,
+    similarities: np.ndarray,
+    positions_xy: np.ndarray,
+    yaws: np.ndarray,
+    frames: Sequence[np.ndarray],
+    k: int = 3,
+    scene: SceneModel | None = None,
+    title: str = "",
+) -> Path:
+    """Write the heat map PNG.  `similarities` (N,), `positions_xy` (N, 2),
+    `yaws` (N,) of the frames; the k best frames are circled, numbered and
+    shown as insets.  Without a scene (real data) the plan is omitted."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    sims = np.asarray(similarities, dtype=float)
+    xy = np.asarray(positions_xy, dtype=float)
+    order = np.argsort(-sims, kind="stable")[:k]
+    fig = plt.figure(figsize=(12, 6.2))
+    ax = fig.add_axes([0.04, 0.08, 0.58, 0.82])
+    if scene is not None:
+        _draw_plan(ax, scene)
+    ax.quiver(xy[:, 0], xy[:, 1], np.cos(yaws), np.sin(yaws), sims, cmap="viridis", scale=28, width=0.004,
+              zorder=3, alpha=0.8)
+    sc = ax.scatter(xy[:, 0], xy[:, 1], c=sims, cmap="viridis", s=22, zorder=5, edgecolors="none")
+    for rank, i in enumerate(order):
+        ax.scatter([xy[i, 0]], [xy[i, 1]], s=160, facecolors="none", edgecolors="red", linewidths=1.8, zorder=6)
+        ax.annotate(str(rank + 1), xy[i], xytext=(6, 6), textcoords="offset points", color="red", fontsize=11,
+                    fontweight="bold", zorder=7)
+    fig.colorbar(sc, ax=ax, fraction=0.035, pad=0.01, label="cosine similarity")
+    ax.set_aspect("equal")
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+    ax.autoscale_view()
+    ax.set_title(title or f'"{description}"', fontsize=11)
+    for rank, i in enumerate(order):
+        h = 0.82 / max(k, 1)
+        iax = fig.add_axes([0.66, 0.90 - (rank + 1) * h + 0.01, 0.32, h - 0.02])
+        iax.imshow(frames[i])
+        iax.set_xticks([])
+        iax.set_yticks([])
+        for s in iax.spines.values():
+            s.set_edgecolor("red")
+        iax.set_title(f"{rank + 1}: frame {i}, cos {sims[i]:.3f}", fontsize=9)
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
+    return path
+
+
+def plot_top_frames(path: Path, rows: list[tuple[str, list[tuple[str, np.ndarray, float]]]], title: str = "") -> Path:
+    """A grid: one row per description, its top frames with captions."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    k = max(len(r[1]) for r in rows)
+    fig, axes = plt.subplots(len(rows), k, figsize=(3.4 * k, 2.8 * len(rows) + 0.5), squeeze=False)
+    for r, (description, frames) in enumerate(rows):
+        for c in range(k):
+            ax = axes[r, c]
+            ax.set_xticks([])
+            ax.set_yticks([])
+            if c < len(frames):
+                name, image, sim = frames[c]
+                ax.imshow(image)
+                ax.set_title(f"{c + 1}: {name} (cos {sim:.3f})", fontsize=9)
+            if c == 0:
+                ax.set_ylabel(f'"{description}"', fontsize=9)
+    if title:
+        fig.suptitle(title, fontsize=11)
+    fig.tight_layout()
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=90)
+    plt.close(fig)
+    return path
