@@ -34,35 +34,21 @@ from acdc_drake.control.flight import fly, tracking_metrics  # noqa: E402
 from acdc_drake.control.reference import ReferencePath  # noqa: E402
 from acdc_drake.control.vehicle import load_vehicle  # noqa: E402
 
+RACING_SCHEDULE_WEIGHT = 2000.0
 TARGETS = {"solve_ms_median": 10.0, "solve_ms_p99": 25.0, "indoor_hardware_rmse_m": 0.05, "indoor_hardware_max_err_m": 0.15}
 
 
 def scene_trajectory():
-    """An orbit inside the largest room of the cottage scene, sized so that
-    the plan keeps 0.3 m beyond the vehicle radius from every obstacle
-    (checked with SceneModel.signed_distance).  Returns (NamedReference,
-    scene) or (None, reason)."""
+    """An orbit inside the cottage scene (see control.scene_paths.scene_orbit).
+    Returns (NamedReference, scene) or (None, reason)."""
     try:
+        from acdc_drake.control.scene_paths import scene_orbit
         from acdc_drake.scene import load_scene
 
         scene = load_scene("cottage")
-    except Exception as exc:  # the generator may not be ready
-        return None, f"load_scene('cottage') failed: {type(exc).__name__}: {exc}"
-    vehicle = load_vehicle("indoor_quad")
-    rooms = sorted(scene.rooms, key=lambda r: -(r.xy_max[0] - r.xy_min[0]) * (r.xy_max[1] - r.xy_min[1]))
-    for room in rooms:
-        c = room.center
-        for z in (1.2, 1.5, 0.9):
-            for radius in (1.2, 1.0, 0.8, 0.6, 0.45):
-                cand = refs.circle(radius=radius, speed=1.2, center=(c[0], c[1], z), laps=1.0)
-                path = ReferencePath(cand.position, cand.yaw)
-                clearance = scene.signed_distance(path.p[::10]).min()
-                if clearance >= vehicle.collision_radius_m + 0.3:
-                    cand.name = f"cottage_{room.name}_orbit"
-                    cand.description = (f"orbit r={radius} m at z={z} m around the centre of room {room.name!r} of "
-                                        f"the cottage scene, plan clearance {clearance:.2f} m")
-                    return cand, scene
-    return None, "no collision-free orbit found in any cottage room"
+        return scene_orbit(scene, load_vehicle("indoor_quad")), scene
+    except Exception as exc:  # the scene generator is a teammate's work in progress
+        return None, f"cottage orbit unavailable: {type(exc).__name__}: {exc}"
 
 
 def hil_difference(a, b) -> dict:
@@ -115,6 +101,11 @@ def main(argv=None) -> int:
         for label, hardware in (("ideal", None), ("hardware", hw)):
             cfg = ControllerConfig()
             cfg.latency_compensation_s = 0.0 if hardware is None else hardware.latency_s
+            if kind == "racing":
+                # Racing tuning: at ~10 m/s a small timing slip is a large
+                # distance, so progress is held harder to the clock.
+                cfg.weights.schedule = RACING_SCHEDULE_WEIGHT
+            row.setdefault("controller_overrides", {"weights.schedule": cfg.weights.schedule} if kind == "racing" else {})
             flight = fly(path, vehicle, cfg, hardware, label=label)
             metrics = tracking_metrics(flight, scene if kind == "indoor_scene" else None)
             row[label] = metrics

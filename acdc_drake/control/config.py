@@ -29,7 +29,7 @@ class MpccWeights:
     thrust_hover: float = 0.02  # 1/N^2, keeps commands near hover when nothing else matters
     progress_speed: float = 20.0  # weight on (progress speed - 1)^2: follow the plan's timing
     progress_reward: float = 0.5  # linear reward on progress speed (MPCC progress term)
-    schedule: float = 2000.0  # 1/s^2, progress minus the clock: keep to the plan's timing
+    schedule: float = 300.0  # 1/s^2, progress minus the clock: keep to the plan's timing
     quaternion_norm: float = 100.0  # keeps the linearised quaternion on the unit sphere
     terminal_scale: float = 3.0  # multiplies the position/yaw weights at the last node
 

@@ -1,0 +1,59 @@
+"""Onboard camera footage rendered from a flown trajectory."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+from pydrake.math import RigidTransform, RotationMatrix
+
+from acdc_drake.control.dynamics import quat_to_rotation, quat_yaw
+from acdc_drake.scene.camera import CameraIntrinsics, camera_pose, camera_rotation
+
+
+def onboard_camera_poses(flight, fps: float = 30.0, gimbal: bool = True, camera_pitch_rad: float = 0.0,
+                         camera_offset_B=(0.08, 0.0, -0.01)) -> tuple[np.ndarray, list[RigidTransform]]:
+    """Camera poses X_WC at `fps` along a flight.
+
+    gimbal=True: a stabilising gimbal keeps roll and pitch level (the
+    camera's pitch is `camera_pitch_rad`) and follows the body yaw, like a
+    cinematography drone.  gimbal=False: the camera is fixed to the body,
+    looking along body +x and pitched by `camera_pitch_rad`."""
+    times = np.arange(0.0, flight.times[-1] + 1e-9, 1.0 / fps)
+    states = np.column_stack([np.interp(times, flight.times, flight.states[:, j]) for j in range(7)])
+    q = states[:, 3:7] / np.linalg.norm(states[:, 3:7], axis=1, keepdims=True)
+    R_WB = quat_to_rotation(q)
+    offset = np.asarray(camera_offset_B, float)
+    poses = []
+    for k in range(len(times)):
+        p_WC = states[k, :3] + R_WB[k] @ offset
+        if gimbal:
+            poses.append(camera_pose(*p_WC, float(quat_yaw(q[k])), camera_pitch_rad))
+        else:
+            R_BC = camera_rotation(0.0, camera_pitch_rad)  # body x forward == level camera at yaw 0
+            poses.append(RigidTransform(RotationMatrix(R_WB[k] @ R_BC), p_WC))
+    return times, poses
+
+
+def write_onboard_video(flight, scene, path: Path, fps: float = 30.0, intrinsics: CameraIntrinsics | None = None,
+                        gimbal: bool = True, camera_pitch_rad: float = 0.0, renderer=None) -> dict:
+    """Render the onboard view at `fps` with the scene renderer and write an
+    H.264 MP4.  Returns {"path", "frames", "fps", "width", "height"}."""
+    import imageio.v2 as imageio
+
+    from acdc_drake.scene.renderer import SceneRenderer
+
+    intrinsics = intrinsics or CameraIntrinsics()
+    renderer = renderer or SceneRenderer(scene, intrinsics)
+    _, poses = onboard_camera_poses(flight, fps, gimbal, camera_pitch_rad)
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    writer = imageio.get_writer(str(path), fps=fps, codec="libx264", quality=7, macro_block_size=8,
+                                ffmpeg_log_level="error")
+    try:
+        for X_WC in poses:
+            writer.append_data(renderer.render_color(X_WC))
+    finally:
+        writer.close()
+    return {"path": str(path), "frames": len(poses), "fps": fps, "width": intrinsics.width, "height": intrinsics.height}
