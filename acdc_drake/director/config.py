@@ -6,5 +6,22 @@ class DirectorConfig:
     """Language-model director: environment summary, waypoint descriptions,
     frame choice and ordering (paper Sec. III-A)."""
 
-    # Number of waypoint descriptions to write; 0 lets the director choose.
+    # "offline": a rule-based director over a fixed vocabulary of rooms and
+    # objects, scored against the scan with the image-text encoder (works on
+    # these machines).  "chat": an OpenAI-compatible chat API with images
+    # (Gemini's OpenAI endpoint, OpenAI, Ollama, vLLM, llama.cpp server).
+    backend: str = "offline"
+    # Number of waypoint descriptions to write; 0 lets the director choose
+    # (one per subject the prompt names, or one per room for a tour).
     num_waypoints: int = 0
+    # Most waypoints a tour gets when num_waypoints is 0.
+    max_waypoints: int = 10
+    # A room counts as seen when at least this many scan frames show it.
+    min_room_frames: int = 3
+    # Chat backend: base URL (…/v1), model and API key; empty values fall
+    # back to ACDC_LLM_BASE_URL, ACDC_LLM_MODEL, ACDC_LLM_API_KEY.
+    chat_base_url: str = ""
+    chat_model: str = ""
+    chat_api_key: str = ""
+    chat_timeout_s: float = 60.0
+    chat_max_retries: int = 2

@@ -1,0 +1,140 @@
+"""Director backed by an OpenAI-compatible chat API with images.
+
+Covers Gemini's OpenAI-compatible endpoint, OpenAI, Ollama, vLLM and the
+llama.cpp server.  Every answer must be JSON of a fixed shape; an answer
+that stays invalid after the retries is one clear error, never a guess.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import re
+import time
+import urllib.error
+import urllib.request
+
+from acdc_drake.director.config import DirectorConfig
+from acdc_drake.director.director import OfflineDirectorModel, WaypointDescription
+from acdc_drake.errors import AcdcInputError
+
+SYSTEM = (
+    "You are the director of an indoor drone video. You plan camera waypoints inside one building "
+    "from what an exploration video of it shows. Answer only with JSON."
+)
+
+
+class ChatClient:
+    def __init__(self, base_url: str, model: str, api_key: str = "", timeout_s: float = 60.0, max_retries: int = 2):
+        self.base_url = base_url.rstrip("/")
+        self.model = model
+        self.api_key = api_key
+        self.timeout_s = timeout_s
+        self.max_retries = max_retries
+
+    def _post(self, messages: list) -> str:
+        body = {"model": self.model, "temperature": 0, "messages": messages}
+        headers = {"Content-Type": "application/json"}
+        if self.api_key:
+            headers["Authorization"] = f"Bearer {self.api_key}"
+        req = urllib.request.Request(
+            self.base_url + "/chat/completions", data=json.dumps(body).encode(), headers=headers, method="POST"
+        )
+        with urllib.request.urlopen(req, timeout=self.timeout_s) as resp:
+            return json.loads(resp.read().decode("utf-8"))["choices"][0]["message"]["content"]
+
+    def ask_json(self, messages: list, validate, what: str):
+        """`validate(dict)` returns the parsed value or raises ValueError."""
+        last = ""
+        for attempt in range(self.max_retries + 1):
+            try:
+                text = self._post(messages)
+                match = re.search(r"\{.*\}", text or "", flags=re.S)
+                if not match:
+                    raise ValueError(f"no JSON object in {text!r:.200}")
+                return validate(json.loads(match.group(0)))
+            except urllib.error.HTTPError as e:
+                last = f"HTTP {e.code} {e.reason}"
+                if e.code in (400, 401, 403, 404):
+                    break
+            except (urllib.error.URLError, TimeoutError, OSError) as e:
+                last = f"no answer ({e})"
+            except (ValueError, KeyError, IndexError, TypeError) as e:
+                last = f"invalid answer: {e}"
+            if attempt < self.max_retries:
+                time.sleep(0.5 * 2**attempt)
+        raise AcdcInputError(
+            f"director: the chat model {self.model!r} at {self.base_url} gave no valid {what} after "
+            f"{self.max_retries + 1} attempts ({last}); check director.chat_base_url/chat_model/chat_api_key "
+            "or use director.backend: offline"
+        )
+
+
+class ChatDirectorModel:
+    def __init__(self, client: ChatClient):
+        self.client = client
+
+    @staticmethod
+    def from_config(config: DirectorConfig) -> "ChatDirectorModel":
+        base = config.chat_base_url or os.environ.get("ACDC_LLM_BASE_URL", "")
+        model = config.chat_model or os.environ.get("ACDC_LLM_MODEL", "")
+        key = config.chat_api_key or os.environ.get("ACDC_LLM_API_KEY", "")
+        if not base or not model:
+            raise AcdcInputError(
+                "director.backend 'chat' needs director.chat_base_url and director.chat_model "
+                "(or ACDC_LLM_BASE_URL / ACDC_LLM_MODEL), e.g. http://127.0.0.1:11434/v1 and llava"
+            )
+        return ChatDirectorModel(ChatClient(base, model, key, config.chat_timeout_s, config.chat_max_retries))
+
+    def write_descriptions(self, prompt, environment, n):
+        count = f"exactly {n}" if n > 0 else "between 2 and 10"
+        ask = (
+            f"{environment.text()}\nThe user asks: {prompt!r}\n"
+            f"Write {count} waypoint descriptions, each one sentence saying what the camera should show "
+            "(a room or an object of this building, as the video shows it). If the request names nothing "
+            'the building has, answer {"error": "<why>"}. Otherwise answer {"descriptions": ["...", ...]}.'
+        )
+
+        def validate(data):
+            if isinstance(data.get("error"), str):
+                raise AcdcInputError(f"prompt: the director cannot film this request: {data['error']}")
+            texts = data["descriptions"]
+            if not isinstance(texts, list) or not texts or not all(isinstance(t, str) and t.strip() for t in texts):
+                raise ValueError('"descriptions" must be a non-empty list of sentences')
+            if n > 0 and len(texts) != n:
+                raise ValueError(f"expected {n} descriptions, got {len(texts)}")
+            return [WaypointDescription(t.strip(), "", "free") for t in texts]
+
+        messages = [{"role": "system", "content": SYSTEM}, {"role": "user", "content": ask}]
+        return self.client.ask_json(messages, validate, "waypoint descriptions")
+
+    def choose_and_order(self, descriptions, candidates):
+        from acdc_drake.refinement.oracles import image_data_url
+
+        if any(c.image is None for cands in candidates for c in cands):
+            # Without images the model cannot choose; fall back honestly.
+            return OfflineDirectorModel().choose_and_order(descriptions, candidates)
+        content = [{"type": "text", "text": "Candidate frames for each waypoint description follow."}]
+        for k, (d, cands) in enumerate(zip(descriptions, candidates)):
+            content.append({"type": "text", "text": f"Waypoint {k}: {d.text}"})
+            for i, c in enumerate(cands):
+                content.append({"type": "text", "text": f"waypoint {k}, candidate {i}:"})
+                content.append({"type": "image_url", "image_url": {"url": image_data_url(c.image)}})
+        content.append({
+            "type": "text",
+            "text": "For each waypoint choose the candidate that best shows its description, and order the "
+            "waypoints in the flow the user intends. Answer "
+            '{"choices": [candidate index per waypoint], "order": [waypoint indices in visiting order]}.',
+        })
+        n = len(descriptions)
+
+        def validate(data):
+            choices, order = data["choices"], data["order"]
+            if len(choices) != n or not all(isinstance(c, int) and 0 <= c < len(candidates[k]) for k, c in enumerate(choices)):
+                raise ValueError(f'"choices" must hold {n} candidate indices')
+            if sorted(order) != list(range(n)):
+                raise ValueError(f'"order" must be a permutation of 0..{n - 1}')
+            return list(choices), list(order)
+
+        messages = [{"role": "system", "content": SYSTEM}, {"role": "user", "content": content}]
+        return self.client.ask_json(messages, validate, "frame choice and order")
