@@ -1,4 +1,129 @@
-from dataclasses import dataclass
+"""Configuration of the exploration scan and reconstruction front end.
+
+Every field has a default; all types load with pydrake's `yaml_load_typed`.
+"""
+
+from dataclasses import dataclass, field
+
+
+@dataclass
+class ScanConfig:
+    """The simulated human-like handheld exploration scan (paper Sec. III:
+    a person walks through every room with a VR rig, looking around)."""
+
+    # Frame rate of the rendered video (Hz).
+    rate_hz: float = 10.0
+    # Mean walking speed (m/s); a person scanning walks slowly.
+    walking_speed_mps: float = 0.5
+    # Head (camera) height band (m above the floor); the height wanders
+    # smoothly inside it.
+    head_height_min_m: float = 1.2
+    head_height_max_m: float = 1.8
+    # Keep the walking path at least this far from obstacles (m).
+    path_clearance_m: float = 0.35
+    # Amplitude (deg) and period (s) of the side-to-side look-around that
+    # is added to the walking heading.
+    look_around_deg: float = 55.0
+    look_around_period_s: float = 9.0
+    # Pitch wander amplitude (deg), looking slightly down on average.
+    pitch_amplitude_deg: float = 12.0
+    pitch_mean_deg: float = -8.0
+    # Seconds spent turning on the spot in the middle of each room.
+    room_pan_s: float = 6.0
+    # Seed of the path's smooth random wander and of the odometry noise.
+    seed: int = 0
+
+
+@dataclass
+class OdometryConfig:
+    """Simulated LIDAR/IMU-like onboard odometry: per-frame relative poses
+    with white noise and slowly drifting biases, seeded."""
+
+    # White translation noise: sigma = floor + fraction * step length (m).
+    translation_noise_floor_m: float = 0.002
+    translation_noise_fraction: float = 0.01
+    # White rotation noise per frame (deg).
+    rotation_noise_deg: float = 0.1
+    # Random-walk yaw bias: rate drift density (deg/s per sqrt(s)).
+    yaw_drift_deg_per_s_sqrt_s: float = 0.02
+    # Scale error of the odometry (fraction, e.g. 0.01 = 1 % too long).
+    scale_error: float = 0.01
+    seed: int = 0
+
+
+@dataclass
+class SfmConfig:
+    """pycolmap structure-from-motion (CPU)."""
+
+    # Run SfM on every n-th frame (the pose graph bridges the others with
+    # odometry); 1 uses every frame.
+    frame_stride: int = 1
+    # Camera model: the intrinsics are known (calibrated camera) and kept
+    # fixed unless `refine_focal_length`.
+    refine_focal_length: bool = False
+    # SIFT: most features per image and the first octave (-1 upsamples the
+    # image 2x: slower, more features; 0 is native resolution).
+    max_num_features: int = 1024
+    first_octave: int = 0
+    # Sequential matching: each frame is matched with the next `overlap`.
+    sequential_overlap: int = 6
+    # Vocabulary-free loop closure: every `loop_keyframe_stride`-th frame is
+    # a keyframe; keyframes whose odometry positions lie within
+    # `loop_max_distance_m` (and are at least `loop_min_index_gap` frames
+    # apart) are matched too.  0 disables loop pairs.
+    loop_keyframe_stride: int = 10
+    loop_max_distance_m: float = 2.5
+    loop_min_index_gap: int = 30
+    # Bundle adjustment iteration caps (speed vs. accuracy).
+    ba_local_max_iterations: int = 10
+    ba_global_max_iterations: int = 20
+    # Run a global bundle adjustment when the model grew by this ratio.
+    ba_global_frames_ratio: float = 1.4
+    # CPU threads for extraction, matching and mapping.
+    num_threads: int = 2
+
+
+@dataclass
+class PoseGraphConfig:
+    """GTSAM pose graph fusing odometry with the SfM poses."""
+
+    # SfM relative-pose factor noise: rotation (deg) and translation (m,
+    # plus a fraction of the edge length).
+    sfm_rotation_sigma_deg: float = 0.3
+    sfm_translation_sigma_m: float = 0.005
+    sfm_translation_sigma_fraction: float = 0.01
+    # SfM factors link frame i with frames i + 2**k for k < this, so the
+    # SfM's global shape (loop closures included) enters the graph.
+    sfm_edge_levels: int = 8
+    # Robust kernel of the SfM factors ("huber" or "cauchy") and its
+    # threshold in whitened units.
+    robust_kernel: str = "huber"
+    robust_threshold: float = 1.345
+    # Inflate the odometry noise model by this factor (model mismatch).
+    odometry_sigma_scale: float = 1.0
+
+
+@dataclass
+class MapConfig:
+    """Traversability map from fused poses and depth."""
+
+    # Voxel edge length (m); the simulated scene uses the scene's grid.
+    voxel_size_m: float = 0.1
+    # Use every n-th depth pixel in each direction for the map.
+    pixel_stride: int = 4
+    # Depth readings beyond this are ignored (m).
+    max_depth_m: float = 6.0
+    # A voxel is free when observed in front of a surface by more than
+    # this margin (m) in at least `min_free_observations` frames.
+    free_margin_m: float = 0.05
+    min_free_observations: int = 1
+    # A voxel is occupied when it holds at least this many depth points.
+    min_surface_hits: int = 2
+    # TSDF mesh for rendering: voxel size (m) and truncation (m).
+    tsdf_voxel_m: float = 0.03
+    tsdf_truncation_m: float = 0.12
+    # Integrate every n-th frame into the TSDF mesh.
+    tsdf_frame_stride: int = 2
 
 
 @dataclass
@@ -8,3 +133,13 @@ class ReconstructionConfig:
     # Render from the ground-truth scene ("ground_truth") or from the mesh
     # reconstructed from the scan ("reconstructed_mesh").
     render_source: str = "ground_truth"
+    scan: ScanConfig = field(default_factory=ScanConfig)
+    odometry: OdometryConfig = field(default_factory=OdometryConfig)
+    sfm: SfmConfig = field(default_factory=SfmConfig)
+    pose_graph: PoseGraphConfig = field(default_factory=PoseGraphConfig)
+    map: MapConfig = field(default_factory=MapConfig)
+    # Fewer frames than this cannot be reconstructed.
+    min_frames: int = 10
+    # Fewer SfM-registered frames than this fraction is an error (the
+    # scan does not overlap enough to reconstruct).
+    min_registered_fraction: float = 0.5

@@ -1,0 +1,149 @@
+"""Maps from fused poses and depth: a voxel traversability map and a
+coloured TSDF mesh.
+
+Traversability by voxel fusion: a voxel is *free* when some depth image saw
+through it (its centre projects onto a valid depth reading that lies more
+than `free_margin_m` behind it) and no depth point landed in it; every
+other voxel (surface, solid interior, never observed) is occupied, the
+conservative choice for a flying vehicle.  The grid can be given (to compare
+with a ground-truth map cell by cell) or is fitted to the observed points.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy import ndimage
+
+from acdc_drake.reconstruction.config import MapConfig
+from acdc_drake.reconstruction.sequence import ScanSequence
+from acdc_drake.scene.traversability import TraversabilityMap
+
+
+def backproject(depth: np.ndarray, K: np.ndarray, T_WC: np.ndarray, stride: int, max_depth: float) -> np.ndarray:
+    """World points (M, 3) of the valid pixels of a depth image on a
+    `stride` lattice."""
+    d = depth[::stride, ::stride]
+    v, u = np.mgrid[0 : depth.shape[0] : stride, 0 : depth.shape[1] : stride]
+    ok = np.isfinite(d) & (d > 0) & (d < max_depth)
+    z = d[ok]
+    x = (u[ok] - K[0, 2]) / K[0, 0] * z
+    y = (v[ok] - K[1, 2]) / K[1, 1] * z
+    p_C = np.stack([x, y, z], axis=1)
+    return p_C @ T_WC[:3, :3].T + T_WC[:3, 3]
+
+
+def grid_for_points(points: np.ndarray, resolution: float, pad_voxels: int = 2) -> tuple[np.ndarray, tuple[int, int, int]]:
+    lo = np.floor(points.min(0) / resolution) * resolution - pad_voxels * resolution
+    hi = points.max(0) + pad_voxels * resolution
+    shape = tuple(int(v) for v in np.ceil((hi - lo) / resolution).astype(int) + 1)
+    return lo, shape
+
+
+def fuse_traversability(
+    sequence: ScanSequence,
+    T_WC: np.ndarray,
+    config: MapConfig,
+    origin: np.ndarray | None = None,
+    shape: tuple[int, int, int] | None = None,
+    frames: list[int] | None = None,
+) -> TraversabilityMap:
+    """Voxel traversability map from depth images at the fused poses."""
+    frames = list(range(sequence.num_frames)) if frames is None else frames
+    res = config.voxel_size_m
+    depths = {i: sequence.read_depth(i) for i in frames}
+    if origin is None or shape is None:
+        pts = np.concatenate(
+            [backproject(depths[i], sequence.K, T_WC[i], 4 * config.pixel_stride, config.max_depth_m) for i in frames]
+        )
+        origin, shape = grid_for_points(pts, res)
+    origin = np.asarray(origin, dtype=float)
+    shape = tuple(int(s) for s in shape)
+    hits = np.zeros(shape, dtype=np.int32)
+    free_count = np.zeros(shape, dtype=np.int32)
+    idx = np.stack(np.meshgrid(*(np.arange(s) for s in shape), indexing="ij"), axis=-1).reshape(-1, 3)
+    centers = origin + (idx + 0.5) * res
+    K = sequence.K
+    H, W = sequence.height, sequence.width
+    flat_free = free_count.reshape(-1)
+    for i in frames:
+        depth = depths[i]
+        # Surface points -> hit counts.
+        pts = backproject(depth, K, T_WC[i], config.pixel_stride, config.max_depth_m)
+        vox = np.floor((pts - origin) / res).astype(int)
+        ok = np.all((vox >= 0) & (vox < np.array(shape)), axis=1)
+        np.add.at(hits, tuple(vox[ok].T), 1)
+        # Free space: voxel centres in front of the measured surface.
+        T_CW_R = T_WC[i][:3, :3].T
+        p_C = (centers - T_WC[i][:3, 3]) @ T_CW_R.T
+        z = p_C[:, 2]
+        front = (z > 0.1) & (z < config.max_depth_m)
+        sel = np.nonzero(front)[0]
+        u = np.round(K[0, 0] * p_C[sel, 0] / z[sel] + K[0, 2]).astype(int)
+        v = np.round(K[1, 1] * p_C[sel, 1] / z[sel] + K[1, 2]).astype(int)
+        inside = (u >= 0) & (u < W) & (v >= 0) & (v < H)
+        sel, u, v = sel[inside], u[inside], v[inside]
+        measured = depth[v, u]
+        seen_through = np.isfinite(measured) & (measured > 0) & (z[sel] < measured - config.free_margin_m)
+        flat_free[sel[seen_through]] += 1
+    occupied = ~((free_count >= config.min_free_observations) & (hits < config.min_surface_hits))
+    occupied[[0, -1], :, :] = True
+    occupied[:, [0, -1], :] = True
+    occupied[:, :, [0, -1]] = True
+    distance = ndimage.distance_transform_edt(~occupied).astype(np.float32) * res
+    return TraversabilityMap(origin=origin, resolution=float(res), occupied=occupied, distance_m=distance)
+
+
+def map_iou(estimate: TraversabilityMap, reference: TraversabilityMap) -> float:
+    """Intersection over union of the *free* (traversable) voxels of two
+    maps on the same grid."""
+    if estimate.shape != reference.shape or not np.allclose(estimate.origin, reference.origin):
+        raise ValueError("map_iou needs maps on the same grid")
+    a, b = estimate.free, reference.free
+    union = np.count_nonzero(a | b)
+    return float(np.count_nonzero(a & b) / union) if union else 1.0
+
+
+def tsdf_mesh(
+    sequence: ScanSequence,
+    T_WC: np.ndarray,
+    config: MapConfig,
+    bounds: tuple[np.ndarray, np.ndarray],
+    frames: list[int] | None = None,
+):
+    """Coloured triangle mesh (open3d) from a TSDF of the scan's RGB-D
+    frames at the fused poses, inside the box `bounds` = (lo, hi).
+
+    A uniform (dense) volume: open3d 0.19/0.20's hashed volumes
+    (ScalableTSDFVolume, VoxelBlockGrid) extract empty meshes on this CPU
+    build."""
+    import open3d as o3d
+
+    frames = list(range(0, sequence.num_frames, config.tsdf_frame_stride)) if frames is None else frames
+    lo, hi = (np.asarray(b, dtype=float) for b in bounds)
+    length = float(np.max(hi - lo))
+    volume = o3d.pipelines.integration.UniformTSDFVolume(
+        length=length,
+        resolution=int(np.ceil(length / config.tsdf_voxel_m)),
+        sdf_trunc=config.tsdf_truncation_m,
+        color_type=o3d.pipelines.integration.TSDFVolumeColorType.RGB8,
+        origin=lo.reshape(3, 1),
+    )
+    K = sequence.K
+    intr = o3d.camera.PinholeCameraIntrinsic(sequence.width, sequence.height, K[0, 0], K[1, 1], K[0, 2], K[1, 2])
+    for i in frames:
+        color = o3d.geometry.Image(np.ascontiguousarray(sequence.read_color(i)))
+        depth = sequence.read_depth(i)
+        depth[~np.isfinite(depth)] = 0.0
+        rgbd = o3d.geometry.RGBDImage.create_from_color_and_depth(
+            color,
+            o3d.geometry.Image(np.ascontiguousarray(depth.astype(np.float32))),
+            depth_scale=1.0,
+            depth_trunc=config.max_depth_m,
+            convert_rgb_to_intensity=False,
+        )
+        volume.integrate(rgbd, intr, np.linalg.inv(T_WC[i]))
+    mesh = volume.extract_triangle_mesh()
+    mesh = mesh.crop(o3d.geometry.AxisAlignedBoundingBox(lo, hi))
+    mesh.remove_unreferenced_vertices()
+    mesh.compute_vertex_normals()
+    return mesh

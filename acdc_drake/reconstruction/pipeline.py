@@ -1,0 +1,189 @@
+"""The reconstruction front end as one function: SfM -> pose graph ->
+traversability map (+ optional TSDF mesh), cached on disk.
+
+`reconstruct(sequence, config)` is the pure core the `ReconstructionFrontEnd`
+system calls; it can be called from a test or a script without a diagram.
+"""
+
+from __future__ import annotations
+
+import json
+import logging
+import tempfile
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from acdc_drake.errors import AcdcInputError
+from acdc_drake.reconstruction.cache import atomic_entry, config_hash, is_complete, reconstruction_cache_root
+from acdc_drake.reconstruction.config import ReconstructionConfig
+from acdc_drake.reconstruction.mapping import fuse_traversability, tsdf_mesh
+from acdc_drake.reconstruction.odometry import integrate_odometry
+from acdc_drake.reconstruction.pose_graph import fuse_poses
+from acdc_drake.reconstruction.sequence import ScanSequence
+from acdc_drake.reconstruction.sfm import run_sfm
+from acdc_drake.scene.traversability import TraversabilityMap
+
+log = logging.getLogger(__name__)
+
+
+@dataclass
+class GridSpec:
+    """The voxel grid to build the map on (e.g. the ground-truth map's)."""
+
+    origin: list[float]
+    shape: list[int]
+
+
+@dataclass
+class ReconstructionResult:
+    sequence: ScanSequence
+    T_WC: np.ndarray  # fused metric trajectory (N, 4, 4)
+    registered: np.ndarray  # bool (N,): SfM registered this frame
+    sfm_frames: np.ndarray  # indices of the frames given to SfM
+    traversability: TraversabilityMap
+    mesh_path: Path | None = None  # coloured TSDF mesh (PLY), if built
+    stats: dict = field(default_factory=dict)
+
+    @property
+    def registered_fraction(self) -> float:
+        """Fraction of the frames given to SfM that it registered."""
+        return float(self.registered[self.sfm_frames].mean())
+
+
+def _validate(sequence: ScanSequence, config: ReconstructionConfig) -> None:
+    n = sequence.num_frames
+    if n < config.min_frames:
+        raise AcdcInputError(
+            f"scan {sequence.name!r} has {n} frames; at least reconstruction.min_frames = {config.min_frames} are needed"
+        )
+    if sequence.odometry.shape != (n - 1, 4, 4):
+        raise AcdcInputError(
+            f"scan {sequence.name!r}: {n} frames need {n - 1} odometry steps, got {len(sequence.odometry)}"
+        )
+    if sequence.reference_T_WC is not None and len(sequence.reference_T_WC) != n:
+        raise AcdcInputError(
+            f"scan {sequence.name!r}: {n} frames but {len(sequence.reference_T_WC)} reference poses"
+        )
+    if sequence.depth_paths is None or len(sequence.depth_paths) != n:
+        raise AcdcInputError(f"scan {sequence.name!r}: the traversability map needs one depth image per frame")
+    if config.sfm.frame_stride < 1:
+        raise AcdcInputError("reconstruction.sfm.frame_stride must be >= 1")
+
+
+def cache_key(sequence: ScanSequence, config: ReconstructionConfig, grid: GridSpec | None, build_mesh: bool) -> str:
+    return f"{sequence.name}_{sequence.content_hash()}_" + config_hash(
+        config.sfm, config.pose_graph, config.map, config.odometry, config.min_registered_fraction, grid, build_mesh
+    )
+
+
+def reconstruct(
+    sequence: ScanSequence,
+    config: ReconstructionConfig,
+    grid: GridSpec | None = None,
+    build_mesh: bool = False,
+    use_cache: bool = True,
+) -> ReconstructionResult:
+    """Fused trajectory and traversability map (and mesh) of a scan,
+    computed once and cached under cache_dir()/reconstruction/<key>/."""
+    _validate(sequence, config)
+    entry = reconstruction_cache_root() / cache_key(sequence, config, grid, build_mesh)
+    if use_cache and is_complete(entry):
+        return _load(entry, sequence)
+    with atomic_entry(entry) as tmp:
+        result = _compute(sequence, config, grid, build_mesh, tmp)
+        _save(result, tmp)
+    return _load(entry, sequence)
+
+
+def _compute(sequence, config, grid, build_mesh, out_dir: Path) -> ReconstructionResult:
+    stats = {}
+    t0 = time.perf_counter()
+    n = sequence.num_frames
+    T_odo = integrate_odometry(sequence.T_W0, sequence.odometry)
+    sfm_frames = np.arange(0, n, config.sfm.frame_stride)
+    with tempfile.TemporaryDirectory(prefix="acdc_sfm_") as work:
+        models = run_sfm(
+            sequence.image_dir,
+            [sequence.image_names[i] for i in sfm_frames],
+            sequence.K,
+            Path(work),
+            config.sfm,
+            T_odo[sfm_frames, :3, 3],
+        )
+    # Back from SfM input indices to frame indices.
+    for m in models:
+        m.frame_poses = {int(sfm_frames[k]): T for k, T in m.frame_poses.items()}
+    t1 = time.perf_counter()
+    stats["sfm_seconds"] = t1 - t0
+    stats["sfm_model_sizes"] = [len(m.frame_poses) for m in models]
+    num_registered = len(set().union(*(m.frame_poses for m in models))) if models else 0
+    if num_registered < config.min_registered_fraction * len(sfm_frames):
+        raise AcdcInputError(
+            f"SfM registered only {num_registered} of {len(sfm_frames)} frames of scan {sequence.name!r} "
+            f"(reconstruction.min_registered_fraction = {config.min_registered_fraction}): the frames do not "
+            "overlap or are too textureless; record a slower, denser scan"
+        )
+    fusion = fuse_poses(sequence.odometry, sequence.T_W0, models, sequence.rate_hz, config.odometry, config.pose_graph)
+    t2 = time.perf_counter()
+    stats.update(
+        pose_graph_seconds=t2 - t1,
+        model_scales=fusion.model_scales,
+        num_sfm_factors=fusion.num_sfm_factors,
+        num_sfm_outliers=fusion.num_sfm_outliers,
+    )
+    tmap = fuse_traversability(
+        sequence,
+        fusion.T_WC,
+        config.map,
+        origin=None if grid is None else np.array(grid.origin),
+        shape=None if grid is None else tuple(grid.shape),
+    )
+    t3 = time.perf_counter()
+    stats["map_seconds"] = t3 - t2
+    mesh_path = None
+    if build_mesh:
+        import open3d as o3d
+
+        lo = tmap.origin
+        hi = tmap.origin + np.array(tmap.shape) * tmap.resolution
+        mesh = tsdf_mesh(sequence, fusion.T_WC, config.map, (lo, hi))
+        mesh_path = out_dir / "mesh.ply"
+        o3d.io.write_triangle_mesh(str(mesh_path), mesh)
+        stats["mesh_seconds"] = time.perf_counter() - t3
+        stats["mesh_triangles"] = len(mesh.triangles)
+    stats["seconds"] = time.perf_counter() - t0
+    return ReconstructionResult(
+        sequence=sequence,
+        T_WC=fusion.T_WC,
+        registered=fusion.registered,
+        sfm_frames=sfm_frames,
+        traversability=tmap,
+        mesh_path=mesh_path,
+        stats=stats,
+    )
+
+
+def _save(result: ReconstructionResult, out_dir: Path) -> None:
+    np.savez_compressed(
+        out_dir / "trajectory.npz", T_WC=result.T_WC, registered=result.registered, sfm_frames=result.sfm_frames
+    )
+    result.traversability.save(out_dir / "traversability.npz")
+    (out_dir / "stats.json").write_text(json.dumps(result.stats, indent=1))
+
+
+def _load(entry: Path, sequence: ScanSequence) -> ReconstructionResult:
+    with np.load(entry / "trajectory.npz") as data:
+        T_WC, registered, sfm_frames = data["T_WC"], data["registered"], data["sfm_frames"]
+    mesh = entry / "mesh.ply"
+    return ReconstructionResult(
+        sequence=sequence,
+        T_WC=T_WC,
+        registered=registered,
+        sfm_frames=sfm_frames,
+        traversability=TraversabilityMap.load(entry / "traversability.npz"),
+        mesh_path=mesh if mesh.exists() else None,
+        stats=json.loads((entry / "stats.json").read_text()),
+    )

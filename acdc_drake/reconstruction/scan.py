@@ -1,0 +1,325 @@
+"""A simulated human-like exploration scan of a scene.
+
+The "person" walks (A* on the 2-D free space of the traversability map, kept
+`path_clearance_m` from obstacles) from room to room, visiting every room
+and pausing in its middle to turn around once, then walks back to the start
+(which closes a loop for the SfM).  While walking, the head height wanders
+smoothly in [1.2, 1.8] m, the gaze swings side to side around the walking
+direction and tilts a little: coverage-oriented, not aesthetic, like the
+paper's VR-rig recording.  Frames are rendered at `rate_hz` with ground-truth
+poses; the odometry prior is simulated from those poses.
+"""
+
+from __future__ import annotations
+
+import heapq
+import math
+import shutil
+from pathlib import Path
+
+import numpy as np
+from scipy import ndimage
+
+from acdc_drake.errors import AcdcInputError
+from acdc_drake.reconstruction.config import OdometryConfig, ScanConfig
+from acdc_drake.reconstruction.odometry import simulate_odometry
+from acdc_drake.reconstruction.sequence import ScanSequence
+from acdc_drake.scene.camera import CameraIntrinsics, camera_pose
+from acdc_drake.scene.model import SceneModel
+from acdc_drake.scene.traversability import TraversabilityMap
+
+
+# A person squeezes through doorways with this much clearance at least.
+MIN_WALK_CLEARANCE_M = 0.2
+
+
+def planar_clearance(tmap: TraversabilityMap, z_lo: float = 0.15, z_hi: float = 1.9) -> np.ndarray:
+    """2-D (nx, ny) distance (m) to the nearest cell whose column from
+    `z_lo` to `z_hi` is blocked somewhere."""
+    k0 = max(int(math.floor((z_lo - tmap.origin[2]) / tmap.resolution)), 0)
+    k1 = min(int(math.ceil((z_hi - tmap.origin[2]) / tmap.resolution)), tmap.shape[2])
+    column_free = np.all(tmap.free[:, :, k0:k1], axis=2)
+    return ndimage.distance_transform_edt(column_free) * tmap.resolution
+
+
+def astar_2d(
+    free: np.ndarray, start: tuple[int, int], goal: tuple[int, int], penalty: np.ndarray | None = None
+) -> list[tuple[int, int]]:
+    """8-connected A* on a boolean grid, each step costing its length times
+    (1 + penalty of the cell entered); [] when the goal is unreachable."""
+    if not (free[start] and free[goal]):
+        return []
+    moves = [(dx, dy, math.hypot(dx, dy)) for dx in (-1, 0, 1) for dy in (-1, 0, 1) if dx or dy]
+    g = {start: 0.0}
+    parent = {start: None}
+    frontier = [(0.0, start)]
+    while frontier:
+        _, cell = heapq.heappop(frontier)
+        if cell == goal:
+            path = []
+            while cell is not None:
+                path.append(cell)
+                cell = parent[cell]
+            return path[::-1]
+        for dx, dy, cost in moves:
+            nb = (cell[0] + dx, cell[1] + dy)
+            if not (0 <= nb[0] < free.shape[0] and 0 <= nb[1] < free.shape[1]) or not free[nb]:
+                continue
+            new_g = g[cell] + cost * (1.0 + (penalty[nb] if penalty is not None else 0.0))
+            if new_g < g.get(nb, math.inf):
+                g[nb] = new_g
+                parent[nb] = cell
+                heapq.heappush(frontier, (new_g + math.hypot(goal[0] - nb[0], goal[1] - nb[1]), nb))
+    return []
+
+
+def room_stand_cell(free: np.ndarray, tmap: TraversabilityMap, room) -> tuple[int, int] | None:
+    """The walkable cell of a room closest to its centre (None if none)."""
+    ix, iy = np.nonzero(free)
+    cx = tmap.origin[0] + (ix + 0.5) * tmap.resolution
+    cy = tmap.origin[1] + (iy + 0.5) * tmap.resolution
+    inside = (cx > room.xy_min[0]) & (cx < room.xy_max[0]) & (cy > room.xy_min[1]) & (cy < room.xy_max[1])
+    if not np.any(inside):
+        return None
+    c = room.center
+    d = np.hypot(cx[inside] - c[0], cy[inside] - c[1])
+    k = int(np.argmin(d))
+    return int(ix[inside][k]), int(iy[inside][k])
+
+
+def plan_walk(scene: SceneModel, tmap: TraversabilityMap, config: ScanConfig) -> tuple[np.ndarray, list[tuple[int, str]]]:
+    """Waypoint polyline (M, 2) through every room and back to the start,
+    and the polyline indices where the walker stands in a room."""
+    clearance = planar_clearance(tmap)
+    free = clearance >= MIN_WALK_CLEARANCE_M
+    # Prefer `path_clearance_m` from obstacles; squeeze closer only where
+    # a doorway demands it.
+    penalty = 20.0 * np.clip(config.path_clearance_m - clearance, 0.0, None) / max(config.path_clearance_m, 1e-6)
+    comfortable = clearance >= config.path_clearance_m
+    labels, _ = ndimage.label(free)
+    stands = {}
+    for room in scene.rooms:
+        cell = room_stand_cell(comfortable, tmap, room) or room_stand_cell(free, tmap, room)
+        if cell is not None:
+            stands[room.name] = cell
+    if not stands:
+        raise AcdcInputError(f"scene {scene.name!r} has no walkable floor for a scan")
+    # Keep the connected component holding most rooms; rooms outside it
+    # cannot be walked to.
+    comp = max(set(labels[c] for c in stands.values()), key=lambda l: sum(labels[c] == l for c in stands.values()))
+    unreachable = [r for r, c in stands.items() if labels[c] != comp]
+    missing = [r.name for r in scene.rooms if r.name not in stands] + unreachable
+    if missing:
+        raise AcdcInputError(
+            f"scan of {scene.name!r} cannot walk into rooms {missing} (no path with {MIN_WALK_CLEARANCE_M} m "
+            "clearance): the scene's doorways are too narrow for a handheld scan"
+        )
+    # Greedy nearest-room tour from the first room, by walking distance.
+    order = [scene.rooms[0].name]
+    remaining = [r.name for r in scene.rooms[1:]]
+    legs = []
+    while remaining:
+        here = stands[order[-1]]
+        best = None
+        for name in remaining:
+            path = astar_2d(free, here, stands[name], penalty)
+            if path and (best is None or len(path) < len(best[1])):
+                best = (name, path)
+        order.append(best[0])
+        remaining.remove(best[0])
+        legs.append(best[1])
+    legs.append(astar_2d(free, stands[order[-1]], stands[order[0]], penalty))
+    cells = [stands[order[0]]]
+    stops = [(0, order[0])]
+    for leg, name in zip(legs, order[1:] + [None]):
+        cells.extend(leg[1:])
+        if name is not None:
+            stops.append((len(cells) - 1, name))
+    xy = tmap.origin[:2] + (np.array(cells, dtype=float) + 0.5) * tmap.resolution
+    return xy, stops
+
+
+def _smooth_noise(rng, n: int, sigma_samples: float) -> np.ndarray:
+    """Zero-mean, unit-std smooth random signal."""
+    x = ndimage.gaussian_filter1d(rng.normal(size=n + 8 * int(sigma_samples)), sigma_samples, mode="wrap")
+    x = x[: n]
+    return (x - x.mean()) / (x.std() + 1e-12)
+
+
+def scan_trajectory(scene: SceneModel, tmap: TraversabilityMap, config: ScanConfig) -> np.ndarray:
+    """Camera poses T_WC (N, 4, 4) of the scan at `config.rate_hz`."""
+    rng = np.random.default_rng(config.seed)
+    xy, stops = plan_walk(scene, tmap, config)
+    dt = 1.0 / config.rate_hz
+    # Resample the polyline at walking speed, inserting a turn on the spot
+    # at every room stop.
+    seg = np.linalg.norm(np.diff(xy, axis=0), axis=1)
+    s_cum = np.concatenate([[0.0], np.cumsum(seg)])
+    stop_s = {float(s_cum[i]): name for i, name in stops}
+    step = config.walking_speed_mps * dt
+    positions, pan = [], []
+    s = 0.0
+    pan_frames = int(round(config.room_pan_s * config.rate_hz))
+    pending = sorted(stop_s)
+    while s <= s_cum[-1]:
+        while pending and pending[0] <= s:
+            p = np.array([np.interp(pending[0], s_cum, xy[:, 0]), np.interp(pending[0], s_cum, xy[:, 1])])
+            for k in range(pan_frames):
+                positions.append(p)
+                pan.append((k + 1) / pan_frames)
+            pending.pop(0)
+        positions.append(np.array([np.interp(s, s_cum, xy[:, 0]), np.interp(s, s_cum, xy[:, 1])]))
+        pan.append(0.0)
+        s += step
+    P = np.array(positions)
+    pan = np.array(pan)
+    n = len(P)
+    # Smooth the walk (corners of the grid path become curves).
+    P = ndimage.gaussian_filter1d(P, sigma=0.6 * config.rate_hz, axis=0, mode="nearest")
+    # Heading: walking direction, smoothed; held during pans.
+    vel = np.gradient(P, axis=0)
+    heading = np.zeros(n)
+    last = 0.0
+    for i in range(n):
+        if np.linalg.norm(vel[i]) > 0.2 * step:
+            last = math.atan2(vel[i, 1], vel[i, 0])
+        heading[i] = last
+    heading = ndimage.gaussian_filter1d(np.unwrap(heading), sigma=1.0 * config.rate_hz, mode="nearest")
+    # The pan: one full turn, eased in and out, accumulated across stops.
+    pan_angle = np.zeros(n)
+    turns = 0.0
+    for i in range(n):
+        if pan[i] > 0:
+            eased = 0.5 - 0.5 * math.cos(math.pi * pan[i])
+            pan_angle[i] = turns + 2 * math.pi * eased
+            if pan[i] == 1.0:
+                turns += 2 * math.pi
+        else:
+            pan_angle[i] = turns
+    t = np.arange(n) * dt
+    phase = rng.uniform(0, 2 * math.pi)
+    look = np.radians(config.look_around_deg) * np.sin(2 * math.pi * t / config.look_around_period_s + phase)
+    look *= pan == 0  # no look-around while turning on the spot
+    look = ndimage.gaussian_filter1d(look, sigma=0.5 * config.rate_hz, mode="nearest")
+    yaw = heading + pan_angle + look
+    mid = 0.5 * (config.head_height_min_m + config.head_height_max_m)
+    half = 0.5 * (config.head_height_max_m - config.head_height_min_m)
+    z = mid + 0.8 * half * np.tanh(_smooth_noise(rng, n, 3.0 * config.rate_hz))
+    pitch = np.radians(config.pitch_mean_deg) + np.radians(config.pitch_amplitude_deg) * np.tanh(
+        _smooth_noise(rng, n, 1.5 * config.rate_hz)
+    )
+    floor = np.array([(scene.room_at(p).floor_z if scene.room_at(p) else 0.0) for p in P])
+    T = np.stack(
+        [camera_pose(P[i, 0], P[i, 1], floor[i] + z[i], yaw[i], pitch[i]).GetAsMatrix4() for i in range(n)]
+    )
+    return T
+
+
+def render_scan(
+    scene: SceneModel,
+    T_WC: np.ndarray,
+    out_dir: Path,
+    intrinsics: CameraIntrinsics,
+    renderer=None,
+    progress=None,
+) -> tuple[list[str], list[Path]]:
+    """Render colour (JPEG, quality 95) and depth (16-bit PNG, mm) of every
+    pose into out_dir/image and out_dir/depth; returns the names and depth
+    paths."""
+    import cv2
+    from pydrake.math import RigidTransform
+
+    if renderer is None:
+        from acdc_drake.scene.renderer import SceneRenderer
+
+        renderer = SceneRenderer(scene, intrinsics)
+    img_dir, depth_dir = Path(out_dir) / "image", Path(out_dir) / "depth"
+    for d in (img_dir, depth_dir):
+        if d.exists():
+            shutil.rmtree(d)
+        d.mkdir(parents=True)
+    names, depth_paths = [], []
+    for i, T in enumerate(T_WC):
+        X = RigidTransform(T)
+        rgb = renderer.render_color(X)
+        depth = renderer.render_depth(X)
+        name = f"{i:05d}.jpg"
+        cv2.imwrite(str(img_dir / name), rgb[:, :, ::-1], [cv2.IMWRITE_JPEG_QUALITY, 95])
+        mm = np.where(np.isfinite(depth), np.clip(depth * 1000.0, 0, 65535), 0).astype(np.uint16)
+        dpath = depth_dir / f"{i:05d}.png"
+        cv2.imwrite(str(dpath), mm)
+        names.append(name)
+        depth_paths.append(dpath)
+        if progress:
+            progress(i, len(T_WC))
+    return names, depth_paths
+
+
+def simulate_scan(
+    scene: SceneModel,
+    tmap: TraversabilityMap,
+    out_dir: Path,
+    scan_config: ScanConfig,
+    odometry_config: OdometryConfig,
+    intrinsics: CameraIntrinsics | None = None,
+    renderer=None,
+    max_frames: int | None = None,
+) -> ScanSequence:
+    """Plan, render and package a simulated scan (ground-truth poses kept
+    as the reference; odometry simulated from them)."""
+    intrinsics = intrinsics or CameraIntrinsics()
+    T_WC = scan_trajectory(scene, tmap, scan_config)
+    if max_frames is not None:
+        T_WC = T_WC[:max_frames]
+    names, depth_paths = render_scan(scene, T_WC, out_dir, intrinsics, renderer)
+    return ScanSequence(
+        name=f"{scene.name}_scan",
+        image_dir=Path(out_dir) / "image",
+        image_names=names,
+        K=intrinsics.K(),
+        width=intrinsics.width,
+        height=intrinsics.height,
+        rate_hz=scan_config.rate_hz,
+        odometry=simulate_odometry(T_WC, scan_config.rate_hz, odometry_config),
+        T_W0=T_WC[0].copy(),
+        reference_T_WC=T_WC,
+        depth_paths=depth_paths,
+        depth_scale=1000.0,
+    )
+
+
+def load_or_simulate_scan(
+    scene: SceneModel,
+    tmap: TraversabilityMap,
+    scan_config: ScanConfig,
+    odometry_config: OdometryConfig,
+    intrinsics: CameraIntrinsics | None = None,
+    renderer=None,
+) -> ScanSequence:
+    """The scene's simulated scan, rendered once and cached under
+    cache_dir()/reconstruction/scans/<scene hash>_<config hash>/."""
+    from acdc_drake.reconstruction.cache import atomic_entry, config_hash, is_complete, reconstruction_cache_root
+
+    intrinsics = intrinsics or CameraIntrinsics()
+    key = f"{scene.name}_{scene.content_hash()}_{config_hash(scan_config, intrinsics)}"
+    entry = reconstruction_cache_root() / "scans" / key
+    if not is_complete(entry):
+        with atomic_entry(entry) as tmp:
+            seq = simulate_scan(scene, tmap, tmp, scan_config, odometry_config, intrinsics, renderer)
+            np.save(tmp / "T_WC.npy", seq.reference_T_WC)
+    T_WC = np.load(entry / "T_WC.npy")
+    names = sorted(p.name for p in (entry / "image").iterdir())
+    return ScanSequence(
+        name=f"{scene.name}_scan",
+        image_dir=entry / "image",
+        image_names=names,
+        K=intrinsics.K(),
+        width=intrinsics.width,
+        height=intrinsics.height,
+        rate_hz=scan_config.rate_hz,
+        odometry=simulate_odometry(T_WC, scan_config.rate_hz, odometry_config),
+        T_W0=T_WC[0].copy(),
+        reference_T_WC=T_WC,
+        depth_paths=[entry / "depth" / n.replace(".jpg", ".png") for n in names],
+        depth_scale=1000.0,
+    )

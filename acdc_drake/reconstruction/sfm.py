@@ -1,0 +1,138 @@
+"""pycolmap structure-from-motion on a scan (CPU).
+
+SIFT features, matching of each frame with its next few frames plus
+vocabulary-free loop pairs (keyframes that the odometry prior places near
+each other), then incremental mapping with the known intrinsics.  The
+result is one or more SfM models, each in its own arbitrary similarity
+frame; the pose graph fixes scale and gauge with the odometry.
+"""
+
+from __future__ import annotations
+
+import logging
+import shutil
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from acdc_drake.reconstruction.config import SfmConfig
+from acdc_drake.reconstruction.geometry import invert
+
+log = logging.getLogger(__name__)
+
+
+@dataclass
+class SfmModel:
+    """Poses T_MC (camera-to-model, 4x4) of the frames one SfM model registered."""
+
+    frame_poses: dict[int, np.ndarray]
+    num_points: int
+    focal_px: float
+
+
+def candidate_pairs(num_frames: int, positions: np.ndarray | None, config: SfmConfig) -> list[tuple[int, int]]:
+    """Frame pairs to match: sequential (each frame with its next
+    `sequential_overlap`) plus keyframe loop pairs that the odometry
+    positions place within `loop_max_distance_m`."""
+    pairs = set()
+    for i in range(num_frames):
+        for d in range(1, config.sequential_overlap + 1):
+            if i + d < num_frames:
+                pairs.add((i, i + d))
+    if config.loop_keyframe_stride > 0 and positions is not None:
+        keys = np.arange(0, num_frames, config.loop_keyframe_stride)
+        P = np.asarray(positions)[keys]
+        dist = np.linalg.norm(P[:, None] - P[None], axis=-1)
+        for a in range(len(keys)):
+            for b in range(a + 1, len(keys)):
+                if keys[b] - keys[a] >= config.loop_min_index_gap and dist[a, b] <= config.loop_max_distance_m:
+                    pairs.add((int(keys[a]), int(keys[b])))
+    return sorted(pairs)
+
+
+def run_sfm(
+    image_dir: Path,
+    image_names: list[str],
+    K: np.ndarray,
+    workdir: Path,
+    config: SfmConfig,
+    odometry_positions: np.ndarray | None = None,
+) -> list[SfmModel]:
+    """Reconstruct the frames; returns the SfM models, largest first (empty
+    when nothing could be registered).  `workdir` is scratch space."""
+    import pycolmap
+
+    workdir = Path(workdir)
+    if workdir.exists():
+        shutil.rmtree(workdir)
+    workdir.mkdir(parents=True)
+    database = workdir / "database.db"
+
+    reader = pycolmap.ImageReaderOptions()
+    if config.refine_focal_length:
+        reader.camera_model = "SIMPLE_PINHOLE"
+        reader.camera_params = f"{K[0, 0]},{K[0, 2]},{K[1, 2]}"
+    else:
+        reader.camera_model = "PINHOLE"
+        reader.camera_params = f"{K[0, 0]},{K[1, 1]},{K[0, 2]},{K[1, 2]}"
+    extraction = pycolmap.FeatureExtractionOptions()
+    extraction.use_gpu = False
+    extraction.num_threads = config.num_threads
+    extraction.sift.max_num_features = config.max_num_features
+    extraction.sift.first_octave = config.first_octave
+    pycolmap.extract_features(
+        database,
+        image_dir,
+        image_names=list(image_names),
+        camera_mode=pycolmap.CameraMode.SINGLE,
+        reader_options=reader,
+        extraction_options=extraction,
+        device=pycolmap.Device.cpu,
+    )
+
+    pairs = candidate_pairs(len(image_names), odometry_positions, config)
+    pair_file = workdir / "pairs.txt"
+    pair_file.write_text("".join(f"{image_names[a]} {image_names[b]}\n" for a, b in pairs))
+    matching = pycolmap.FeatureMatchingOptions()
+    matching.use_gpu = False
+    matching.num_threads = config.num_threads
+    pairing = pycolmap.ImportedPairingOptions()
+    pairing.match_list_path = str(pair_file)
+    pycolmap.match_image_pairs(database, matching_options=matching, pairing_options=pairing, device=pycolmap.Device.cpu)
+
+    mapping = pycolmap.IncrementalPipelineOptions()
+    mapping.num_threads = config.num_threads
+    mapping.extract_colors = False
+    mapping.random_seed = 0
+    mapping.ba_refine_focal_length = config.refine_focal_length
+    mapping.ba_refine_extra_params = False
+    mapping.mapper.abs_pose_refine_focal_length = config.refine_focal_length
+    mapping.mapper.abs_pose_refine_extra_params = False
+    mapping.ba_local_max_num_iterations = config.ba_local_max_iterations
+    mapping.ba_global_max_num_iterations = config.ba_global_max_iterations
+    mapping.ba_global_frames_ratio = config.ba_global_frames_ratio
+    mapping.ba_local_max_refinements = 1
+    mapping.ba_global_max_refinements = 1
+    mapping.min_model_size = 5
+    reconstructions = pycolmap.incremental_mapping(database, image_dir, workdir / "sparse", options=mapping)
+
+    index_of = {name: i for i, name in enumerate(image_names)}
+    models = []
+    for rec in reconstructions.values():
+        poses = {}
+        for image in rec.images.values():
+            if image.has_pose and image.name in index_of:
+                poses[index_of[image.name]] = invert(_as_4x4(image.cam_from_world().matrix()))
+        if poses:
+            focal = float(next(iter(rec.cameras.values())).params[0])
+            models.append(SfmModel(frame_poses=poses, num_points=rec.num_points3D(), focal_px=focal))
+    models.sort(key=lambda m: -len(m.frame_poses))
+    log.info("SfM: %d models, sizes %s", len(models), [len(m.frame_poses) for m in models])
+    return models
+
+
+def _as_4x4(M: np.ndarray) -> np.ndarray:
+    T = np.eye(4)
+    T[:3, :4] = M
+    return T
