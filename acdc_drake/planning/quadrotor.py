@@ -32,25 +32,47 @@ class QuadrotorModel:
     arm_length_m: float = 0.15
     arm_angle_deg: float = 45.0  # angle of the arms from the body x axis
     torque_coefficient: float = 0.05  # yaw torque per newton of rotor thrust (m)
+    # Explicit rotor layout (body x, y per rotor) and spin signs; when empty
+    # the rotors sit at arm_length_m along angles +b, 180-b, 180+b, -b.
+    rotor_positions: tuple = ()
+    rotor_spin: tuple = (1.0, -1.0, 1.0, -1.0)
 
     def allocation(self) -> np.ndarray:
-        """4x4 matrix A with [collective thrust; tau_x; tau_y; tau_z] = A @ rotor_thrusts.
-
-        Rotors sit at angles +b, 180-b, 180+b, -b from body x (b = arm
-        angle); diagonal pairs spin the same way.
-        """
-        b = np.deg2rad(self.arm_angle_deg)
-        angles = np.array([b, np.pi - b, np.pi + b, -b])
-        x = self.arm_length_m * np.cos(angles)
-        y = self.arm_length_m * np.sin(angles)
-        spin = np.array([1.0, -1.0, 1.0, -1.0])
+        """4x4 matrix A with [collective thrust; tau_x; tau_y; tau_z] = A @ rotor_thrusts."""
+        if len(self.rotor_positions):
+            r = np.asarray(self.rotor_positions, dtype=float)
+            x, y = r[:, 0], r[:, 1]
+        else:
+            b = np.deg2rad(self.arm_angle_deg)
+            angles = np.array([b, np.pi - b, np.pi + b, -b])
+            x = self.arm_length_m * np.cos(angles)
+            y = self.arm_length_m * np.sin(angles)
+        spin = np.asarray(self.rotor_spin, dtype=float)
         return np.vstack([np.ones(4), y, -x, self.torque_coefficient * spin])
+
+
+def model_from_vehicle(vehicle) -> QuadrotorModel:
+    """The planner's model of a `control.vehicle.VehicleParams` (the vehicle
+    files under models/vehicle/ that the controller flies)."""
+    return QuadrotorModel(
+        mass_kg=vehicle.mass_kg,
+        gravity=vehicle.gravity_m_s2,
+        inertia=tuple(vehicle.inertia_kgm2),
+        arm_length_m=vehicle.arm_length_m,
+        torque_coefficient=vehicle.torque_coefficient_m,
+        rotor_positions=tuple(tuple(r) for r in vehicle.rotor_positions_m),
+        rotor_spin=tuple(vehicle.rotor_spin),
+    )
 
 
 def load_cpc_quadrotor(path) -> tuple[QuadrotorModel, dict]:
     """Read a TOGT/CPC quadrotor file (`cpc_quad.yaml`).  Returns the model
     and its limits: rotor thrust [thrust_min, thrust_max] (N) and the body
-    rate limits omega_max (rad/s, per body axis)."""
+    rate limits omega_max (rad/s, per body axis).
+
+    As TOGT's own loader does, the rotor lever arms come from armLength and
+    beta (l sin(beta), l cos(beta) = 0.106 m), not from the T_bm matrix in
+    the file's comment (0.15 m)."""
     import yaml
 
     path = Path(path)

@@ -39,6 +39,7 @@ from pydrake.autodiffutils import ExtractGradient, ExtractValue, InitializeAutoD
 from pydrake.solvers import IpoptSolver, MathematicalProgram, SnoptSolver, SolverOptions, Solve
 
 from acdc_drake.errors import AcdcInputError, AcdcSolverError
+from acdc_drake.planning.config import SolverConfig
 from acdc_drake.planning.polynomial import (
     HERMITE_TO_BEZIER,
     KNOT_ORDERS,
@@ -82,6 +83,9 @@ class TraversalProblem:
     yaw: float = 0.0  # yaw held during the optimisation
     chart: str = "zxy"  # attitude chart the yaw refers to (see quadrotor.flat_to_inputs)
     min_durations: np.ndarray | None = None  # per-piece lower bounds (s)
+    # (piece indices, seconds): the pieces together last at least that long
+    # (used to keep the yaw rate within its limit between waypoints).
+    leg_min_durations: list = field(default_factory=list)
 
     @property
     def num_pieces(self) -> int:
@@ -97,22 +101,6 @@ class TraversalResult:
     max_violation_ratio: float  # at check_rate_hz, over the hard limits
     warm_start_duration: float
     attempts: list = field(default_factory=list)
-
-
-@dataclass
-class PlannerOptions:
-    solver: str = "ipopt"
-    samples_per_piece: int = 12
-    constraint_margin: float = 0.01
-    smoothness_weight: float = 0.0
-    max_iterations: int = 600
-    tolerance: float = 1e-6
-    min_piece_s: float = 0.02
-    max_piece_s: float = 60.0
-    warm_start_speed_mps: float = 1.0
-    refine_rounds: int = 3
-    retries: int = 2
-    check_rate_hz: float = 1000.0
 
 
 _COMPLEX_STEP = 1e-30
@@ -345,6 +333,11 @@ def _jerk_cost_function(K, weight, scale):
     return function
 
 
+def _time_scaled(traj: PiecewiseHermite, lam: float) -> PiecewiseHermite:
+    """The same path flown lam times slower."""
+    return PiecewiseHermite(traj.knots * (1.0 / lam) ** np.arange(4)[None, :, None], traj.durations * lam)
+
+
 def violation_ratio(values: np.ndarray, lower: np.ndarray, upper: np.ndarray, scale: np.ndarray) -> float:
     """Largest violation of lower <= values <= upper, over each row's scale."""
     over = np.maximum(values - upper, 0.0)
@@ -355,9 +348,9 @@ def violation_ratio(values: np.ndarray, lower: np.ndarray, upper: np.ndarray, sc
 
 
 class TimeOptimalPlanner:
-    def __init__(self, model: QuadrotorModel, limits: DynamicLimits, options: PlannerOptions | None = None):
+    def __init__(self, model: QuadrotorModel, limits: DynamicLimits, options: SolverConfig | None = None):
         self.model, self.limits = model, limits
-        self.options = options or PlannerOptions()
+        self.options = options or SolverConfig()
         if self.options.solver not in ("ipopt", "snopt"):
             raise AcdcInputError(f"planning.solver.solver = {self.options.solver!r}: choose 'ipopt' or 'snopt'")
         self._check_hover_feasible()
@@ -456,27 +449,41 @@ class TimeOptimalPlanner:
         return evaluate_limits(traj, self.model, self.limits, self.options.check_rate_hz, yaw=problem.yaw,
                                chart=chart)["violation_ratio"]
 
-    def feasible_warm_start(self, problem: TraversalProblem):
-        """Slow a min-snap allocation down until it meets every limit at the samples."""
-        K = problem.num_pieces
+    def feasible_warm_start(self, problem: TraversalProblem) -> PiecewiseHermite:
+        """A minimum-snap QP for a distance-proportional time allocation, then
+        the fastest uniform time scaling of it that meets every limit (the
+        minimum-snap solution of a uniformly scaled allocation is the scaled
+        solution, so one QP suffices)."""
         dist = np.linalg.norm(np.diff(problem.knot_guess, axis=0), axis=1)
-        T = np.maximum(dist / self.options.warm_start_speed_mps, 0.2)
+        T = np.maximum(dist / self.options.warm_start_speed_mps, 0.05)
+        knots = self.warm_start_qp(problem, T)
+        base = PiecewiseHermite(knots, T)
+        # Slowest scale the time bounds require.
+        floor = self.options.min_piece_s / T.min()
         if problem.min_durations is not None:
-            T = np.maximum(T, problem.min_durations)
-        dyn = DynamicsEvaluator(self.model, self.limits, K, self.options.samples_per_piece * 2,
-                                problem.yaw, self.options.constraint_margin, problem.chart)
-        for _ in range(40):
-            knots = self.warm_start_qp(problem, T)
-            val, _ = dyn.evaluate(knots, T, False)
-            if violation_ratio(val, dyn.lower, dyn.upper, np.ones_like(val)) == 0.0:
-                traj = PiecewiseHermite(knots, T.copy())
-                if self._dense_check(traj, problem) == 0.0:
-                    return traj
-            T = T * 1.3
-        raise AcdcSolverError(
-            "no feasible warm start: even a 3000x slowed-down minimum-snap trajectory breaks a limit; "
-            "the limits (rotor thrusts, body rates, speed, acceleration) are too tight for this vehicle"
-        )
+            floor = max(floor, float(np.max(problem.min_durations / T)))
+        for pieces, seconds in problem.leg_min_durations:
+            floor = max(floor, seconds / T[pieces].sum())
+        feasible = lambda lam: self._dense_check(_time_scaled(base, lam), problem) == 0.0  # noqa: E731
+        hi = max(1.0, floor)
+        while not feasible(hi):
+            hi *= 2.0
+            if hi > 1e4:
+                raise AcdcSolverError(
+                    "no feasible warm start: even a very slow minimum-snap trajectory breaks a limit; the "
+                    "limits (rotor thrusts, body rates, speed, acceleration) are too tight for this vehicle"
+                )
+        lo = hi / 2.0
+        while lo > floor and feasible(lo):
+            hi, lo = lo, lo / 2.0
+        lo = max(lo, floor)
+        while hi / lo - 1.0 > 0.01:
+            mid = np.sqrt(lo * hi)
+            if feasible(mid):
+                hi = mid
+            else:
+                lo = mid
+        return _time_scaled(base, hi)
 
     # ----- the nonlinear program ------------------------------------------
     def _solve_nlp(self, problem, start: PiecewiseHermite, samples: int, margin: float):
@@ -499,6 +506,8 @@ class TimeOptimalPlanner:
         if problem.min_durations is not None:
             tmin = np.maximum(tmin, problem.min_durations)
         prog.AddBoundingBoxConstraint(tmin, np.full(K, o.max_piece_s), Tv)
+        for pieces, seconds in problem.leg_min_durations:
+            prog.AddLinearConstraint(np.ones((1, len(pieces))), [seconds], [np.inf], Tv[list(pieces)])
         if self.limits.speed_max > 0:
             v = self.limits.speed_max / datum_scale[1]
             prog.AddBoundingBoxConstraint(-v, v, X[:, 1].reshape(-1))

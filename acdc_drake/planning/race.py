@@ -1,0 +1,65 @@
+"""Race tracks (TOGT format): start -> gates -> end, at rest at both ends,
+with the CPC quadrotor's physical limits.
+
+Racing uses the non-spinning attitude chart (`quadrotor.transport_bounds`):
+the vehicle never rotates about its thrust axis, which has no singularity
+except free fall, so flips and split-S manoeuvres are fine; the rotor-thrust
+and body-rate limits are enforced through sufficient bounds that hold for
+every heading, and checked exactly at 1 kHz afterwards.
+"""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+
+from acdc_drake.planning.config import SolverConfig
+from acdc_drake.planning.quadrotor import QuadrotorModel
+from acdc_drake.planning.racetrack import RaceTrack
+from acdc_drake.planning.time_optimal import DynamicLimits, TimeOptimalPlanner, TraversalProblem
+from acdc_drake.planning.tour import PlannedTrajectory
+
+
+def race_problem(track: RaceTrack, pieces_per_segment: int = 1) -> tuple[TraversalProblem, list[int]]:
+    """The traversal problem of a track and the knot index of every crossing."""
+    sets, regions, guess, crossing_knots = [[]], [], [track.start], []
+    for gate in track.gates:
+        for ci, crossing in enumerate(gate.crossings):
+            in_tunnel = gate.tunnel is not None and ci > 0
+            n = 1 if in_tunnel else pieces_per_segment
+            p0, p1 = guess[-1], crossing.center
+            for q in range(1, n):
+                sets.append([])
+                regions.append(None)
+                guess.append(p0 + (p1 - p0) * q / n)
+            regions.append(gate.tunnel if in_tunnel else None)
+            sets.append([crossing])
+            guess.append(np.asarray(p1, dtype=float))
+            crossing_knots.append(len(guess) - 1)
+    p0 = guess[-1]
+    for q in range(1, pieces_per_segment):
+        sets.append([])
+        regions.append(None)
+        guess.append(p0 + (track.end - p0) * q / pieces_per_segment)
+    regions.append(None)
+    sets.append([])
+    guess.append(track.end)
+    problem = TraversalProblem(track.start, track.end, sets, regions, np.array(guess), chart="transport")
+    return problem, crossing_knots
+
+
+def plan_race(track: RaceTrack, model: QuadrotorModel, limits: DynamicLimits, solver: SolverConfig,
+              pieces_per_segment: int = 1) -> PlannedTrajectory:
+    t0 = time.perf_counter()
+    problem, crossing_knots = race_problem(track, pieces_per_segment)
+    result = TimeOptimalPlanner(model, limits, solver).solve(problem)
+    traj = result.trajectory
+    plan = PlannedTrajectory(
+        position=traj, yaw=None, model=model, limits=limits, chart="transport",
+        pass_times=traj.breaks[crossing_knots], solve_s=result.solve_s, plan_s=0.0, optimal=result.optimal,
+        status=result.status, warm_start_duration=result.warm_start_duration, gates=track.gates,
+        piece_box=[-1] * problem.num_pieces,
+    )
+    plan.plan_s = time.perf_counter() - t0
+    return plan

@@ -1,0 +1,54 @@
+"""The TrajectoryPlanner LeafSystem: ordered waypoints in, Drake
+PiecewisePolynomial position and yaw trajectories out.  It plans once per
+distinct input (a cache entry that depends only on the waypoint port)."""
+
+from __future__ import annotations
+
+from pydrake.common.value import AbstractValue
+from pydrake.systems.framework import LeafSystem, ValueProducer
+from pydrake.trajectories import PiecewisePolynomial
+
+from acdc_drake.planning.config import PlannerConfig
+from acdc_drake.planning.tour import PlannedTrajectory, plan_tour
+
+
+class TrajectoryPlanner(LeafSystem):
+    """Input `waypoints` (list[Waypoint]); outputs `position_trajectory`
+    (3x1 PiecewisePolynomial, m), `yaw_trajectory` (1x1, rad) and `plan`
+    (the PlannedTrajectory with corridor, timing and status)."""
+
+    def __init__(self, tmap, config: PlannerConfig | None = None):
+        super().__init__()
+        self._tmap = tmap
+        self._config = config or PlannerConfig()
+        self._waypoints_port = self.DeclareAbstractInputPort("waypoints", AbstractValue.Make([]))
+        self._plan_cache = self.DeclareCacheEntry(
+            "plan",
+            ValueProducer(allocate=lambda: AbstractValue.Make(None), calc=self._calc_plan),
+            {self._waypoints_port.ticket()},
+        )
+        ticket = {self._plan_cache.ticket()}
+        self.DeclareAbstractOutputPort("position_trajectory", lambda: AbstractValue.Make(PiecewisePolynomial()),
+                                       self._calc_position, prerequisites_of_calc=ticket)
+        self.DeclareAbstractOutputPort("yaw_trajectory", lambda: AbstractValue.Make(PiecewisePolynomial()),
+                                       self._calc_yaw, prerequisites_of_calc=ticket)
+        self.DeclareAbstractOutputPort("plan", lambda: AbstractValue.Make(None), self._calc_planned,
+                                       prerequisites_of_calc=ticket)
+        self.plans_computed = 0  # how often the planner really ran (for tests)
+
+    def _calc_plan(self, context, value):
+        waypoints = self._waypoints_port.Eval(context)
+        self.plans_computed += 1
+        value.set_value(plan_tour(list(waypoints), self._tmap, self._config))
+
+    def _plan(self, context) -> PlannedTrajectory:
+        return self._plan_cache.Eval(context)
+
+    def _calc_position(self, context, output):
+        output.set_value(self._plan(context).position_trajectory())
+
+    def _calc_yaw(self, context, output):
+        output.set_value(self._plan(context).yaw_trajectory())
+
+    def _calc_planned(self, context, output):
+        output.set_value(self._plan(context))

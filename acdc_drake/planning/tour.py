@@ -1,0 +1,237 @@
+"""Indoor tours: waypoints -> A* -> shortcut polyline -> corridor boxes ->
+time-optimal trajectory inside the boxes -> yaw spline (Sec. III-C)."""
+
+from __future__ import annotations
+
+import logging
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from acdc_drake.errors import AcdcInputError, AcdcSolverError
+from acdc_drake.planning.astar import ObstacleSurface, PathNotFound, astar, segment_is_clear, shortcut
+from acdc_drake.planning.config import PlannerConfig
+from acdc_drake.planning.corridor import Box, build_corridor
+from acdc_drake.planning.polynomial import PiecewiseHermite
+from acdc_drake.planning.quadrotor import QuadrotorModel, model_from_vehicle
+from acdc_drake.planning.sets import Ball, HPolytope
+from acdc_drake.planning.time_optimal import DynamicLimits, TimeOptimalPlanner, TraversalProblem
+from acdc_drake.planning.waypoint import Waypoint
+from acdc_drake.planning.yaw import YawSpline, unwrap_yaws
+
+log = logging.getLogger(__name__)
+
+
+@dataclass
+class PlannedTrajectory:
+    """A planned flight: position pieces, yaw, and how they were made."""
+
+    position: PiecewiseHermite
+    yaw: object  # YawSpline, or None where the attitude chart fixes yaw
+    model: QuadrotorModel
+    limits: DynamicLimits
+    chart: str  # attitude chart of the rotor-thrust check (see quadrotor.py)
+    pass_times: np.ndarray  # when each waypoint / gate crossing is passed
+    solve_s: float  # the time-optimal solve (warm start + NLP + checks)
+    plan_s: float  # everything (A*, corridor, solve, yaw)
+    optimal: bool
+    status: str
+    warm_start_duration: float
+    yaw_rate_max: float = 0.0  # rad/s, 0 = unchecked
+    waypoints: list = field(default_factory=list)
+    polyline: np.ndarray | None = None
+    boxes: list = field(default_factory=list)
+    piece_box: list = field(default_factory=list)  # box index of each piece
+    gates: list = field(default_factory=list)
+
+    @property
+    def duration(self) -> float:
+        return self.position.duration
+
+    def position_trajectory(self):
+        from acdc_drake.planning.export import to_piecewise_polynomial
+
+        return to_piecewise_polynomial(self.position)
+
+    def yaw_trajectory(self):
+        if self.yaw is None:
+            from pydrake.trajectories import PiecewisePolynomial
+
+            return PiecewisePolynomial.ZeroOrderHold([0.0, self.duration], np.zeros((1, 2)))
+        return self.yaw.to_piecewise_polynomial()
+
+    def samples(self, rate_hz: float = 1000.0) -> dict:
+        from acdc_drake.planning.checks import evaluate_limits
+
+        return evaluate_limits(self.position, self.model, self.limits, rate_hz, yaw=self.yaw,
+                               yaw_rate_max=self.yaw_rate_max, chart=self.chart)
+
+
+def dynamic_limits(config: PlannerConfig, vehicle) -> DynamicLimits:
+    lim = config.limits
+    return DynamicLimits(
+        thrust_min_N=vehicle.rotor_thrust_min_n,
+        thrust_max_N=vehicle.rotor_thrust_max_n,
+        body_rate_xy=min(vehicle.body_rate_max_rad_s[0], vehicle.body_rate_max_rad_s[1]),
+        body_rate_z=vehicle.body_rate_max_rad_s[2],
+        speed_max=lim.speed_max_mps,
+        acc_max=lim.acc_max_mps2,
+        tilt_max_deg=lim.tilt_max_deg,
+    )
+
+
+def _describe(k: int, wp: Waypoint) -> str:
+    name = f" ({wp.description!r})" if wp.description else ""
+    p = ", ".join(f"{v:.2f}" for v in wp.position)
+    return f"waypoint {k}{name} at ({p})"
+
+
+def plan_tour(waypoints: list[Waypoint], tmap, config: PlannerConfig | None = None, vehicle=None) -> PlannedTrajectory:
+    """Plan a rest-to-rest flight through `waypoints` in order.
+
+    Raises AcdcInputError for a waypoint outside the map, inside or too
+    close to an obstacle, or unreachable; AcdcSolverError when no
+    trajectory meets the limits.
+    """
+    from acdc_drake.control.vehicle import load_vehicle
+
+    config = config or PlannerConfig()
+    t_begin = time.perf_counter()
+    if len(waypoints) < 2:
+        raise AcdcInputError(f"the planner needs at least 2 waypoints, got {len(waypoints)}")
+    if config.safety_margin_m < 0:
+        raise AcdcInputError(f"planning.safety_margin_m must be >= 0, got {config.safety_margin_m}")
+    vehicle = vehicle or load_vehicle(config.vehicle)
+    model = model_from_vehicle(vehicle)
+    limits = dynamic_limits(config, vehicle)
+    res = tmap.resolution
+    half_diag = 0.5 * np.sqrt(3.0) * res
+    box_radius = config.safety_margin_m + half_diag  # from occupied voxel centres
+    astar_radius = box_radius + half_diag  # voxel-to-voxel steps stay clear
+    surface = ObstacleSurface(tmap)
+
+    # --- check the waypoints --------------------------------------------
+    for k, wp in enumerate(waypoints):
+        if not np.all(np.isfinite(wp.position)):
+            raise AcdcInputError(f"{_describe(k, wp)} has a non-finite coordinate")
+        if not tmap.is_free(wp.position)[0]:
+            raise AcdcInputError(
+                f"{_describe(k, wp)} is inside an obstacle or outside the map: move it into free space"
+            )
+        d = float(np.min(np.linalg.norm(surface.near(wp.position, box_radius + res) - wp.position, axis=1),
+                         initial=np.inf))
+        if d < box_radius:
+            raise AcdcInputError(
+                f"{_describe(k, wp)} is {max(d - half_diag, 0):.2f} m from the nearest obstacle, closer than "
+                f"planning.safety_margin_m = {config.safety_margin_m} m: move it into open space or lower the margin"
+            )
+
+    # --- A* + shortcut, leg by leg ----------------------------------------
+    polyline = [waypoints[0].position]
+    waypoint_vertex = [0]
+    for k in range(len(waypoints) - 1):
+        a, b = waypoints[k], waypoints[k + 1]
+        try:
+            voxels = astar(tmap, a.position, b.position, config.clearance_weight, config.clearance_scale_m,
+                           astar_radius)
+        except PathNotFound:
+            voxels = None
+        if voxels is None:
+            raise AcdcInputError(
+                f"{_describe(k + 1, b)} cannot be reached from {_describe(k, a)}: no free path keeps "
+                f"{config.safety_margin_m} m from obstacles; move the waypoint or lower planning.safety_margin_m"
+            )
+        pts = tmap.center_of(voxels)
+        pts[0], pts[-1] = a.position, b.position
+        leg = shortcut(pts, surface, box_radius)
+        polyline.extend(leg[1:])
+        waypoint_vertex.append(len(polyline) - 1)
+    polyline = np.array(polyline)
+    for i in range(len(polyline) - 1):
+        if not segment_is_clear(surface, polyline[i], polyline[i + 1], box_radius):
+            raise AcdcSolverError(
+                f"the path near ({', '.join(f'{v:.2f}' for v in polyline[i])}) passes too close to an obstacle "
+                "between a waypoint and its voxel; move the waypoint a little into open space"
+            )
+    boxes = build_corridor(polyline, surface, box_radius, 0.5 * res, config.max_box_half_width_m,
+                           config.box_end_extension_m)
+
+    # --- the traversal problem -------------------------------------------
+    pp = max(1, int(config.pieces_per_box))
+    knot_sets, regions, guess, piece_box = [[]], [], [polyline[0]], []
+    knot_of_vertex = {0: 0}
+    for i, box in enumerate(boxes):
+        for q in range(1, pp + 1):
+            guess.append(polyline[i] + (polyline[i + 1] - polyline[i]) * q / pp)
+            knot_sets.append([])
+            regions.append(box.polytope())
+            piece_box.append(i)
+        knot_of_vertex[i + 1] = len(guess) - 1
+    for k, wp in enumerate(waypoints):
+        tol = wp.tolerance_m if wp.tolerance_m is not None else config.default_waypoint_tolerance_m
+        knot = knot_of_vertex[waypoint_vertex[k]]
+        if 0 < knot < len(guess) - 1:
+            if tol > 0:
+                knot_sets[knot].append(Ball(wp.position, tol))
+            else:
+                knot_sets[knot].append(HPolytope(np.zeros((0, 3)), np.zeros(0), np.eye(3), wp.position.copy(),
+                                                 wp.position.copy()))
+    waypoint_knots = [knot_of_vertex[v] for v in waypoint_vertex]
+    problem = TraversalProblem(polyline[0], polyline[-1], knot_sets, regions, np.array(guess), yaw=0.0,
+                               chart="zxy")
+    planner = TimeOptimalPlanner(model, limits, config.solver)
+    yaws = unwrap_yaws([wp.yaw for wp in waypoints])
+    yaw_rate_max = np.deg2rad(config.limits.yaw_rate_max_deg_s)
+    result = None
+    yaw = None
+    for _ in range(4):
+        result = planner.solve(problem)
+        pass_times = result.trajectory.breaks[waypoint_knots]
+        yaw = YawSpline(pass_times, yaws)
+        if yaw_rate_max <= 0 or yaw.peak_rate() <= yaw_rate_max * (1 - 1e-3):
+            break
+        # Give each leg at least the time its yaw turn needs, with head room
+        # for the spline's overshoot, and plan again.
+        factor = 1.25 * yaw.peak_rate() / yaw_rate_max
+        problem.leg_min_durations = []
+        for k in range(len(waypoints) - 1):
+            pieces = list(range(waypoint_knots[k], waypoint_knots[k + 1]))
+            leg_T = result.trajectory.durations[pieces].sum()
+            need = abs(yaws[k + 1] - yaws[k]) / yaw_rate_max
+            problem.leg_min_durations.append((pieces, max(need * 1.5, leg_T * min(factor, 2.0))
+                                              if need > 0 else 0.0))
+    else:
+        raise AcdcSolverError(
+            f"the yaw rate stays above planning.limits.yaw_rate_max_deg_s = {config.limits.yaw_rate_max_deg_s}"
+            " after re-planning: raise the limit or smooth the waypoint yaws"
+        )
+    traj = result.trajectory
+    plan = PlannedTrajectory(
+        position=traj, yaw=yaw, model=model, limits=limits, chart="zxy", pass_times=pass_times,
+        solve_s=result.solve_s, plan_s=0.0, optimal=result.optimal, status=result.status,
+        warm_start_duration=result.warm_start_duration, yaw_rate_max=yaw_rate_max, waypoints=list(waypoints),
+        polyline=polyline, boxes=boxes, piece_box=piece_box,
+    )
+    # The optimisation held yaw fixed; the final check flies the real yaw.
+    if plan.samples(config.solver.check_rate_hz)["violation_ratio"] > 0:
+        plan = _slow_down_with_yaw(plan, yaws, config.solver.check_rate_hz)
+    plan.plan_s = time.perf_counter() - t_begin
+    return plan
+
+
+def _slow_down_with_yaw(plan: PlannedTrajectory, yaws, rate_hz) -> PlannedTrajectory:
+    base, base_times = plan.position, plan.pass_times
+    lam = 1.0
+    for _ in range(40):
+        lam *= 1.03
+        plan.position = PiecewiseHermite(base.knots * (1.0 / lam) ** np.arange(4)[None, :, None],
+                                         base.durations * lam)
+        plan.pass_times = base_times * lam
+        plan.yaw = YawSpline(plan.pass_times, yaws)
+        if plan.samples(rate_hz)["violation_ratio"] == 0:
+            plan.status += f"; slowed down x{lam:.3f} for the yaw motion"
+            plan.optimal = False
+            return plan
+    raise AcdcSolverError("the trajectory breaks a limit once the yaw motion is added, even 3x slower: "
+                          "raise the limits or smooth the waypoint yaws")
