@@ -455,8 +455,184 @@ def _plot_regret(result) -> None:
     plt.close(fig)
 
 
+# ---------------------------------------------------------------------------
+# Part 1: robustness study with the reference-view oracle
+# ---------------------------------------------------------------------------
+
+
+def pick_target_pose(scene, tmap, room_name: str, height_m: float = 1.3, min_clearance_m: float = 1.0):
+    """T*: a level camera in `room_name` with wide clearance (so poses within
+    1 m of it are mostly free), as far from the room centre as that allows,
+    looking at the centre of the room."""
+    room = next((r for r in scene.rooms if r.name == room_name), None)
+    if room is None:
+        raise SystemExit(f"scene {scene.name} has no room {room_name!r}: {[r.name for r in scene.rooms]}")
+    k = int(np.floor((room.floor_z + height_m - tmap.origin[2]) / tmap.resolution))
+    idx = np.argwhere(tmap.distance_m[:, :, k] >= min_clearance_m)
+    pts = tmap.center_of(np.column_stack([idx, np.full(len(idx), k)]))
+    inside = np.array([room.contains(p, margin=-0.3) for p in pts])
+    pts = pts[inside]
+    c = room.center
+    p = pts[int(np.argmax(np.linalg.norm(pts[:, :2] - c[:2], axis=1)))]
+    return np.array([p[0], p[1], room.floor_z + height_m, np.arctan2(c[1] - p[1], c[0] - p[0])])
+
+
+def sample_initial_poses(target, tmap, count: int, rng, config) -> list[np.ndarray]:
+    """Poses uniform in the 1 m ball around T* (z clamped, at least the
+    safety margin from obstacles along the straight line from T*) with
+    arbitrary yaw."""
+    out = []
+    while len(out) < count:
+        u = rng.standard_normal(3)
+        p = target[:3] + rng.uniform(0, 1) ** (1 / 3) * u / np.linalg.norm(u)
+        p[2] = np.clip(p[2], config.z_min_m, config.z_max_m)
+        if np.linalg.norm(p - target[:3]) > 1.0:
+            continue
+        # Reachable from T* in a straight line (not behind a wall, where the
+        # target view could only be found through a doorway).
+        segment = target[:3] + np.linspace(0, 1, 25)[:, None] * (p - target[:3])
+        if np.all(tmap.is_free(segment)) and np.all(tmap.clearance(segment) >= config.safety_margin_m):
+            out.append(np.array([*p, rng.uniform(-np.pi, np.pi)]))
+    return out
+
+
+class RecordingOracle:
+    """The reference-view oracle, remembering each judged pose's similarity."""
+
+    def __init__(self, base):
+        self.base = base
+        self.similarity: dict[bytes, float] = {}
+
+    def prefer(self, a, b, description=""):
+        for v in (a, b):
+            self.similarity[v.pose.tobytes()] = self.base.similarity(v)
+        return self.base.prefer(a, b, description)
+
+
 def part1(args) -> dict:
-    raise NotImplementedError
+    import torch
+
+    from acdc_drake.refinement.config import RefinementConfig
+    from acdc_drake.refinement.embedding import EfficientNetImageEmbedder
+    from acdc_drake.refinement.oracles import ReferenceViewOracle
+    from acdc_drake.refinement.refiner import RendererViews, refine_pose
+    from acdc_drake.scene import load_scene
+    from acdc_drake.scene.camera import CameraIntrinsics
+    from acdc_drake.scene.renderer import SceneRenderer
+    from acdc_drake.scene.traversability import load_or_compute_traversability
+
+    torch.set_num_threads(args.torch_threads)
+    scene = load_scene(args.scene)
+    tmap = load_or_compute_traversability(scene)
+    config = RefinementConfig(iterations=args.iterations, progress=False, seed=args.seed)
+    config.trust_rot_deg = args.trust_rot_deg
+    space = YawPoseSpace()
+    renderer = SceneRenderer(scene, CameraIntrinsics(args.width, args.height, 90.0))
+    views = RendererViews(renderer, space, with_depth=False)
+    embedder = EfficientNetImageEmbedder()
+    target = pick_target_pose(scene, tmap, args.room)
+    target_img = views.render(target).color
+    base = ReferenceViewOracle(embedder, target_img)
+    rng = np.random.default_rng(args.seed)
+    initials = sample_initial_poses(target, tmap, args.runs, rng, config)
+    print(f"[part 1] {args.scene}/{args.room}: T* = {np.round(target, 3).tolist()}, "
+          f"{args.runs} runs x {args.iterations} iterations at {args.width}x{args.height}", flush=True)
+    runs = []
+    for k, init in enumerate(initials):
+        t0 = time.perf_counter()
+        oracle = RecordingOracle(base)
+        res = refine_pose(init, "", views, oracle, config, tmap, np.random.default_rng([args.seed, k]), label=f"run {k}")
+        curve = [oracle.similarity[p.tobytes()] for p in res.trace.incumbents]
+        hit = next((i for i, c in enumerate(curve) if c >= 0.95), None)
+        final = res.refined
+        entry = {
+            "initial_pose": init.tolist(),
+            "final_pose": final.tolist(),
+            "cos_curve": curve,
+            "initial_cos": curve[0],
+            "final_cos": curve[-1],
+            "iters_to_0_95": hit,
+            "initial_pos_err_m": float(np.linalg.norm(init[:3] - target[:3])),
+            "initial_yaw_err_deg": float(np.degrees(abs(wrap_angle(init[3] - target[3])))),
+            "final_pos_err_m": float(np.linalg.norm(final[:3] - target[:3])),
+            "final_yaw_err_deg": float(np.degrees(abs(wrap_angle(final[3] - target[3])))),
+            "challenger_wins": int(sum(d.challenger_won for d in res.trace.duels)),
+            "renders": res.renders,
+            "wall_s": time.perf_counter() - t0,
+            "overhead_ms_median": float(np.median(res.trace.overhead_ms)),
+            "_images": (views.render(init).color, views.render(final).color),
+        }
+        runs.append(entry)
+        print(f"  run {k}: cos {entry['initial_cos']:.3f} -> {entry['final_cos']:.3f}, iters to 0.95 {hit}, "
+              f"pos err {entry['initial_pos_err_m']:.2f} -> {entry['final_pos_err_m']:.3f} m, yaw err "
+              f"{entry['initial_yaw_err_deg']:.0f} -> {entry['final_yaw_err_deg']:.1f} deg, "
+              f"{entry['wall_s']:.0f} s", flush=True)
+    _plot_robustness(runs, target_img, args)
+    iters = [r["iters_to_0_95"] for r in runs]
+    iters_for_median = [np.inf if i is None else i for i in iters]
+    result = {
+        "scene": args.scene,
+        "room": args.room,
+        "embedding": embedder.identity() + " (frozen ImageNet weights, pooled features, unit norm)",
+        "render_size": [args.width, args.height],
+        "trust_region": {"radius_m": config.trust_radius_m, "rot_deg": config.trust_rot_deg},
+        "target_pose": target.tolist(),
+        "final_cos": [r["final_cos"] for r in runs],
+        "initial_cos": [r["initial_cos"] for r in runs],
+        "iters_to_0_95": iters,
+        "final_pos_err_m": [r["final_pos_err_m"] for r in runs],
+        "final_yaw_err_deg": [r["final_yaw_err_deg"] for r in runs],
+        "median_iters_to_0_95": float(np.median(iters_for_median)),
+        "median_final_pos_err_m": float(np.median([r["final_pos_err_m"] for r in runs])),
+        "median_final_yaw_err_deg": float(np.median([r["final_yaw_err_deg"] for r in runs])),
+        "runs": [{k: v for k, v in r.items() if not k.startswith("_")} for r in runs],
+    }
+    result["targets"] = {
+        "all_final_cos_ge_0_95": all(c >= 0.95 for c in result["final_cos"]),
+        "median_iters_to_0_95_le_40": result["median_iters_to_0_95"] <= 40,
+        "median_final_pos_err_le_0_2m": result["median_final_pos_err_m"] <= 0.2,
+        "median_final_yaw_err_le_10deg": result["median_final_yaw_err_deg"] <= 10.0,
+    }
+    return result
+
+
+def _plot_robustness(runs, target_img, args) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from matplotlib.gridspec import GridSpec
+
+    FIGURES.mkdir(parents=True, exist_ok=True)
+    n = len(runs)
+    fig = plt.figure(figsize=(13, 1.25 * n + 1.5))
+    gs = GridSpec(n, 4, figure=fig, width_ratios=[3.2, 1, 1, 1], wspace=0.05, hspace=0.1)
+    ax = fig.add_subplot(gs[:, 0])
+    colors = plt.cm.tab10(np.arange(n) % 10)
+    for k, r in enumerate(runs):
+        ax.plot(r["cos_curve"], color=colors[k], label=f"run {k}")
+    ax.axhline(0.95, color="k", ls=":", lw=1)
+    ax.set_xlabel("iteration (comparisons)")
+    ax.set_ylabel("cosine similarity to the target view")
+    ax.set_title(f"reference-view refinement, {args.scene}/{args.room}")
+    ax.legend(loc="lower right", fontsize=8)
+    for k, r in enumerate(runs):
+        before, after = r["_images"]
+        for col, (img, name) in enumerate(((before, "before"), (after, "after"), (target_img, "target"))):
+            a = fig.add_subplot(gs[k, col + 1])
+            a.imshow(img)
+            a.set_xticks([]), a.set_yticks([])
+            for side in a.spines.values():
+                side.set_color(colors[k]), side.set_linewidth(2)
+            if k == 0:
+                a.set_title(name, fontsize=9)
+            if col == 0:
+                a.set_ylabel(f"{r['initial_cos']:.2f}", fontsize=8)
+            if col == 1:
+                a.set_ylabel(f"{r['final_cos']:.2f}", fontsize=8)
+    suffix = "" if args.trust_rot_deg == 30.0 else f"_rot{args.trust_rot_deg:g}"
+    fig.savefig(FIGURES / f"robustness_reference_view{suffix}.png", dpi=110, bbox_inches="tight")
+    plt.close(fig)
 
 
 def main(argv=None) -> int:
@@ -469,6 +645,10 @@ def main(argv=None) -> int:
     ap.add_argument("--fit-seeds", type=int, default=4)
     ap.add_argument("--by-comparisons", type=int, nargs="+", default=[25, 50, 100, 200, 400])
     ap.add_argument("--scene", default="cottage")
+    ap.add_argument("--room", default="living_room")
+    ap.add_argument("--trust-rot-deg", type=float, default=30.0, help="part 1: yaw half-width of the trust region")
+    ap.add_argument("--seed", type=int, default=0, help="part 1: initial poses and refinement seed")
+    ap.add_argument("--torch-threads", type=int, default=1, help="part 1: threads for the image embedding")
     ap.add_argument("--runs", type=int, default=7, help="initial poses in part 1")
     ap.add_argument("--width", type=int, default=320)
     ap.add_argument("--height", type=int, default=240)
@@ -483,7 +663,17 @@ def main(argv=None) -> int:
     out["wall_s"] = time.perf_counter() - t0
     Path(args.out).parent.mkdir(parents=True, exist_ok=True)
     Path(args.out).write_text(json.dumps(out, indent=1))
-    print(json.dumps({k: v for k, v in out.get("part2", {}).items() if k in ("targets", "fit_ms", "overhead_ms_by_comparisons")}, indent=1))
+    summary = {}
+    if "part1" in out:
+        summary["part1"] = {k: v for k, v in out["part1"].items() if k != "runs"}
+    if "part2" in out:
+        p2 = out["part2"]
+        summary["part2"] = {
+            "final_regret_median": {k: v["final_regret_median"] for k, v in p2["problems"].items()},
+            "overhead_ms_per_iter": {k: v["overhead_ms_per_iter"] for k, v in p2["problems"].items()},
+            **{k: p2[k] for k in ("fit_ms", "overhead_ms_by_comparisons", "targets")},
+        }
+    print(json.dumps(summary, indent=1))
     return 0
 
 
