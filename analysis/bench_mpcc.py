@@ -34,7 +34,7 @@ from acdc_drake.control.flight import fly, tracking_metrics  # noqa: E402
 from acdc_drake.control.reference import ReferencePath  # noqa: E402
 from acdc_drake.control.vehicle import load_vehicle  # noqa: E402
 
-RACING_SCHEDULE_WEIGHT = 2000.0
+RACING_OVERRIDES = {"weights.schedule": 2000.0, "osqp_eps": 1e-5, "osqp_max_iter": 8000}
 TARGETS = {"solve_ms_median": 10.0, "solve_ms_p99": 25.0, "indoor_hardware_rmse_m": 0.05, "indoor_hardware_max_err_m": 0.15}
 
 
@@ -103,9 +103,13 @@ def main(argv=None) -> int:
             cfg.latency_compensation_s = 0.0 if hardware is None else hardware.latency_s
             if kind == "racing":
                 # Racing tuning: at ~10 m/s a small timing slip is a large
-                # distance, so progress is held harder to the clock.
-                cfg.weights.schedule = RACING_SCHEDULE_WEIGHT
-            row.setdefault("controller_overrides", {"weights.schedule": cfg.weights.schedule} if kind == "racing" else {})
+                # distance, so progress is held harder to the clock, and the
+                # QP is solved more accurately (at 1e-4 the tracking error
+                # was 4x larger).
+                cfg.weights.schedule = RACING_OVERRIDES["weights.schedule"]
+                cfg.osqp_eps = RACING_OVERRIDES["osqp_eps"]
+                cfg.osqp_max_iter = RACING_OVERRIDES["osqp_max_iter"]
+            row.setdefault("controller_overrides", dict(RACING_OVERRIDES) if kind == "racing" else {})
             flight = fly(path, vehicle, cfg, hardware, label=label)
             metrics = tracking_metrics(flight, scene if kind == "indoor_scene" else None)
             row[label] = metrics

@@ -1,0 +1,14 @@
+"""Execution (paper Sec. IV): the quadrotor plant, the MPCC controller, the
+hardware-in-the-loop-style rig and the onboard footage.
+
+- `vehicle`: vehicle YAML files (models/vehicle/) and the rotor mixer.
+- `dynamics`: batched numpy quadrotor dynamics (the pure core).
+- `plant.QuadrotorPlant`: the plant as a Drake LeafSystem.
+- `reference`: PiecewisePolynomial references and analytic test curves.
+- `mpcc.MpccSolver`: the real-time-iteration MPCC (one OSQP QP per step).
+- `controller.MpccController`: the controller LeafSystem with its observer
+  and the hover-and-land fallback (`fallback`).
+- `flight`: ideal and hardware-like closed-loop flights and their metrics.
+- `visual`, `footage`, `figures`: the shipped vehicle model, Meshcat replay,
+  onboard MP4 and PNG figures.
+"""

@@ -3,6 +3,7 @@ write metrics, a figure, the onboard footage and a Meshcat replay."""
 
 from __future__ import annotations
 
+import dataclasses
 import json
 from pathlib import Path
 
@@ -44,11 +45,11 @@ def _cmd_fly(args) -> int:
         named = _reference(args.trajectory)
     path = ReferencePath(named.position, named.yaw)
     hardware = HardwareConfig(seed=scenario.random_seed) if args.hardware else None
-    if hardware is not None:
-        config.latency_compensation_s = hardware.latency_s
     flights = [fly(path, vehicle, config, None, label="ideal")]
     if hardware is not None:
-        flights.append(fly(path, vehicle, config, hardware, label="hardware"))
+        # The controller on the rig knows the rig's nominal latency.
+        rig_config = dataclasses.replace(config, latency_compensation_s=hardware.latency_s)
+        flights.append(fly(path, vehicle, rig_config, hardware, label="hardware"))
     out_dir.mkdir(parents=True, exist_ok=True)
     metrics = {f.label: tracking_metrics(f, scene) for f in flights}
     metrics["trajectory"] = named.description

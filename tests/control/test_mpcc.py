@@ -165,3 +165,24 @@ def test_solver_failure_leads_to_hover_and_land(vehicle):
     assert np.linalg.norm(final[:2] - p_switch[:2]) < 0.5  # lands near where it stopped
     assert np.all(np.isfinite(flight.states))
     assert np.linalg.norm(flight.states[-1, 7:10]) < 0.1
+
+
+def test_cli_reports_bad_vehicle_in_one_line(capsys):
+    from acdc_drake.cli import main
+
+    code = main(["fly", "--trajectory", "hover", "--vehicle", "no_such_quad"])
+    assert code == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "no_such_quad" in err[0]
+
+
+@pytest.mark.slow
+def test_cli_flies_and_writes_outputs(tmp_path):
+    from acdc_drake.cli import main
+
+    code = main(["fly", "--trajectory", "min_jerk", "--hardware", "--out_dir", str(tmp_path)])
+    assert code == 0
+    import json
+
+    metrics = json.loads((tmp_path / "flight_metrics.json").read_text())
+    assert metrics["hardware"]["rmse_m"] < 0.05 and (tmp_path / "flight.png").stat().st_size > 10000
