@@ -30,7 +30,10 @@ class SolverConfig:
     # Iteration cap of the nonlinear solver.  Its last iterate is accepted
     # when it satisfies every set constraint and, after the slow-down, every
     # limit; it is reported as not converged.
-    max_iterations: int = 80
+    max_iterations: int = 40
+    # Rounds of the nonlinear solve, each restarted from the previous
+    # round's result made feasible; stops early without improvement.
+    nlp_rounds: int = 3
     tolerance: float = 1e-6
     min_piece_s: float = 0.02
     max_piece_s: float = 60.0

@@ -594,40 +594,52 @@ class TimeOptimalPlanner:
         return scaled(hi), hi
 
     def solve(self, problem: TraversalProblem) -> TraversalResult:
-        """Warm start, nonlinear solve, then (if the 1 kHz check finds the
-        limits broken between samples) the smallest uniform slow-down that
-        meets them.  On solver failure, retry from a slower start; if every
-        try fails, return the feasible warm start and say so."""
+        """Warm start, then rounds of the nonlinear solve.  After each round the
+        1 kHz check decides; if it finds the limits broken between samples
+        the iterate is slowed down uniformly until none is left, and the
+        result seeds the next round (restarting the solver from a feasible
+        point).  The best feasible trajectory wins.  On solver failure,
+        retry from a slower start; if every try fails, return the feasible
+        warm start and say so."""
         self._validate(problem)
         o = self.options
         t0 = time.perf_counter()
         start = self.feasible_warm_start(problem)
         attempts = []
-        best = None
-        for attempt in range(o.retries + 1):
-            lam0 = 1.5**attempt
-            seed = PiecewiseHermite(start.knots * (1.0 / lam0) ** np.arange(4)[None, :, None],
-                                    start.durations * lam0) if attempt else start
+        best = None  # (trajectory, converged, status, slow-down)
+        seed = start
+        failures = 0
+        for round_ in range(max(1, o.nlp_rounds) + o.retries):
             traj, ok, status = self._solve_nlp(problem, seed, o.samples_per_piece, o.constraint_margin)
             usable = (np.all(np.isfinite(traj.knots)) and np.all(traj.durations > 0)
                       and self._set_residual(traj, problem) <= 1e-6)
-            entry = {"attempt": attempt, "status": status, "success": ok, "nlp_duration": traj.duration}
+            entry = {"round": round_, "status": status, "success": ok, "nlp_duration": traj.duration}
             attempts.append(entry)
-            if not usable:
-                entry["rejected"] = "breaks a set/region constraint or is not finite"
-                continue
-            fixed, lam = self.time_scale_to_limits(traj, problem)
+            fixed, lam = (self.time_scale_to_limits(traj, problem) if usable else (None, np.inf))
             entry["time_scale"] = lam
-            if fixed is not None and fixed.duration < start.duration:
+            if fixed is None:
+                entry["rejected"] = "breaks a set/region constraint, is not finite or is far too fast"
+                failures += 1
+                if failures > o.retries or best is not None:
+                    break
+                seed = _time_scaled(start, 1.5**failures)  # retry from a slower start
+                continue
+            improved = best is None or fixed.duration < best[0].duration * (1 - 1e-3)
+            if improved and fixed.duration < start.duration:
                 best = (fixed, ok and lam == 1.0, status, lam)
+            if (ok and lam == 1.0) or not improved or len([a for a in attempts if "rejected" not in a]) >= o.nlp_rounds:
                 break
+            seed = fixed
         solve_s = time.perf_counter() - t0
         if best is None:
             msg = "; ".join(f"{a['status']}" + (f" ({a['rejected']})" if "rejected" in a else "") for a in attempts)
             log.warning("time-optimal solve failed (%s); returning the feasible warm start", msg)
             return TraversalResult(start, solve_s, False, "warm start only: " + msg,
-                                   self._dense_check(start, problem), start.duration, attempts)
+                                   self._dense_check(start, problem, exact=True), start.duration, attempts)
         traj, converged, status, lam = best
-        note = status if lam == 1.0 else f"{status}; slowed down x{lam:.4f} to meet the limits between samples"
+        rounds = len(attempts)
+        note = f"{status} ({rounds} round{'s' if rounds > 1 else ''})"
+        if lam != 1.0:
+            note += f"; slowed down x{lam:.4f} to meet the limits between samples"
         return TraversalResult(traj, solve_s, converged, note, self._dense_check(traj, problem, exact=True),
                                start.duration, attempts)
