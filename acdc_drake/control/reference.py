@@ -137,7 +137,7 @@ def _periodic_curve(name, curve, curve_dot, period_phase, speed_scale, duration,
     return NamedReference(name, position, yaw, description)
 
 
-def circle(radius=1.2, speed=1.5, center=(0.0, 0.0, 1.2), laps=1.5, ramp=1.5) -> NamedReference:
+def circle(radius=1.2, speed=1.5, center=(0.0, 0.0, 1.2), laps=1.5, ramp=1.5, look_at_center=False) -> NamedReference:
     c = np.asarray(center, float)
     period = 2 * math.pi * laps
     duration = radius * period / speed + ramp
@@ -148,6 +148,9 @@ def circle(radius=1.2, speed=1.5, center=(0.0, 0.0, 1.2), laps=1.5, ramp=1.5) ->
     def curve_dot(phi):
         return radius * np.array([-math.sin(phi), math.cos(phi), 0.0])
 
+    if look_at_center:
+        return _periodic_curve("circle", curve, curve_dot, period, speed, duration, ramp,
+                               f"circle r={radius} m at {speed} m/s cruise, camera on the centre", yaw_mode=(c[0], c[1]))
     return _periodic_curve("circle", curve, curve_dot, period, speed, duration, ramp,
                            f"circle r={radius} m at {speed} m/s cruise, yaw along the tangent")
 

@@ -10,7 +10,7 @@ from acdc_drake.errors import AcdcInputError
 
 def scene_orbit(scene, vehicle: VehicleParams, speed: float = 1.2, margin_m: float = 0.3,
                 radii=(1.2, 1.0, 0.8, 0.6, 0.45), heights=(1.2, 1.5, 0.9)) -> NamedReference:
-    """The widest circular orbit about the centre of one of the scene's rooms
+    """The widest circular orbit, camera on the centre, about the centre of one of the scene's rooms
     (largest room first) whose plan keeps `margin_m` beyond the vehicle's
     collision radius from every obstacle (SceneModel.signed_distance at every
     10th plan sample, i.e. every 2 cm or less)."""
@@ -19,7 +19,8 @@ def scene_orbit(scene, vehicle: VehicleParams, speed: float = 1.2, margin_m: flo
         c = room.center
         for z in heights:
             for radius in radii:
-                cand = refs.circle(radius=radius, speed=speed, center=(c[0], c[1], room.floor_z + z), laps=1.0)
+                cand = refs.circle(radius=radius, speed=speed, center=(c[0], c[1], room.floor_z + z), laps=1.0,
+                                   look_at_center=True)
                 path = ReferencePath(cand.position, cand.yaw)
                 clearance = float(scene.signed_distance(path.p[::10]).min())
                 if clearance >= vehicle.collision_radius_m + margin_m:
