@@ -22,14 +22,14 @@ class ScanConfig:
     # Keep the walking path at least this far from obstacles (m).
     path_clearance_m: float = 0.35
     # Amplitude (deg) and period (s) of the side-to-side look-around that
-    # is added to the walking heading.
-    look_around_deg: float = 55.0
+    # is added to the walking heading (pulled toward open lines of sight).
+    look_around_deg: float = 45.0
     look_around_period_s: float = 9.0
     # Pitch wander amplitude (deg), looking slightly down on average.
     pitch_amplitude_deg: float = 12.0
     pitch_mean_deg: float = -8.0
     # Seconds spent turning on the spot in the middle of each room.
-    room_pan_s: float = 6.0
+    room_pan_s: float = 5.0
     # Seed of the path's smooth random wander and of the odometry noise.
     seed: int = 0
 

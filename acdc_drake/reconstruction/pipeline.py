@@ -126,6 +126,14 @@ def _compute(sequence, config, grid, build_mesh, out_dir: Path) -> Reconstructio
             f"(reconstruction.min_registered_fraction = {config.min_registered_fraction}): the frames do not "
             "overlap or are too textureless; record a slower, denser scan"
         )
+    if sequence.reference_T_WC is not None and models:
+        # Evaluation only: the largest SfM model alone, Sim(3)-aligned.
+        from acdc_drake.reconstruction.geometry import ate_rmse
+
+        frames = sorted(models[0].frame_poses)
+        stats["sfm_only_ate_rmse_m"] = ate_rmse(
+            np.array([models[0].frame_poses[f][:3, 3] for f in frames]), sequence.reference_T_WC[frames, :3, 3]
+        )
     fusion = fuse_poses(sequence.odometry, sequence.T_W0, models, sequence.rate_hz, config.odometry, config.pose_graph)
     t2 = time.perf_counter()
     stats.update(

@@ -139,6 +139,18 @@ def plan_walk(scene: SceneModel, tmap: TraversabilityMap, config: ScanConfig) ->
     return xy, stops
 
 
+def _sight_distance(free2d: np.ndarray, tmap: TraversabilityMap, xy: np.ndarray, yaw: np.ndarray, max_m: float = 6.0) -> np.ndarray:
+    """Free line-of-sight length (m) in the plane from each xy along yaw."""
+    steps = np.arange(0.05, max_m, 0.05)
+    px = xy[:, 0:1] + np.cos(yaw)[:, None] * steps[None, :]
+    py = xy[:, 1:2] + np.sin(yaw)[:, None] * steps[None, :]
+    ix = np.clip(((px - tmap.origin[0]) / tmap.resolution).astype(int), 0, free2d.shape[0] - 1)
+    iy = np.clip(((py - tmap.origin[1]) / tmap.resolution).astype(int), 0, free2d.shape[1] - 1)
+    blocked = ~free2d[ix, iy]
+    first = np.where(blocked.any(axis=1), blocked.argmax(axis=1), len(steps) - 1)
+    return steps[first]
+
+
 def _smooth_noise(rng, n: int, sigma_samples: float) -> np.ndarray:
     """Zero-mean, unit-std smooth random signal."""
     x = ndimage.gaussian_filter1d(rng.normal(size=n + 8 * int(sigma_samples)), sigma_samples, mode="wrap")
@@ -199,8 +211,16 @@ def scan_trajectory(scene: SceneModel, tmap: TraversabilityMap, config: ScanConf
     t = np.arange(n) * dt
     phase = rng.uniform(0, 2 * math.pi)
     look = np.radians(config.look_around_deg) * np.sin(2 * math.pi * t / config.look_around_period_s + phase)
+    # A person scanning looks into the room rather than at a wall a step
+    # away: among gaze offsets near the look-around target, prefer those
+    # with a long free line of sight.
+    column_free = planar_clearance(tmap) > 0
+    offsets = np.radians(np.arange(-80.0, 81.0, 10.0))
+    sight = np.stack([_sight_distance(column_free, tmap, P, heading + o) for o in offsets], axis=1)
+    score = np.minimum(sight, 4.0) - 2.0 * np.abs(offsets[None, :] - look[:, None])
+    look = offsets[np.argmax(score, axis=1)]
     look *= pan == 0  # no look-around while turning on the spot
-    look = ndimage.gaussian_filter1d(look, sigma=0.5 * config.rate_hz, mode="nearest")
+    look = ndimage.gaussian_filter1d(look, sigma=0.7 * config.rate_hz, mode="nearest")
     yaw = heading + pan_angle + look
     mid = 0.5 * (config.head_height_min_m + config.head_height_max_m)
     half = 0.5 * (config.head_height_max_m - config.head_height_min_m)
