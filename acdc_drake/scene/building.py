@@ -22,6 +22,7 @@ from acdc_drake.scene.model import Light, Room
 WALL_T = 0.12  # full thickness of a wall between two rooms (m)
 JAMB = 0.06  # door casing width (furniture.door uses the same)
 SIDES = ("S", "N", "W", "E")
+LIGHT_DROP_M = 0.8  # point light below the ceiling (see add_ceiling_lights)
 OPPOSITE = {"S": "N", "N": "S", "W": "E", "E": "W"}
 # Heading that turns a piece's front (+y) into the room, per wall side.
 SIDE_YAW = {"S": 0.0, "N": math.pi, "W": -math.pi / 2, "E": math.pi / 2}
@@ -45,7 +46,7 @@ class Opening:
     height: float
     kind: str
     hinge_left: bool = True
-    open_angle_deg: float = 90.0
+    open_angle_deg: float = 175.0
 
 
 @dataclass
@@ -80,7 +81,7 @@ class FloorPlan:
             height=min(height, self.height) if kind != "open" else min(height, self.height),
             kind=kind,
             hinge_left=bool(rng.random() < 0.5),
-            open_angle_deg=float(rng.uniform(80.0, 100.0)),
+            open_angle_deg=float(rng.uniform(172.0, 178.0)),
         )
         self.openings.append(o)
         return o
@@ -144,33 +145,59 @@ def side_point(room: Room, side: str, s: float, dist: float) -> np.ndarray:
 
 
 # ----------------------------------------------------------------- shell --
-def _leaf_rect(plan: FloorPlan, o: Opening):
-    """Floor rectangle swept by an open door leaf (it stands at the hinge
-    jamb, perpendicular to the wall, inside room_a)."""
-    ra = plan.room(o.room_a)
+def leaf_interval(o: Opening) -> tuple[float, float, float]:
+    """(along-wall lo, hi, depth into room_a) covered by an open leaf.  A
+    leaf swung back (> 135 deg) rests flat against the wall beside the
+    opening on its hinge side; a leaf at 90 deg stands out from the hinge."""
     sign = 1.0 if o.side_a in ("S", "E") else -1.0
-    hinge = o.center + (-sign if o.hinge_left else sign) * (o.width / 2 + JAMB / 2)
-    p0 = side_point(ra, o.side_a, hinge - 0.12, WALL_T / 2)
-    p1 = side_point(ra, o.side_a, hinge + 0.12, WALL_T / 2 + o.width + 0.1)
-    return np.minimum(p0, p1), np.maximum(p0, p1)
+    at_low = o.hinge_left == (sign > 0)
+    if o.open_angle_deg > 135.0:
+        edge = o.center - o.width / 2 - JAMB if at_low else o.center + o.width / 2 + JAMB
+        return ((edge - o.width - 0.05, edge) if at_low else (edge, edge + o.width + 0.05)) + (0.3,)
+    hinge = o.center - o.width / 2 if at_low else o.center + o.width / 2
+    return hinge - 0.12, hinge + 0.12, o.width + 0.2
+
+
+def _leaf_fits(plan: FloorPlan, o: Opening, taken) -> bool:
+    _, lo, hi = side_line(plan.room(o.room_a), o.side_a)
+    a, c, depth = leaf_interval(o)
+    if depth > 0.5 and not (o.open_angle_deg > 135.0):
+        (x0, y0), (x1, y1) = plan.room(o.room_a).xy_min, plan.room(o.room_a).xy_max
+        room_depth = (y1 - y0) if o.side_a in ("S", "N") else (x1 - x0)
+        if depth > room_depth - 0.6:
+            return False
+    if a < lo + WALL_T / 2 + 0.02 or c > hi - WALL_T / 2 - 0.02:
+        return False
+    for other in plan.openings_of(o.room_a, o.side_a):
+        if other is not o:
+            j = 0.0 if other.kind == "open" else JAMB
+            if a < other.center + other.width / 2 + j and c > other.center - other.width / 2 - j:
+                return False
+    return all(not (room == o.room_a and side == o.side_a and a < c2 and c > a2) for room, side, a2, c2 in taken)
 
 
 def resolve_door_swings(plan: FloorPlan) -> None:
-    """Turn or move door leaves that would hit each other: flip the hinge,
-    else swing the leaf into the other room."""
+    """Choose, for every door, the room its leaf opens into and its hinge
+    side so that the open leaf lies along free wall: not past a corner, not
+    over another opening or another leaf."""
     taken = []
     for o in plan.openings:
         if o.kind != "door":
             continue
-        options = [(o.room_a, o.room_b, o.side_a, o.hinge_left), (o.room_a, o.room_b, o.side_a, not o.hinge_left)]
-        if o.room_b is not None:
-            options += [(o.room_b, o.room_a, OPPOSITE[o.side_a], h) for h in (o.hinge_left, not o.hinge_left)]
-        for ra, rb, side, hinge in options:
-            o.room_a, o.room_b, o.side_a, o.hinge_left = ra, rb, side, hinge
-            lo, hi = _leaf_rect(plan, o)
-            if all(not (np.all(lo < h2) and np.all(hi > l2)) for l2, h2 in taken):
+        swung_back = o.open_angle_deg
+        options = []
+        # Swung back against the wall if any wall stretch allows, else at 90 deg.
+        for angle in (swung_back, 90.0):
+            options += [(o.room_a, o.room_b, o.side_a, h, angle) for h in (o.hinge_left, not o.hinge_left)]
+            if o.room_b is not None:
+                options += [(o.room_b, o.room_a, OPPOSITE[o.side_a], h, angle) for h in (o.hinge_left, not o.hinge_left)]
+        for ra, rb, side, hinge, angle in options:
+            o.room_a, o.room_b, o.side_a, o.hinge_left, o.open_angle_deg = ra, rb, side, hinge, angle
+            if _leaf_fits(plan, o, taken):
                 break
-        taken.append(_leaf_rect(plan, o))
+        else:
+            raise ValueError(f"no room for the leaf of the door between {o.room_a} and {o.room_b}")
+        taken.append((o.room_a, o.side_a) + leaf_interval(o)[:2])
 
 
 def build_shell(b: SceneBuilder, plan: FloorPlan, room_mats: dict[str, dict[str, str]], pal: dict[str, str]):
@@ -270,9 +297,9 @@ class RoomLayout:
                 depth = {"door": 0.7, "doorway": 0.7, "front_door": 0.7, "open": 0.3}[o.kind]
                 self._keepout(side, a - 0.3, c + 0.3, depth)
                 if o.kind == "door" and o.room_a == room.name:
-                    sign = 1.0 if side in ("S", "E") else -1.0
-                    hinge = o.center + (-sign if o.hinge_left else sign) * (o.width / 2 + JAMB / 2)
-                    self._keepout(side, hinge - 0.2, hinge + 0.2, o.width + 0.2)
+                    la, lc, ld = leaf_interval(o)
+                    self._keepout(side, la - 0.1, lc + 0.1, ld)
+                    self.wall_blocks[side].append((la - 0.1, lc, "door"))
 
     def _keepout(self, side, s0, s1, depth):
         half = WALL_T / 2
@@ -320,16 +347,20 @@ class RoomLayout:
         return side_point(self.room, side, s, WALL_T / 2 + dist)
 
     # --- checks
-    def rect_free(self, lo, hi, gap=0.05, ignore_keepout=False, above=None) -> bool:
+    def rect_free(self, lo, hi, gap=0.05, ignore_keepout=False, above=None, h=None) -> bool:
         """True when the floor rectangle is inside the room and clear of
-        footprints (only those taller than `above`, when given)."""
+        footprints (only those taller than `above`, when given).  The zone
+        under a window sill only blocks things `h` tall enough to reach it
+        (unknown height: blocked)."""
         lo, hi = np.asarray(lo), np.asarray(hi)
         if lo[0] < self.x0 - 1e-6 or lo[1] < self.y0 - 1e-6 or hi[0] > self.x1 + 1e-6 or hi[1] > self.y1 + 1e-6:
             return False
         for f in self.footprints:
             if ignore_keepout and f.tag == "keepout":
                 continue
-            if above is not None and (f.height <= above or f.tag == "keepout"):
+            if above is not None and (f.height <= above or f.tag in ("keepout", "window_zone")):
+                continue
+            if f.tag == "window_zone" and h is not None and h < f.height - 0.02:
                 continue
             if np.all(lo < f.hi + gap) and np.all(hi > f.lo - gap):
                 return False
@@ -366,7 +397,7 @@ class RoomLayout:
             p0 = self.wall_point(side, s_ - w / 2, dist)
             p1 = self.wall_point(side, s_ + w / 2, dist + d)
             lo, hi = np.minimum(p0, p1), np.maximum(p0, p1)
-            if not self.rect_free(lo, hi, gap):
+            if not self.rect_free(lo, hi, gap, h=h):
                 continue
             if commit:
                 self.occupy(lo, hi, h)
@@ -386,7 +417,7 @@ class RoomLayout:
 
     def free_rect(self, cx, cy, w, d, h, gap=0.05, tag="furniture"):
         lo, hi = np.array([cx - w / 2, cy - d / 2]), np.array([cx + w / 2, cy + d / 2])
-        if not self.rect_free(lo, hi, gap):
+        if not self.rect_free(lo, hi, gap, h=h):
             return False
         self.occupy(lo, hi, h, tag)
         return True
@@ -403,7 +434,7 @@ class RoomLayout:
             sy_side = "S" if sy > 0 else "N"
             if not (self.under_windows_ok(sx_side, lo[1], hi[1], h) and self.under_windows_ok(sy_side, lo[0], hi[0], h)):
                 continue
-            if self.rect_free(lo, hi, gap):
+            if self.rect_free(lo, hi, gap, h=h):
                 self.occupy(lo, hi, h)
                 return cx, cy
         return None
@@ -475,6 +506,9 @@ def add_windows(L: RoomLayout, count: int, width=(0.9, 1.5), sill=0.9, top=2.15,
                     q0 = L.wall_point(side, s + sx * (w / 2 + 0.25) - 0.2, 0.0)
                     q1 = L.wall_point(side, s + sx * (w / 2 + 0.25) + 0.2, 0.12)
                     L.occupy(np.minimum(q0, q1), np.maximum(q0, q1), top_z, "curtain")
+            # Below the sill only low things may stand.
+            z0, z1 = L.wall_point(side, s - w / 2 - 0.15, 0.0), L.wall_point(side, s + w / 2 + 0.15, 0.2)
+            L.occupy(np.minimum(z0, z1), np.maximum(z0, z1), sill - 0.12, "window_zone")
             placed += 1
             break
     return placed
@@ -498,4 +532,7 @@ def add_ceiling_lights(L: RoomLayout, lights: list[Light], intensity: float, sty
     for x, y in spots:
         p = L.b.piece(L.name, "ceiling_light", x, y)
         fu.ceiling_light(p, L.H, L.pal["lamp_shade"], L.pal["bulb"], style=style, drop=drop, cord=L.pal["metal_dark"])
-        lights.append(Light(position=(round(float(x), 3), round(float(y), 3), round(L.H - 0.3, 3)), intensity=round(float(intensity), 3)))
+        # The point light hangs below its fixture: with direct lighting only,
+        # a light right under the ceiling would leave the ceiling dark at
+        # grazing angles, where a real room is lit by bounced light.
+        lights.append(Light(position=(round(float(x), 3), round(float(y), 3), round(L.H - LIGHT_DROP_M, 3)), intensity=round(float(intensity), 3)))

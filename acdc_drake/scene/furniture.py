@@ -19,6 +19,7 @@ import numpy as np
 from acdc_drake.scene.model import Material, SceneObject
 
 # Rotations that turn a primitive's local z axis onto world x or y.
+JAMB_W = 0.06  # door casing width
 AXIS_X = np.array([[0.0, 0.0, 1.0], [0.0, 1.0, 0.0], [-1.0, 0.0, 0.0]])
 AXIS_Y = np.array([[1.0, 0.0, 0.0], [0.0, 0.0, -1.0], [0.0, 1.0, 0.0]])
 
@@ -398,10 +399,10 @@ def curtain(p: Piece, w, h, fabric):
 def door(p: Piece, width, height, wall_t, frame, leaf, knob, open_angle_deg=None, hinge_left=True, swing=1):
     """Door in a wall opening.  Origin at the floor in the centre of the
     opening on the wall's centre line, +y towards the room the leaf swings
-    into (`swing`=1) .  `open_angle_deg` None: closed; 90: open against the
-    jamb, perpendicular to the wall.  Without a leaf (`leaf` None) this is a
+    into (`swing`=1).  `open_angle_deg` None: closed; 90: perpendicular to
+    the wall; about 175: swung back against the wall beside the opening.  Without a leaf (`leaf` None) this is a
     cased doorway."""
-    jamb = 0.06
+    jamb = JAMB_W
     depth = wall_t + 0.04
     for sx in (-1, 1):
         p.box("jamb", (jamb, depth, height + jamb), (sx * (width / 2 + jamb / 2), 0, (height + jamb) / 2), frame)
@@ -411,7 +412,8 @@ def door(p: Piece, width, height, wall_t, frame, leaf, knob, open_angle_deg=None
     t = 0.04
     leaf_h = height - 0.01
     # An open leaf stands just outside the clear opening.
-    hinge_x = (width / 2 + (t / 2 if open_angle_deg else 0.0)) * (-1 if hinge_left else 1)
+    swung_back = (open_angle_deg or 0.0) > 135.0  # resting against the wall
+    hinge_x = (width / 2 + (JAMB_W if swung_back else t / 2 if open_angle_deg else 0.0)) * (-1 if hinge_left else 1)
     hinge = np.array([hinge_x, swing * (depth / 2 + t / 2 if open_angle_deg else 0.0), 0.0])
     a = math.radians(open_angle_deg or 0.0) * (1 if hinge_left else -1) * swing
     along = np.array([math.cos(a), math.sin(a), 0.0]) * (1 if hinge_left else -1)

@@ -340,6 +340,30 @@ def _plan_luxury(rng) -> tuple[FloorPlan, list]:
 _PLANS = {"cottage": _plan_cottage, "restaurant": _plan_restaurant, "luxury": _plan_luxury}
 
 
+# ------------------------------------------------------------ exposure --
+# Direct light reaching a room centre, summed over all lights with the
+# renderer's fall-off 1 / (1 + 0.06 d^2).  The renderer draws no shadows,
+# so lights in neighbouring rooms add up; scaling every intensity so that
+# the average room receives EXPOSURE keeps big scenes from washing out.
+EXPOSURE = 3.3
+_FALLOFF_QUADRATIC = 0.06
+
+
+def _normalise_exposure(rooms, lights: list[Light], target: float) -> None:
+    if not lights:
+        return
+    P = np.array([l.position for l in lights])
+    intensity = np.array([l.intensity for l in lights])
+    received = []
+    for r in rooms:
+        c = r.center
+        c[2] = r.floor_z + 1.2
+        received.append(np.sum(intensity / (1.0 + _FALLOFF_QUADRATIC * np.sum((P - c) ** 2, axis=1))))
+    scale = target / float(np.mean(received))
+    for l in lights:
+        l.intensity = round(float(l.intensity * scale), 3)
+
+
 # ------------------------------------------------------------ entry point --
 def generate_scene(kind: str, seed: int) -> SceneModel:
     """The scene of type `kind` ("cottage", "restaurant", "luxury") for `seed`."""
@@ -371,6 +395,7 @@ def generate_scene(kind: str, seed: int) -> SceneModel:
         room = plan.room(name)
         L = RoomLayout(b, plan, room, rng, pal, room_mats[name])
         fn(L, lights, look)
+    _normalise_exposure(plan.rooms, lights, EXPOSURE * brightness)
     words = [style_name]
     words.append("bright" if brightness > 1.05 else "dim" if brightness < 0.88 else "softly lit")
     words.append("spacious" if sum((r.xy_max[0] - r.xy_min[0]) * (r.xy_max[1] - r.xy_min[1]) for r in plan.rooms) > {"cottage": 115, "restaurant": 180, "luxury": 215}[kind] else "compact")

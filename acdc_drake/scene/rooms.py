@@ -508,7 +508,12 @@ def furnish_bedroom(L: RoomLayout, lights, look, master=False):
     rq = L.wall_point(side, s, 0.07 + bl * 0.7)
     rw, rd = (bw + 1.0, 1.6) if side in "SN" else (1.6, bw + 1.0)
     _rug(L, rq[0], rq[1], rw, rd, pal["rug_a"])
-    _wall_piece(L, "wardrobe", 1.4 if master else 1.0, 0.6, 2.0, lambda p: fu.wardrobe(p, 1.4 if master else 1.0, 0.6, 2.0, pal["wood"], pal["cabinet_front"], pal["metal"]), required=True)
+    wr = None
+    for ww in ((1.4, 1.0, 0.8) if master else (1.0, 0.8)):
+        wr = _wall_piece(L, "wardrobe", ww, 0.6, 2.0, lambda p: fu.wardrobe(p, ww, 0.6, 2.0, pal["wood"], pal["cabinet_front"], pal["metal"]))
+        if wr:
+            break
+    _need(wr, "wardrobe", L)
     dr = _wall_piece(L, "dresser", 1.1, 0.48, 0.8, lambda p: fu.cabinet(p, 1.1, 0.48, 0.8, pal["wood"], pal["wood"], pal["metal"], drawers=3, legs=pal["wood_dark"]))
     if dr and L.wall_mount(dr[4], 0.7, s=dr[3]) is not None:
         qq = L.wall_point(dr[4], dr[3], 0.0)
@@ -897,24 +902,25 @@ def furnish_open_living_area(L: RoomLayout, lights, look):
     w_room, d_room = L.size
     # Fireplace on the longest exterior-or-any wall segment free of doors.
     fw = 1.8
-    sofa_w = float(rng.uniform(2.2, 2.6))
-    found = None
-    for side in [SIDES[i] for i in rng.permutation(4)]:
-        for _ in range(15):
-            fp = L.on_wall(side, fw + 0.3, 0.95, L.H, margin=0.8, avoid=("door", "window"), tries=1, commit=False)
-            if not fp:
-                continue
-            dist = float(rng.uniform(2.6, 3.3))
-            q = L.wall_point(side, fp[3], 0.5 + 0.45 + dist)
-            sw, sd = (sofa_w, 0.95) if side in "SN" else (0.95, sofa_w)
-            lo, hi = np.array([q[0] - sw / 2, q[1] - sd / 2]), np.array([q[0] + sw / 2, q[1] + sd / 2])
-            if L.rect_free(lo, hi, gap=0.0):
-                found = (side, fp[3], dist, q, sw, sd)
-                break
-        if found:
-            break
-    fside, fs, dist, q, sw, sd = _need(found, "fireplace and sofa", L)
-    fx, fy, fyaw, _ = L.on_wall(fside, fw + 0.3, 0.95, L.H, s=fs, margin=0.8, avoid=("door", "window"))
+
+    def lounge_spot(sofa_w, margin):
+        """A fireplace wall spot with room for the sofa facing it."""
+        for side in [SIDES[i] for i in rng.permutation(4)]:
+            for _ in range(15):
+                fp = L.on_wall(side, fw + 0.3, 0.95, L.H, margin=margin, avoid=("door", "window"), tries=1, commit=False)
+                if not fp:
+                    continue
+                dist = float(rng.uniform(2.6, 3.3))
+                q = L.wall_point(side, fp[3], 0.5 + 0.45 + dist)
+                sw, sd = (sofa_w, 0.95) if side in "SN" else (0.95, sofa_w)
+                lo, hi = np.array([q[0] - sw / 2, q[1] - sd / 2]), np.array([q[0] + sw / 2, q[1] + sd / 2])
+                if L.rect_free(lo, hi, gap=0.0, h=0.86):
+                    return side, fp[3], dist, q, sw, sd, sofa_w, margin
+        return None
+
+    found = lounge_spot(float(rng.uniform(2.2, 2.6)), 0.8) or lounge_spot(2.0, 0.3)
+    fside, fs, dist, q, sw, sd, sofa_w, margin = _need(found, "fireplace and sofa", L)
+    fx, fy, fyaw, _ = L.on_wall(fside, fw + 0.3, 0.95, L.H, s=fs, margin=margin, avoid=("door", "window"))
     fq = L.wall_point(fside, fs, 0.01 + 0.25)
     p = L.b.piece(L.name, "fireplace", float(fq[0]), float(fq[1]), fyaw)
     fu.fireplace(p, fw, pal["stone"], pal["black"], pal["stone"], pal["wood_dark"], pal["fire"], pal["wood_dark"], L.H, h=1.2)

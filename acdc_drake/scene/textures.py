@@ -11,6 +11,7 @@ textures meant to be tinted (painted wall, fabric, carpet) are near white.
 
 from __future__ import annotations
 
+import colorsys
 import os
 import zlib
 from pathlib import Path
@@ -20,7 +21,7 @@ import numpy as np
 from acdc_drake.errors import AcdcInputError
 
 # Bump when any generator below changes, so stale cached PNGs are not reused.
-_VERSION = 3
+_VERSION = 4
 
 
 # ---------------------------------------------------------------- helpers --
@@ -94,7 +95,7 @@ def _wood_planks(name, base, n=512, planks=5, plank_len_frac=0.5):
         offset = int(rng.integers(0, length))
         for seg in range(n // length + 1):
             tone = 1.0 + 0.12 * rng.standard_normal()
-            hue = np.array([1.0, 1.0 + 0.03 * rng.standard_normal(), 1.0 + 0.05 * rng.standard_normal()])
+            hue = np.array([1.0, 1.0 + 0.012 * rng.standard_normal(), 1.0 + 0.02 * rng.standard_normal()])
             v0 = (offset + seg * length) % n
             rows = (np.arange(v0, v0 + length)) % n
             shade = tone * (1.0 + 0.10 * grain[rows, u0:u1] + 0.05 * rings[rows, u0:u1] + 0.03 * fine[rows, u0:u1])
@@ -166,11 +167,11 @@ def _carpet(name, n=256):
 
 def _marble(name, base=(236, 234, 230), vein=(120, 120, 125), n=512):
     rng = _rng(name)
-    turbulence = _fractal(rng, n, 40.0, 5)
-    u = np.arange(n)[None, :] * 2 * np.pi * 2 / n
+    turbulence = _fractal(rng, n, 70.0, 4)
+    u = np.arange(n)[None, :] * 2 * np.pi * 1 / n
     v = np.arange(n)[:, None] * 2 * np.pi * 1 / n
-    s = np.abs(np.sin(u + v + 3.0 * turbulence))
-    veins = np.clip(1.0 - s, 0, 1) ** 6
+    s = np.abs(np.sin(u + v + 1.6 * turbulence))
+    veins = 0.8 * np.clip(1.0 - s, 0, 1) ** 14 + 0.15 * np.clip(_periodic_noise(rng, n, 25.0), 0, None) / 3
     img = _rgb(np.ones((n, n)), base) * (1 - veins[..., None]) + _rgb(veins, vein)
     return img * (1.0 + 0.02 * _periodic_noise(rng, n, 3.0))[..., None]
 
@@ -253,29 +254,45 @@ def _landscape_art(name, n=256):
 
 
 def _abstract_art(name, n=256):
-    """A painting: soft colour fields and strokes, periodic in u."""
+    """A painting: stacked soft colour fields on a ground, with a few
+    brush marks; periodic in u so a wall-aligned canvas can crop it."""
     rng = _rng(name)
-    palette = rng.uniform(30, 240, size=(4, 3))
-    bands = np.floor((np.arange(n) / n) * rng.integers(2, 4) + 0.15 * _periodic_noise(rng, n, 30.0)[:, :1]).astype(int)
-    img = palette[np.clip(bands, 0, 3)][:, 0, :]
-    img = np.broadcast_to(img[:, None, :], (n, n, 3)).copy()
-    strokes = _periodic_noise(rng, n, 1.5, 12.0)
-    mask = strokes > 1.2
-    img[mask] = palette[3]
-    img *= (1.0 + 0.07 * _periodic_noise(rng, n, 3.0))[..., None]
+    hues = rng.uniform(0, 1, size=4)
+    palette = []
+    for h in hues:
+        palette.append(np.array(colorsys.hsv_to_rgb(h, rng.uniform(0.35, 0.8), rng.uniform(0.45, 0.95))) * 255)
+    ground = palette[0] * 0.6 + 40
+    img = np.broadcast_to(ground, (n, n, 3)).copy()
+    v = np.arange(n)[:, None]
+    edges = np.sort(rng.uniform(0.1, 0.9, size=4)) * n
+    wobble = 6.0 * _periodic_noise(rng, n, 20.0)
+    for k, (top, bottom) in enumerate(((edges[0], edges[1]), (edges[2], edges[3]))):
+        inside = (v > top + wobble) & (v < bottom + wobble)
+        field = palette[1 + k] * (1.0 + 0.08 * _periodic_noise(rng, n, 4.0))[..., None]
+        img[inside] = field[inside]
+    marks = _periodic_noise(rng, n, 2.0, 14.0) > 1.6
+    img[marks] = palette[3]
+    img *= (1.0 + 0.05 * _periodic_noise(rng, n, 1.0))[..., None]
+    img[:4] = img[-4:] = 30  # canvas edge
     return img
 
 
 def _shelf_books(name, n=256):
-    """Book spines in many colours, for book blocks on shelves."""
+    """Book spines in muted bookbinding colours, for blocks on shelves."""
     rng = _rng(name)
+    colours = np.array([
+        (120, 30, 35), (30, 50, 90), (40, 80, 50), (150, 120, 70), (90, 60, 40),
+        (200, 190, 160), (60, 60, 65), (170, 80, 40), (100, 110, 130), (140, 40, 70),
+    ], dtype=float)
     img = np.zeros((n, n, 3))
     u = 0
     while u < n:
-        w = int(rng.integers(6, 18))
-        col = rng.uniform(30, 220, size=3)
+        w = int(rng.integers(6, 16))
+        col = colours[int(rng.integers(0, len(colours)))] * rng.uniform(0.85, 1.15)
         img[:, u : min(n, u + w)] = col
-        img[int(n * 0.15) : int(n * 0.18), u : min(n, u + w)] = col * 0.5 + 100
+        band = int(rng.integers(20, 60))
+        img[band : band + 4, u : min(n, u + w)] = (220, 200, 120)  # gilt title band
+        img[:, min(n - 1, u + w - 1)] *= 0.5  # gap between spines
         u += w
     return img * (1.0 + 0.05 * _periodic_noise(rng, n, 2.0))[..., None]
 

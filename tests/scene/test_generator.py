@@ -104,8 +104,9 @@ def test_programme_labels_and_materials(scenes, kind, seed):
         assert 2.5 <= r.height <= 3.0
         need = REQUIRED_CLASSES.get(r.room_type, set()) | STRUCTURE
         assert need <= by_room[r.name], (r.name, need - by_room[r.name])
-        # A light at the ceiling of every room.
-        assert any(r.contains(l.position) and l.position[2] > r.height - 0.6 for l in scene.lights), r.name
+        # A light in the upper part of every room (under its ceiling fixture).
+        assert any(r.contains(l.position) and r.height / 2 < l.position[2] < r.height for l in scene.lights), r.name
+        assert "ceiling_light" in by_room[r.name]
     # All parts of one instance share its class.
     classes: dict[str, str] = {}
     for o in scene.objects:
