@@ -526,6 +526,7 @@ def part1(args) -> dict:
     tmap = load_or_compute_traversability(scene)
     config = RefinementConfig(iterations=args.iterations, progress=False, seed=args.seed)
     config.trust_rot_deg = args.trust_rot_deg
+    config.evidence_fit.every = args.fit_every
     space = YawPoseSpace()
     renderer = SceneRenderer(scene, CameraIntrinsics(args.width, args.height, 90.0))
     views = RendererViews(renderer, space, with_depth=False)
@@ -572,10 +573,12 @@ def part1(args) -> dict:
     iters_for_median = [np.inf if i is None else i for i in iters]
     result = {
         "scene": args.scene,
+        "scene_content_hash": scene.content_hash(),
         "room": args.room,
         "embedding": embedder.identity() + " (frozen ImageNet weights, pooled features, unit norm)",
         "render_size": [args.width, args.height],
         "trust_region": {"radius_m": config.trust_radius_m, "rot_deg": config.trust_rot_deg},
+        "evidence_fit_every": config.evidence_fit.every,
         "target_pose": target.tolist(),
         "final_cos": [r["final_cos"] for r in runs],
         "initial_cos": [r["initial_cos"] for r in runs],
@@ -630,7 +633,7 @@ def _plot_robustness(runs, target_img, args) -> None:
                 a.set_ylabel(f"{r['initial_cos']:.2f}", fontsize=8)
             if col == 1:
                 a.set_ylabel(f"{r['final_cos']:.2f}", fontsize=8)
-    suffix = "" if args.trust_rot_deg == 30.0 else f"_rot{args.trust_rot_deg:g}"
+    suffix = ("" if args.trust_rot_deg == 30.0 else f"_rot{args.trust_rot_deg:g}") + (f"_fit{args.fit_every}" if args.fit_every else "")
     fig.savefig(FIGURES / f"robustness_reference_view{suffix}.png", dpi=110, bbox_inches="tight")
     plt.close(fig)
 
@@ -646,6 +649,7 @@ def main(argv=None) -> int:
     ap.add_argument("--by-comparisons", type=int, nargs="+", default=[25, 50, 100, 200, 400])
     ap.add_argument("--scene", default="cottage")
     ap.add_argument("--room", default="living_room")
+    ap.add_argument("--fit-every", type=int, default=0, help="part 1: refit kernel hyperparameters every N comparisons (0: fixed)")
     ap.add_argument("--trust-rot-deg", type=float, default=30.0, help="part 1: yaw half-width of the trust region")
     ap.add_argument("--seed", type=int, default=0, help="part 1: initial poses and refinement seed")
     ap.add_argument("--torch-threads", type=int, default=1, help="part 1: threads for the image embedding")

@@ -174,7 +174,8 @@ class PreferenceGP:
             grad_f = np.bincount(w, g_pair, n) - np.bincount(l, g_pair, n)
             grad = v - L.T @ grad_f
             G = (L[w] - L[l]) * np.sqrt(c * s * (1.0 - s))[:, None]
-            H = dsyrk(1.0, G, trans=1, lower=1)  # lower triangle of G^T G
+            # lower triangle of G^T G (BLAS rejects an empty G)
+            H = dsyrk(1.0, G, trans=1, lower=1) if len(G) else np.zeros((n, n))
             H[np.diag_indices(n)] += 1.0
             R = cholesky(H, lower=True)  # reads the lower triangle only
             if np.max(np.abs(grad)) < tol:
@@ -272,9 +273,13 @@ class PreferenceGP:
         K0 = params.outputscale * np.exp(-expo)  # K without the eps diagonal
         K = K0.copy()
         K[np.diag_indices_from(K)] += params.eps
-        L, v, R = self._mode(cholesky(K), self._v)
-        self._v = v  # warm start for the next evaluation
+        L = cholesky(K)
+        # Warm start from the last mode in f (not v: v depends on K's scale).
+        f_prev = getattr(self, "_f_warm", None)
+        v0 = solve_triangular(L, f_prev) if f_prev is not None and len(f_prev) == len(K) else self._v
+        L, v, R = self._mode(L, v0)
         f = L @ v
+        self._f_warm = f
         w, l, c = self.winners, self.losers, self.counts
         logz = self._log_lik(f) - 0.5 * v @ v - float(np.sum(np.log(np.diag(R))))
         if not with_grad:
@@ -291,16 +296,12 @@ class PreferenceGP:
         dlogz_df = np.bincount(w, t_pair, n) - np.bincount(l, t_pair, n)
         # u = (I + K W)^-T dlogz_df,  (I + K W)^-1 = L H^-1 L^-1
         u = solve_triangular(L, cho_solve((R, True), L.T @ dlogz_df), lower=True, trans="T")
-        # Z = W (I + K W)^-1 = B^T (I + G G^T)^-1 B with B = D^1/2 A, G = B L
-        sqrt_d = np.sqrt(c * s * (1.0 - s))
-        G = U * sqrt_d[:, None]
-        M = G @ G.T
-        M[np.diag_indices_from(M)] += 1.0
-        B = np.zeros((len(w), n))
-        rows = np.arange(len(w))
-        B[rows, w] = sqrt_d
-        B[rows, l] -= sqrt_d
-        Z = B.T @ cho_solve((cholesky(M, lower=True), True), B)
+        # tr(W (I + K W)^-1 dK) without forming an n x n matrix: with
+        # P = (K^-1 + W)^-1, W (I + K W)^-1 = W - W P W (Woodbury), W = A^T D A
+        # and A P A^T = V^T V, it is sum_p D_p Q_pp - sum((D V^T V D) * Q)
+        # where Q = A dK A^T is read off dK by index differences.
+        dpair = c * s * (1.0 - s)
+        X = (V.T @ V) * dpair[:, None] * dpair[None, :]
         grads = []
         for dK in (
             K0 * (sq_t / params.trans_lengthscale**2),
@@ -310,8 +311,11 @@ class PreferenceGP:
             if dK is None:
                 grads.append(0.0)
                 continue
+            rows = dK[w] - dK[l]
+            Q = rows[:, w] - rows[:, l]
+            trace_term = float(dpair @ np.diag(Q)) - float(np.sum(X * Q))
             dKg = dK @ g
-            grads.append(0.5 * g @ dKg + u @ dKg - 0.5 * float(np.sum(Z * dK)))
+            grads.append(0.5 * g @ dKg + u @ dKg - 0.5 * trace_term)
         return logz, np.array(grads)
 
     def fit_hyperparameters(

@@ -62,6 +62,7 @@ class ScoredOracle(PreferenceOracle, Protocol):
 
 
 def _embed(embedder, view: View, key: str, image: np.ndarray | None = None) -> np.ndarray:
+    key = (id(embedder), key)  # one view may be judged by oracles with different encoders
     if key not in view.cache:
         img = view.color if image is None else image
         view.cache[key] = np.asarray(embedder.embed_images([img]), dtype=np.float64)[0]

@@ -151,3 +151,13 @@ def test_evidence_gradient_matches_finite_differences_and_fit_improves_it():
     before = gp.log_evidence()
     gp.fit_hyperparameters()
     assert gp.log_evidence() >= before - 1e-9
+
+
+def test_a_point_compared_with_itself_adds_no_comparison():
+    gp = PreferenceGP(ProductKernel(YawPoseSpace(), KernelParams(0.4, 0.35, 4.0)))
+    a = np.array([0.0, 0.0, 1.0, 0.0])
+    gp.add_comparison(a, a)
+    gp.update()
+    assert gp.n_comparisons == 0 and np.allclose(gp.mode, 0.0)
+    mean, cov = gp.posterior(a[None])
+    assert mean[0] == 0.0 and cov[0, 0] == pytest.approx(4.0 + 1e-4)
