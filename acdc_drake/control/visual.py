@@ -145,7 +145,11 @@ def record_flight_html(flight, path: Path, scene=None, fps: float = 30.0, meshca
     meshcat.Delete()
     if scene is not None:
         from acdc_drake.scene.meshcat_view import publish_scene
+        from acdc_drake.scene.traversability import cache_dir
 
+        # publish_scene writes tinted textures into this folder before it
+        # creates it (reported to the lead); make sure it exists.
+        (cache_dir() / "meshcat_meshes" / f"{scene.name}_{scene.content_hash()}").mkdir(parents=True, exist_ok=True)
         publish_scene(meshcat, scene)
     ref = flight.reference
     plan = ref.position(np.linspace(ref.t_start, ref.t_end, 600)).T
