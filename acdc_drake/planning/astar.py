@@ -60,16 +60,22 @@ def astar(tmap: TraversabilityMap, start, goal, clearance_weight: float = 2.0,
     parent = np.full(n, -1, dtype=np.int64)
     closed = np.zeros(n, dtype=bool)
     s_flat, g_flat = int(s @ strides), int(g @ strides)
-    goal_xyz = g.astype(float)
     res = tmap.resolution
 
     def coords(flat):
         return np.stack([flat // strides[0], (flat // strides[1]) % shape[1], flat % shape[2]], axis=-1)
 
+    # Straight-line distance to the goal of every voxel, computed once.
+    ii, jj, kk = np.meshgrid(*(np.arange(n_) - g_ for n_, g_ in zip(shape, g)), indexing="ij", sparse=True)
+    heuristic = (res * np.sqrt(ii**2 + jj**2 + kk**2)).reshape(-1)
+
     g_score[s_flat] = 0.0
-    heap = [(res * np.linalg.norm(s - goal_xyz), 0.0, s_flat)]
+    # Ties in f go to the deeper node (larger g): far fewer expansions on the
+    # plateaus of open space, same optimal cost.
+    heap = [(heuristic[s_flat], -0.0, s_flat)]
     while heap:
-        _, g_u, u = heapq.heappop(heap)
+        _, neg_g, u = heapq.heappop(heap)
+        g_u = -neg_g
         if closed[u]:
             continue
         closed[u] = True
@@ -87,8 +93,8 @@ def astar(tmap: TraversabilityMap, start, goal, clearance_weight: float = 2.0,
         nbr, cand = nbr[better], cand[better]
         g_score[nbr] = cand
         parent[nbr] = u
-        h = res * np.linalg.norm(coords(nbr) - goal_xyz, axis=1)
-        for f_v, g_v, v in zip((cand + h).tolist(), cand.tolist(), nbr.tolist()):
+        h = heuristic[nbr]
+        for f_v, g_v, v in zip((cand + h).tolist(), (-cand).tolist(), nbr.tolist()):
             heapq.heappush(heap, (f_v, g_v, v))
     if not closed[g_flat]:
         raise PathNotFound("no connected free space links the two voxels")

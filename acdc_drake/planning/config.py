@@ -37,6 +37,11 @@ class SolverConfig:
     tolerance: float = 1e-6
     min_piece_s: float = 0.02
     max_piece_s: float = 60.0
+    # Rotor-thrust and body-rate constraints are left out of the program when
+    # the warm start uses less than this fraction of those limits (filming);
+    # they come back if a solution gets within 90 % of them.  The 1 kHz
+    # check always covers every limit.
+    flatness_screen_fraction: float = 0.5
     # Cruise speed of the first time allocation of the warm start (m/s).
     warm_start_speed_mps: float = 1.0
     # Retries from a slower start when the solver fails.

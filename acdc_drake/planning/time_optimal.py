@@ -114,9 +114,10 @@ class DynamicsEvaluator:
     with exact Jacobians with respect to (knots, durations)."""
 
     def __init__(self, model: QuadrotorModel, limits: DynamicLimits, num_pieces: int,
-                 samples_per_piece: int, yaw: float, margin: float, chart: str = "zxy"):
+                 samples_per_piece: int, yaw: float, margin: float, chart: str = "zxy",
+                 flatness: bool = True):
         self.model, self.limits, self.K, self.S = model, limits, num_pieces, samples_per_piece
-        self.yaw, self.chart = yaw, chart
+        self.yaw, self.chart, self.flatness = yaw, chart, flatness
         self.sigma = (np.arange(samples_per_piece) + 1.0) / samples_per_piece
         # Basis derivatives of orders 1..4 at the samples: (4, S, 8).
         self.H = np.stack([basis_derivatives(self.sigma, m) for m in range(1, 5)])
@@ -124,7 +125,11 @@ class DynamicsEvaluator:
         shrink = 1.0 - margin
         mid = 0.5 * (limits.thrust_min_N + limits.thrust_max_N)
         half = 0.5 * (limits.thrust_max_N - limits.thrust_min_N) * shrink
-        if chart == "transport":
+        if not flatness:
+            # Rotor thrusts and body rates left out (screened as far from
+            # their limits); the 1 kHz check still decides.
+            self.outputs = []
+        elif chart == "transport":
             # Sufficient conditions for the non-spinning frame (see
             # quadrotor.transport_bounds); w_z = 0 by construction.
             self.outputs = ["rotor_upper", "rotor_lower", "rate_xy2", "collective_acc"]
@@ -168,7 +173,9 @@ class DynamicsEvaluator:
     def _outputs(self, D):
         """D: (..., 4, 3) velocity, acceleration, jerk, snap -> (..., O)."""
         shape = D.shape[:-2]
-        if self.chart == "transport":
+        if not self.flatness:
+            cols, first_optional = [], 0
+        elif self.chart == "transport":
             r = transport_bounds(self.model, D[..., 1, :], D[..., 2, :], D[..., 3, :])
             cols = [r["rotor_upper"], r["rotor_lower"], r["rate_xy2"], r["collective_acc"]]
             first_optional = 4
@@ -184,7 +191,8 @@ class DynamicsEvaluator:
             elif name == "acc2":
                 cols.append(np.sum(D[..., 1, :] ** 2, axis=-1))
             elif name == "cos_tilt":
-                cols.append(r["z_body"][..., 2])
+                f = D[..., 1, :] + np.array([0.0, 0.0, self.model.gravity])
+                cols.append(f[..., 2] / np.sqrt(np.sum(f * f, axis=-1)))
         return np.stack(cols, axis=-1)
 
     def evaluate(self, knots: np.ndarray, durations: np.ndarray, jacobian: bool):
@@ -438,7 +446,8 @@ class TimeOptimalPlanner:
             )
         return result.GetSolution(x).reshape(K + 1, 4, 3)
 
-    def _dense_check(self, traj: PiecewiseHermite, problem: TraversalProblem, exact: bool = False) -> float:
+    def _dense_check(self, traj: PiecewiseHermite, problem: TraversalProblem, exact: bool = False,
+                     rate_hz: float | None = None) -> float:
         """Largest limit violation at the check rate (0 when feasible).  For the
         non-spinning chart the fast check uses its sufficient bounds."""
         from acdc_drake.planning.checks import evaluate_limits
@@ -446,8 +455,24 @@ class TimeOptimalPlanner:
         chart = problem.chart
         if chart == "transport" and not exact:
             chart = "transport_bounds"
-        return evaluate_limits(traj, self.model, self.limits, self.options.check_rate_hz, yaw=problem.yaw,
-                               chart=chart)["violation_ratio"]
+        return evaluate_limits(traj, self.model, self.limits, rate_hz or self.options.check_rate_hz,
+                               yaw=problem.yaw, chart=chart)["violation_ratio"]
+
+    def _smallest_feasible_scale(self, base, problem, lo, hi, precision) -> float:
+        """Bisection for the fastest feasible uniform scale in [lo, hi] (hi
+        feasible), searched at a coarse rate and confirmed at the check rate."""
+        coarse = min(250.0, self.options.check_rate_hz)
+        while hi / lo - 1.0 > precision:
+            mid = np.sqrt(lo * hi)
+            if self._dense_check(_time_scaled(base, mid), problem, rate_hz=coarse) == 0.0:
+                hi = mid
+            else:
+                lo = mid
+        for _ in range(200):
+            if self._dense_check(_time_scaled(base, hi), problem) == 0.0:
+                return hi
+            hi *= 1.0 + precision
+        raise AcdcSolverError("the time-scale search did not converge; this is a planner bug")
 
     def feasible_warm_start(self, problem: TraversalProblem) -> PiecewiseHermite:
         """A minimum-snap QP for a distance-proportional time allocation, then
@@ -455,7 +480,14 @@ class TimeOptimalPlanner:
         minimum-snap solution of a uniformly scaled allocation is the scaled
         solution, so one QP suffices)."""
         dist = np.linalg.norm(np.diff(problem.knot_guess, axis=0), axis=1)
-        T = np.maximum(dist / self.options.warm_start_speed_mps, 0.05)
+        # Time per piece: cruise, or accelerate-decelerate for short pieces.
+        v = self.options.warm_start_speed_mps
+        if self.limits.speed_max > 0:
+            v = min(v, self.limits.speed_max)
+        T = dist / v
+        if self.limits.acc_max > 0:
+            T = np.maximum(T, 2.0 * np.sqrt(dist / self.limits.acc_max))
+        T = np.maximum(T, 0.05)
         knots = self.warm_start_qp(problem, T)
         base = PiecewiseHermite(knots, T)
         # Slowest scale the time bounds require.
@@ -464,7 +496,8 @@ class TimeOptimalPlanner:
             floor = max(floor, float(np.max(problem.min_durations / T)))
         for pieces, seconds in problem.leg_min_durations:
             floor = max(floor, seconds / T[pieces].sum())
-        feasible = lambda lam: self._dense_check(_time_scaled(base, lam), problem) == 0.0  # noqa: E731
+        coarse = min(250.0, self.options.check_rate_hz)
+        feasible = lambda lam: self._dense_check(_time_scaled(base, lam), problem, rate_hz=coarse) == 0.0  # noqa: E731
         hi = max(1.0, floor)
         while not feasible(hi):
             hi *= 2.0
@@ -477,16 +510,10 @@ class TimeOptimalPlanner:
         while lo > floor and feasible(lo):
             hi, lo = lo, lo / 2.0
         lo = max(lo, floor)
-        while hi / lo - 1.0 > 0.01:
-            mid = np.sqrt(lo * hi)
-            if feasible(mid):
-                hi = mid
-            else:
-                lo = mid
-        return _time_scaled(base, hi)
+        return _time_scaled(base, self._smallest_feasible_scale(base, problem, lo, hi, 0.01))
 
     # ----- the nonlinear program ------------------------------------------
-    def _solve_nlp(self, problem, start: PiecewiseHermite, samples: int, margin: float):
+    def _solve_nlp(self, problem, start: PiecewiseHermite, samples: int, margin: float, flatness: bool = True):
         K = problem.num_pieces
         o = self.options
         # Scale the knot derivatives so that the decision variables are O(1):
@@ -514,10 +541,11 @@ class TimeOptimalPlanner:
         if self.limits.acc_max > 0:
             a = self.limits.acc_max / datum_scale[2]
             prog.AddBoundingBoxConstraint(-a, a, X[:, 2].reshape(-1))
-        dyn = DynamicsEvaluator(self.model, self.limits, K, samples, problem.yaw, margin, problem.chart)
-        b = prog.AddConstraint(_as_drake_function(dyn.evaluate, K, scale), dyn.lower, dyn.upper, x,
-                               description="flatness_limits")
-        b.evaluator().SetGradientSparsityPattern(dyn.sparsity())
+        dyn = DynamicsEvaluator(self.model, self.limits, K, samples, problem.yaw, margin, problem.chart, flatness)
+        if dyn.num_rows:
+            b = prog.AddConstraint(_as_drake_function(dyn.evaluate, K, scale), dyn.lower, dyn.upper, x,
+                                   description="flatness_limits")
+            b.evaluator().SetGradientSparsityPattern(dyn.sparsity())
         regions = RegionEvaluator(problem.piece_regions)
         if regions.num_rows:
             b = prog.AddConstraint(_as_drake_function(regions.evaluate, K, scale), regions.lower,
@@ -547,6 +575,27 @@ class TimeOptimalPlanner:
         traj = PiecewiseHermite(knots, sol[12 * (K + 1):].copy())
         return traj, result.is_success(), str(result.get_solution_result())
 
+    def _flatness_usage(self, traj: PiecewiseHermite, problem: TraversalProblem) -> float:
+        """Largest fraction of its limit any rotor thrust or body rate uses."""
+        from acdc_drake.planning.checks import evaluate_limits
+
+        if problem.chart == "transport":
+            return np.inf
+        s = evaluate_limits(traj, self.model, self.limits, 250.0, yaw=problem.yaw, chart=problem.chart)
+        L = self.limits
+        mid, half = 0.5 * (L.thrust_min_N + L.thrust_max_N), 0.5 * (L.thrust_max_N - L.thrust_min_N)
+        w = s["body_rates"]
+        return float(max(np.abs(s["rotor_thrusts"] - mid).max() / half,
+                         np.abs(w[:, :2]).max() / L.body_rate_xy, np.abs(w[:, 2]).max() / L.body_rate_z))
+
+    def _flatness_needed(self, traj, problem) -> bool:
+        # Far from their limits at the warm start: leave them out of the
+        # program (cheaper, better conditioned); re-checked after each round.
+        return self._flatness_usage(traj, problem) > self.options.flatness_screen_fraction
+
+    def _flatness_far(self, traj, problem) -> bool:
+        return self._flatness_usage(traj, problem) <= 0.9
+
     def _set_residual(self, traj: PiecewiseHermite, problem: TraversalProblem) -> float:
         worst = 0.0
         for i, sets in enumerate(problem.knot_sets):
@@ -571,27 +620,19 @@ class TimeOptimalPlanner:
         velocities by 1/lambda, accelerations by 1/lambda^2, ...; gravity
         makes it not exactly monotone, so the bracket is checked, not assumed."""
 
-        def scaled(lam):
-            return PiecewiseHermite(traj.knots * (1.0 / lam) ** np.arange(4)[None, :, None],
-                                    traj.durations * lam)
-
         if self._dense_check(traj, problem) == 0.0:
             return traj, 1.0
+        coarse = min(250.0, self.options.check_rate_hz)
         lo, hi = 1.0, 1.0
         while True:
             hi *= 1.05
             if hi > max_scale:
                 return None, np.inf
-            if self._dense_check(scaled(hi), problem) == 0.0:
+            if self._dense_check(_time_scaled(traj, hi), problem, rate_hz=coarse) == 0.0:
                 break
             lo = hi
-        while hi / lo - 1.0 > precision:
-            mid = 0.5 * (lo + hi)
-            if self._dense_check(scaled(mid), problem) == 0.0:
-                hi = mid
-            else:
-                lo = mid
-        return scaled(hi), hi
+        lam = self._smallest_feasible_scale(traj, problem, lo, hi, precision)
+        return _time_scaled(traj, lam), lam
 
     def solve(self, problem: TraversalProblem) -> TraversalResult:
         """Warm start, then rounds of the nonlinear solve.  After each round the
@@ -609,12 +650,20 @@ class TimeOptimalPlanner:
         best = None  # (trajectory, converged, status, slow-down)
         seed = start
         failures = 0
+        flatness = self._flatness_needed(start, problem)
         for round_ in range(max(1, o.nlp_rounds) + o.retries):
-            traj, ok, status = self._solve_nlp(problem, seed, o.samples_per_piece, o.constraint_margin)
+            traj, ok, status = self._solve_nlp(problem, seed, o.samples_per_piece, o.constraint_margin, flatness)
             usable = (np.all(np.isfinite(traj.knots)) and np.all(traj.durations > 0)
                       and self._set_residual(traj, problem) <= 1e-6)
-            entry = {"round": round_, "status": status, "success": ok, "nlp_duration": traj.duration}
+            entry = {"round": round_, "status": status, "success": ok, "nlp_duration": traj.duration,
+                     "flatness_constraints": flatness}
             attempts.append(entry)
+            if usable and not flatness and not self._flatness_far(traj, problem):
+                # Screened-out limits came close: solve again with them.
+                flatness = True
+                entry["rejected"] = "rotor/body-rate limits came close; solving again with them"
+                seed = _time_scaled(traj, 1.1) if self._dense_check(traj, problem) else traj
+                continue
             fixed, lam = (self.time_scale_to_limits(traj, problem) if usable else (None, np.inf))
             entry["time_scale"] = lam
             if fixed is None:

@@ -44,6 +44,7 @@ class PlannedTrajectory:
     boxes: list = field(default_factory=list)
     piece_box: list = field(default_factory=list)  # box index of each piece
     gates: list = field(default_factory=list)
+    attempts: list = field(default_factory=list)  # per-round record of the nonlinear solve
 
     @property
     def duration(self) -> float:
@@ -211,7 +212,7 @@ def plan_tour(waypoints: list[Waypoint], tmap, config: PlannerConfig | None = No
         position=traj, yaw=yaw, model=model, limits=limits, chart="zxy", pass_times=pass_times,
         solve_s=result.solve_s, plan_s=0.0, optimal=result.optimal, status=result.status,
         warm_start_duration=result.warm_start_duration, yaw_rate_max=yaw_rate_max, waypoints=list(waypoints),
-        polyline=polyline, boxes=boxes, piece_box=piece_box,
+        polyline=polyline, boxes=boxes, piece_box=piece_box, attempts=result.attempts,
     )
     # The optimisation held yaw fixed; the final check flies the real yaw.
     if plan.samples(config.solver.check_rate_hz)["violation_ratio"] > 0:
