@@ -51,9 +51,37 @@ def write_onboard_video(flight, scene, path: Path, fps: float = 30.0, intrinsics
     path.parent.mkdir(parents=True, exist_ok=True)
     writer = imageio.get_writer(str(path), fps=fps, codec="libx264", quality=7, macro_block_size=8,
                                 ffmpeg_log_level="error")
+    sheet_every = max(1, len(poses) // 8)
+    sheet = []
     try:
-        for X_WC in poses:
-            writer.append_data(renderer.render_color(X_WC))
+        for k, X_WC in enumerate(poses):
+            frame = renderer.render_color(X_WC)
+            writer.append_data(frame)
+            if k % sheet_every == 0 and len(sheet) < 8:
+                sheet.append((k / fps, frame))
     finally:
         writer.close()
-    return {"path": str(path), "frames": len(poses), "fps": fps, "width": intrinsics.width, "height": intrinsics.height}
+    sheet_path = path.with_name(path.stem + "_frames.png")
+    _contact_sheet(sheet, sheet_path)
+    return {"path": str(path), "frames": len(poses), "fps": fps, "width": intrinsics.width, "height": intrinsics.height,
+            "contact_sheet": str(sheet_path)}
+
+
+def _contact_sheet(frames, path: Path) -> None:
+    """Eight frames of the footage with their times, as one PNG."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    cols = 4
+    rows = max(1, math.ceil(len(frames) / cols))
+    fig, axes = plt.subplots(rows, cols, figsize=(4 * cols, 3.1 * rows))
+    for ax in np.atleast_1d(axes).ravel():
+        ax.axis("off")
+    for ax, (t, frame) in zip(np.atleast_1d(axes).ravel(), frames):
+        ax.imshow(frame)
+        ax.set_title(f"t = {t:.1f} s", fontsize=9)
+    fig.tight_layout()
+    fig.savefig(path, dpi=90)
+    plt.close(fig)

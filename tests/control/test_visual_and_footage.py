@@ -95,3 +95,6 @@ def test_onboard_video_is_rendered_at_30_fps(tmp_path):
     assert frames[0].shape == (120, 160, 3)
     assert frames[0].std() > 5  # not blank
     assert np.abs(frames[0].astype(float) - frames[-1].astype(float)).mean() > 1  # the view moved
+    from pathlib import Path
+
+    assert Path(info["contact_sheet"]).stat().st_size > 5000
