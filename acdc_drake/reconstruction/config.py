@@ -29,7 +29,7 @@ class ScanConfig:
     pitch_amplitude_deg: float = 12.0
     pitch_mean_deg: float = -8.0
     # Seconds spent turning on the spot in the middle of each room.
-    room_pan_s: float = 5.0
+    room_pan_s: float = 8.0
     # Seed of the path's smooth random wander and of the odometry noise.
     seed: int = 0
 
@@ -55,9 +55,14 @@ class OdometryConfig:
 class SfmConfig:
     """pycolmap structure-from-motion (CPU)."""
 
-    # Run SfM on every n-th frame (the pose graph bridges the others with
-    # odometry); 1 uses every frame.
+    # SfM keyframes: a frame is given to SfM once the odometry has moved
+    # `keyframe_translation_m` or turned `keyframe_rotation_deg` since the
+    # last keyframe, and at least every `frame_stride`-th frame; the pose
+    # graph bridges the others with odometry.  Thresholds of 0 and a
+    # stride of 1 give SfM every frame.
     frame_stride: int = 1
+    keyframe_translation_m: float = 0.0
+    keyframe_rotation_deg: float = 0.0
     # Camera model: the intrinsics are known (calibrated camera) and kept
     # fixed unless `refine_focal_length`.
     refine_focal_length: bool = False
@@ -109,6 +114,8 @@ class MapConfig:
 
     # Voxel edge length (m); the simulated scene uses the scene's grid.
     voxel_size_m: float = 0.1
+    # Fuse every n-th frame's depth into the map.
+    frame_stride: int = 2
     # Use every n-th depth pixel in each direction for the map.
     pixel_stride: int = 4
     # Depth readings beyond this are ignored (m).
@@ -117,6 +124,9 @@ class MapConfig:
     # this margin (m) in at least `min_free_observations` frames.
     free_margin_m: float = 0.05
     min_free_observations: int = 1
+    # Voxels within this radius (m) of the scanner's path are free (it
+    # moved through them).
+    trajectory_free_radius_m: float = 0.2
     # A voxel is occupied when it holds at least this many depth points.
     min_surface_hits: int = 2
     # TSDF mesh for rendering: voxel size (m) and truncation (m).

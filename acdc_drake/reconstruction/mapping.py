@@ -55,7 +55,8 @@ def fuse_traversability(
         pts = np.concatenate(
             [backproject(depths[i], sequence.K, T_WC[i], 4 * config.pixel_stride, config.max_depth_m) for i in frames]
         )
-        origin, shape = grid_for_points(pts, res)
+        # The scanner's own positions belong in the map too.
+        origin, shape = grid_for_points(np.concatenate([pts, T_WC[frames, :3, 3]]), res)
     origin = np.asarray(origin, dtype=float)
     shape = tuple(int(s) for s in shape)
     hits = np.zeros(shape, dtype=np.int32)
@@ -85,7 +86,17 @@ def fuse_traversability(
         measured = depth[v, u]
         seen_through = np.isfinite(measured) & (measured > 0) & (z[sel] < measured - config.free_margin_m)
         flat_free[sel[seen_through]] += 1
-    occupied = ~((free_count >= config.min_free_observations) & (hits < config.min_surface_hits))
+    free = (free_count >= config.min_free_observations) & (hits < config.min_surface_hits)
+    # The space the scanner itself moved through is free.
+    if config.trajectory_free_radius_m > 0:
+        near_path = np.zeros(shape, dtype=bool)
+        vox = np.floor((T_WC[frames, :3, 3] - origin) / res).astype(int)
+        ok = np.all((vox >= 0) & (vox < np.array(shape)), axis=1)
+        near_path[tuple(vox[ok].T)] = True
+        r = int(np.ceil(config.trajectory_free_radius_m / res))
+        ball = np.linalg.norm(np.mgrid[-r : r + 1, -r : r + 1, -r : r + 1], axis=0) * res <= config.trajectory_free_radius_m
+        free |= ndimage.binary_dilation(near_path, structure=ball) & (hits < config.min_surface_hits)
+    occupied = ~free
     occupied[[0, -1], :, :] = True
     occupied[:, [0, -1], :] = True
     occupied[:, :, [0, -1]] = True

@@ -97,7 +97,14 @@ def write_textured_mesh(ply_path: Path, out_dir: Path, max_triangles: int = 300_
     )
     png = out_dir / "atlas.png"
     cv2.imwrite(str(png), atlas[:, :, ::-1])
-    return write_obj(tri, out_dir / "mesh.obj", texture_png=png)
+    obj = write_obj(tri, out_dir / "mesh.obj", texture_png=png)
+    # Name the atlas relative to the MTL, so that the folder can be moved
+    # (it is written to a temporary folder and renamed into the cache).
+    mtl = obj.with_suffix(".mtl")
+    mtl.write_text("".join(
+        f"map_Kd {png.name}\n" if line.startswith("map_Kd") else line + "\n" for line in mtl.read_text().splitlines()
+    ))
+    return obj
 
 
 class MeshRenderer:

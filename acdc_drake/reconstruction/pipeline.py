@@ -23,7 +23,7 @@ from acdc_drake.reconstruction.mapping import fuse_traversability, tsdf_mesh
 from acdc_drake.reconstruction.odometry import integrate_odometry
 from acdc_drake.reconstruction.pose_graph import fuse_poses
 from acdc_drake.reconstruction.sequence import ScanSequence
-from acdc_drake.reconstruction.sfm import run_sfm
+from acdc_drake.reconstruction.sfm import run_sfm, select_keyframes
 from acdc_drake.scene.traversability import TraversabilityMap
 
 log = logging.getLogger(__name__)
@@ -103,7 +103,7 @@ def _compute(sequence, config, grid, build_mesh, out_dir: Path) -> Reconstructio
     t0 = time.perf_counter()
     n = sequence.num_frames
     T_odo = integrate_odometry(sequence.T_W0, sequence.odometry)
-    sfm_frames = np.arange(0, n, config.sfm.frame_stride)
+    sfm_frames = select_keyframes(sequence.odometry, config.sfm)
     with tempfile.TemporaryDirectory(prefix="acdc_sfm_") as work:
         models = run_sfm(
             sequence.image_dir,
@@ -148,6 +148,7 @@ def _compute(sequence, config, grid, build_mesh, out_dir: Path) -> Reconstructio
         config.map,
         origin=None if grid is None else np.array(grid.origin),
         shape=None if grid is None else tuple(grid.shape),
+        frames=list(range(0, n, max(config.map.frame_stride, 1))),
     )
     t3 = time.perf_counter()
     stats["map_seconds"] = t3 - t2

@@ -31,6 +31,25 @@ class SfmModel:
     focal_px: float
 
 
+def select_keyframes(odometry: np.ndarray, config: SfmConfig) -> np.ndarray:
+    """Indices of the frames to give SfM (see SfmConfig.frame_stride)."""
+    from acdc_drake.reconstruction.geometry import rotation_angle
+
+    n = len(odometry) + 1
+    if config.keyframe_translation_m <= 0 and config.keyframe_rotation_deg <= 0:
+        return np.arange(0, n, max(config.frame_stride, 1))
+    keys = [0]
+    T_since = np.eye(4)
+    for i in range(1, n):
+        T_since = T_since @ odometry[i - 1]
+        moved = config.keyframe_translation_m > 0 and np.linalg.norm(T_since[:3, 3]) >= config.keyframe_translation_m
+        turned = config.keyframe_rotation_deg > 0 and np.degrees(rotation_angle(T_since[:3, :3])) >= config.keyframe_rotation_deg
+        if moved or turned or i - keys[-1] >= config.frame_stride or i == n - 1:
+            keys.append(i)
+            T_since = np.eye(4)
+    return np.array(keys)
+
+
 def candidate_pairs(num_frames: int, positions: np.ndarray | None, config: SfmConfig) -> list[tuple[int, int]]:
     """Frame pairs to match: sequential (each frame with its next
     `sequential_overlap`) plus keyframe loop pairs that the odometry

@@ -104,3 +104,25 @@ def test_candidate_pairs_are_sequential_plus_nearby_keyframes():
     assert (10, 50) in pairs
     assert (0, 50) not in pairs
     assert all(b - a >= 30 for a, b in pairs if b - a > 2)
+
+
+def test_keyframes_follow_motion_and_respect_the_stride():
+    from acdc_drake.reconstruction.sfm import select_keyframes
+
+    n = 100
+    T = np.tile(np.eye(4), (n, 1, 1))
+    T[:50, 0, 3] = np.arange(50) * 0.01  # walk 1 cm per frame
+    T[50:, 0, 3] = 0.49
+    for i in range(50, n):  # then turn 2 deg per frame on the spot
+        T[i][:3, :3] = rotation_exp([0, 0, np.radians(2.0 * (i - 49))])
+    steps = np.stack([relative(T[i], T[i + 1]) for i in range(n - 1)])
+    cfg = SfmConfig(frame_stride=20, keyframe_translation_m=0.095, keyframe_rotation_deg=7.9)
+    keys = select_keyframes(steps, cfg)
+    assert keys[0] == 0 and keys[-1] == n - 1
+    gaps = np.diff(keys)
+    assert np.all(gaps <= 20)
+    walking = gaps[keys[1:] <= 50]
+    turning = gaps[keys[:-1] >= 52]
+    assert np.all(walking[:-1] == 10)  # 10 cm at 1 cm per frame
+    assert np.all(turning[:-1] == 4)  # 8 deg at 2 deg per frame
+    assert list(select_keyframes(steps, SfmConfig(frame_stride=1))) == list(range(n))
