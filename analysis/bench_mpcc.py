@@ -51,6 +51,28 @@ def scene_trajectory():
         return None, f"cottage orbit unavailable: {type(exc).__name__}: {exc}"
 
 
+def planner_tour(scene, n_waypoints: int = 4):
+    """A trajectory from the team's planner (acdc_drake.planning.plan_tour:
+    A*, corridor boxes, time-optimal solve, yaw spline) through waypoints
+    picked across the cottage's rooms by planning.tour_waypoints."""
+    import math
+
+    from acdc_drake.control.reference import NamedReference
+    from acdc_drake.planning.config import PlannerConfig
+    from acdc_drake.planning.tour import plan_tour
+    from acdc_drake.planning.tour_waypoints import tour_waypoints
+    from acdc_drake.scene.traversability import load_or_compute_traversability
+
+    tmap = load_or_compute_traversability(scene)
+    cfg = PlannerConfig()
+    radius = cfg.safety_margin_m + math.sqrt(3.0) * tmap.resolution + 0.05
+    waypoints = tour_waypoints(scene, tmap, n_waypoints, radius)
+    plan = plan_tour(waypoints, tmap, cfg, vehicle=load_vehicle("indoor_quad"))
+    return NamedReference(
+        "cottage_planner_tour", plan.position_trajectory(), plan.yaw_trajectory(),
+        f"planner tour through {n_waypoints} cottage waypoints (plan_tour, {plan.duration:.1f} s, status {plan.status})")
+
+
 def hil_difference(a, b) -> dict:
     n = min(len(a.times), len(b.times))
     d = np.linalg.norm(a.positions[:n] - b.positions[:n], axis=1)
@@ -84,6 +106,12 @@ def main(argv=None) -> int:
             scene = scene_or_reason
             cases.append((cand, "indoor_quad", "indoor_scene"))
             scene_note = cand.description
+            try:
+                tour = planner_tour(scene)
+                cases.append((tour, "indoor_quad", "indoor_scene"))
+                scene_note += "; " + tour.description
+            except Exception as exc:  # the planner is a teammate's work in progress
+                scene_note += f"; planner tour unavailable: {type(exc).__name__}: {exc}"
     if args.only:
         keep = set(args.only.split(","))
         cases = [c for c in cases if c[0].name in keep]
