@@ -146,22 +146,36 @@ class MpccController(LeafSystem):
     owned by this system and updated in its discrete update; a diagram
     holds one context for it (one simulation per controller instance)."""
 
-    def __init__(self, vehicle: VehicleParams, config: ControllerConfig, reference: ReferencePath,
+    def __init__(self, vehicle: VehicleParams, config: ControllerConfig, reference: ReferencePath | None = None,
                  start_time: float = 0.0, solver: MpccSolver | None = None):
+        """With `reference` None the system declares abstract input ports
+        `position_trajectory` (3x1 PiecewisePolynomial) and `yaw_trajectory`
+        (1x1) — e.g. from the TrajectoryPlanner — and starts flying the
+        plan the first time it reads one (plan time 0 = that moment); a new
+        plan on the ports restarts it.  Until then it hovers in place."""
         super().__init__()
         self.vehicle = vehicle
         self.config = config
         self.reference = reference
         self.start_time = start_time
-        self.core = solver if solver is not None else MpccSolver(vehicle, config, reference)
+        self.core = solver if solver is not None else (None if reference is None else MpccSolver(vehicle, config, reference))
         self.observer = StateObserver(vehicle, config)
         self.log = ControllerLog()
         self.fallback: HoverAndLand | None = None
         self.failures = 0
+        self._plan_signature = None
+        self._waiting = False  # hovering until a plan arrives on the ports
         self.input_port = self.DeclareVectorInputPort("estimated_state", 13)
+        if reference is None:
+            from pydrake.common.value import AbstractValue
+            from pydrake.trajectories import PiecewisePolynomial
+
+            self.position_port = self.DeclareAbstractInputPort("position_trajectory", AbstractValue.Make(PiecewisePolynomial()))
+            self.yaw_port = self.DeclareAbstractInputPort("yaw_trajectory", AbstractValue.Make(PiecewisePolynomial()))
         hover = vehicle.hover_thrust_n()
         # discrete state: [command (4), mode, progress]
-        self._state = self.DeclareDiscreteState(np.concatenate([np.full(4, hover), [0.0, reference.t_start]]))
+        t0 = 0.0 if reference is None else reference.t_start
+        self._state = self.DeclareDiscreteState(np.concatenate([np.full(4, hover), [0.0, t0]]))
         self.DeclarePeriodicDiscreteUpdateEvent(config.control_period_s, 0.0, self._update)
         self.DeclareStateOutputPort("controller_state", self._state)
         self.DeclareVectorOutputPort("rotor_thrust_command", 4, self._calc_command, {self.xd_ticket()})
@@ -171,6 +185,23 @@ class MpccController(LeafSystem):
     def _calc_command(self, context, output):
         output.SetFromVector(context.get_discrete_state(self._state).value()[:4])
 
+    def _read_plan_ports(self, context, x) -> None:
+        """Start (or restart) on a new plan from the trajectory ports."""
+        position = self.position_port.Eval(context)
+        if position.get_number_of_segments() == 0:
+            return
+        yaw = self.yaw_port.Eval(context)
+        end = position.value(position.end_time()).ravel()
+        signature = (position.start_time(), position.end_time(), position.get_number_of_segments(), tuple(np.round(end, 9)))
+        if signature == self._plan_signature:
+            return
+        self._plan_signature = signature
+        reference = ReferencePath(position, yaw if yaw.get_number_of_segments() else None)
+        check_reference_feasible(reference, self.vehicle, self.config.feasibility_thrust_fraction, "planned trajectory")
+        self.reference = reference
+        self.core = MpccSolver(self.vehicle, self.config, reference)
+        self.start_time = context.get_time()
+
     def _update(self, context, discrete_state):
         t = context.get_time()
         measured = self.input_port.Eval(context)
@@ -178,6 +209,14 @@ class MpccController(LeafSystem):
         u_prev = prev[:4].copy()
         x = self.observer.update(np.asarray(measured, float))
         rec = self.log
+        if self.reference is None or hasattr(self, "position_port"):
+            self._read_plan_ports(context, x)
+        if self.core is None and self.fallback is None:
+            # No plan yet: hold the current position with the geometric controller.
+            self.fallback = HoverAndLand(self.vehicle, t, x[:3], float(quat_yaw(x[3:7])), hover_s=np.inf)
+            self._waiting = True
+        elif self.core is not None and self._waiting:
+            self.fallback, self._waiting = None, False
         if self.fallback is None:
             x_pred = self.observer.predict_through_latency(x)
             plan_time = self.reference.t_start + (t - self.start_time) + self.config.latency_compensation_s

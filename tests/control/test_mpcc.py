@@ -186,3 +186,37 @@ def test_cli_flies_and_writes_outputs(tmp_path):
 
     metrics = json.loads((tmp_path / "flight_metrics.json").read_text())
     assert metrics["hardware"]["rmse_m"] < 0.05 and (tmp_path / "flight.png").stat().st_size > 10000
+
+
+def test_controller_takes_the_plan_from_trajectory_ports(vehicle):
+    """Wired like the pipeline: PiecewisePolynomial position and yaw
+    trajectories arrive on abstract input ports (as from TrajectoryPlanner)."""
+    from pydrake.common.value import AbstractValue
+    from pydrake.systems.analysis import Simulator
+    from pydrake.systems.framework import DiagramBuilder
+    from pydrake.systems.primitives import ConstantValueSource, LogVectorOutput
+
+    from acdc_drake.control.controller import MpccController
+    from acdc_drake.control.flight import MocapImuEstimator
+    from acdc_drake.control.plant import QuadrotorPlant
+
+    named = refs.minimum_jerk(duration=3.0, start=(0, 0, 1), goal=(1.0, 0.5, 1.3))
+    builder = DiagramBuilder()
+    plant = builder.AddSystem(QuadrotorPlant(vehicle))
+    controller = builder.AddSystem(MpccController(vehicle, ControllerConfig()))
+    estimator = builder.AddSystem(MocapImuEstimator(0.01))
+    pos = builder.AddSystem(ConstantValueSource(AbstractValue.Make(named.position)))
+    yaw = builder.AddSystem(ConstantValueSource(AbstractValue.Make(named.yaw)))
+    builder.Connect(pos.get_output_port(), controller.GetInputPort("position_trajectory"))
+    builder.Connect(yaw.get_output_port(), controller.GetInputPort("yaw_trajectory"))
+    builder.Connect(plant.GetOutputPort("state"), estimator.get_input_port())
+    builder.Connect(estimator.get_output_port(), controller.GetInputPort("estimated_state"))
+    builder.Connect(controller.GetOutputPort("rotor_thrust_command"), plant.GetInputPort("rotor_thrust_command"))
+    log = LogVectorOutput(plant.GetOutputPort("state"), builder, 0.01)
+    diagram = builder.Build()
+    sim = Simulator(diagram)
+    plant.set_initial_state(plant.GetMyMutableContextFromRoot(sim.get_mutable_context()), hover_state(vehicle, (0, 0, 1)))
+    sim.AdvanceTo(3.3)
+    states = log.FindLog(sim.get_context()).data().T
+    assert np.linalg.norm(states[-1, :3] - [1.0, 0.5, 1.3]) < 0.02
+    assert controller.log.mode[0] == "tracking" and all(m == "tracking" for m in controller.log.mode)
