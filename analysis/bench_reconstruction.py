@@ -71,6 +71,11 @@ def bench_icl(config: ReconstructionConfig) -> dict:
     row = {
         "frames": seq.num_frames,
         "sfm_frames": int(len(result.sfm_frames)),
+        "sfm_keyframes": {
+            "max_stride": config.sfm.frame_stride,
+            "translation_m": config.sfm.keyframe_translation_m,
+            "rotation_deg": config.sfm.keyframe_rotation_deg,
+        },
         "registered_fraction": result.registered_fraction,
         "ate_rmse_m": ate_rmse(result.T_WC[:, :3, 3], ref[:, :3, 3]),
         "seconds": seconds,
@@ -166,20 +171,21 @@ def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--out", required=True, help="JSON file to write")
     parser.add_argument("--only", choices=["icl_livingroom", "cottage"], help="run one case")
-    parser.add_argument("--cottage-max-stride", type=int, default=4, help="most frames between SfM keyframes (cottage)")
-    parser.add_argument("--cottage-key-translation", type=float, default=0.15, help="keyframe translation (m, cottage)")
-    parser.add_argument("--cottage-key-rotation", type=float, default=8.0, help="keyframe rotation (deg, cottage)")
+    parser.add_argument("--icl-max-stride", type=int, default=4, help="most frames between SfM keyframes (ICL)")
+    parser.add_argument("--icl-key-translation", type=float, default=0.04, help="keyframe translation (m, ICL)")
+    parser.add_argument("--icl-key-rotation", type=float, default=4.0, help="keyframe rotation (deg, ICL)")
     args = parser.parse_args()
     logging.basicConfig(level=logging.WARNING)
     out = {"threads": os.environ.get("OMP_NUM_THREADS"), "cpu_count": os.cpu_count()}
     if args.only in (None, "icl_livingroom"):
-        out["icl_livingroom"] = bench_icl(ReconstructionConfig())
+        config = ReconstructionConfig()
+        config.sfm.frame_stride = args.icl_max_stride
+        config.sfm.keyframe_translation_m = args.icl_key_translation
+        config.sfm.keyframe_rotation_deg = args.icl_key_rotation
+        out["icl_livingroom"] = bench_icl(config)
         print(json.dumps({"icl_livingroom": out["icl_livingroom"]}, indent=1, default=float), flush=True)
     if args.only in (None, "cottage"):
-        config = ReconstructionConfig()
-        config.sfm.frame_stride = args.cottage_max_stride
-        config.sfm.keyframe_translation_m = args.cottage_key_translation
-        config.sfm.keyframe_rotation_deg = args.cottage_key_rotation
+        config = ReconstructionConfig()  # defaults: the simulated-scan keyframes
         out["cottage"] = bench_cottage(config)
         print(json.dumps({"cottage": out["cottage"]}, indent=1, default=float), flush=True)
     Path(args.out).parent.mkdir(parents=True, exist_ok=True)

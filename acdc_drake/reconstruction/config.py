@@ -59,10 +59,12 @@ class SfmConfig:
     # `keyframe_translation_m` or turned `keyframe_rotation_deg` since the
     # last keyframe, and at least every `frame_stride`-th frame; the pose
     # graph bridges the others with odometry.  Thresholds of 0 and a
-    # stride of 1 give SfM every frame.
-    frame_stride: int = 1
-    keyframe_translation_m: float = 0.0
-    keyframe_rotation_deg: float = 0.0
+    # stride of 1 give SfM every frame.  The defaults suit the simulated
+    # 10 Hz walking scan; a slow 30 Hz handheld clip such as the ICL living
+    # room wants about 0.04 m / 4 deg.
+    frame_stride: int = 4
+    keyframe_translation_m: float = 0.15
+    keyframe_rotation_deg: float = 8.0
     # Camera model: the intrinsics are known (calibrated camera) and kept
     # fixed unless `refine_focal_length`.
     refine_focal_length: bool = False

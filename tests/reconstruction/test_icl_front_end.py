@@ -7,7 +7,7 @@ import pytest
 from pydrake.math import RigidTransform
 from pydrake.systems.framework import DiagramBuilder
 
-from acdc_drake.reconstruction.config import ReconstructionConfig
+from acdc_drake.reconstruction.config import ReconstructionConfig, SfmConfig
 from acdc_drake.reconstruction.geometry import ate_rmse
 from acdc_drake.reconstruction.mapping import fuse_traversability, map_iou
 from acdc_drake.reconstruction.odometry import simulate_odometry
@@ -47,7 +47,12 @@ def clip(icl_root) -> ScanSequence:
 
 @pytest.fixture(scope="module")
 def clip_result(clip):
-    cfg = ReconstructionConfig(min_frames=10, render_source="reconstructed_mesh")
+    # Every clip frame goes to SfM (they are already 4 apart).
+    cfg = ReconstructionConfig(
+        min_frames=10,
+        render_source="reconstructed_mesh",
+        sfm=SfmConfig(frame_stride=1, keyframe_translation_m=0.0, keyframe_rotation_deg=0.0),
+    )
     return cfg, reconstruct(clip, cfg, build_mesh=True)
 
 
@@ -121,7 +126,8 @@ def _handle(result, cfg):
 
 @pytest.mark.slow
 def test_full_living_room_meets_the_targets(icl_root):
-    cfg = ReconstructionConfig()
+    # The benchmark's ICL keyframes (analysis/bench_reconstruction.py).
+    cfg = ReconstructionConfig(sfm=SfmConfig(frame_stride=4, keyframe_translation_m=0.04, keyframe_rotation_deg=4.0))
     seq = load_icl_livingroom(icl_root, cfg.odometry)
     result = reconstruct(seq, cfg, use_cache=False)
     assert result.registered_fraction >= 0.95

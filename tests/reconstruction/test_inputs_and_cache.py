@@ -9,7 +9,7 @@ import pytest
 
 from acdc_drake.errors import AcdcInputError
 from acdc_drake.reconstruction.cache import atomic_entry, is_complete, reconstruction_cache_root
-from acdc_drake.reconstruction.config import OdometryConfig, ReconstructionConfig
+from acdc_drake.reconstruction.config import OdometryConfig, ReconstructionConfig, SfmConfig
 from acdc_drake.reconstruction.pipeline import reconstruct
 from acdc_drake.reconstruction.sequence import ScanSequence, load_image_sequence, read_open3d_log
 
@@ -78,8 +78,9 @@ def test_frames_that_cannot_register_fail_and_leave_no_cache_entry(tmp_path, cac
     for i in range(12):
         cv2.imwrite(str(tmp_path / "depth" / f"{i:05d}.png"), depth)
     seq = load_image_sequence(tmp_path / "img", _poses(12), 50.0, 10.0, OdometryConfig(), depth_dir=tmp_path / "depth")
+    every_frame = SfmConfig(frame_stride=1, keyframe_translation_m=0.0, keyframe_rotation_deg=0.0)
     with pytest.raises(AcdcInputError, match="registered only 0 of 12"):
-        reconstruct(seq, ReconstructionConfig())
+        reconstruct(seq, ReconstructionConfig(sfm=every_frame))
     root = reconstruction_cache_root()
     assert not root.exists() or os.listdir(root) == []
 
