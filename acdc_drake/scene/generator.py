@@ -79,10 +79,10 @@ FABRICS = {
 # Per style: floor textures, wall paints, furniture woods, fabrics, trims.
 STYLES = {
     "cottage": {
-        "rustic": dict(floor="wood_planks_honey", wood="wood_grain_red", wood_dark="wood_grain_dark", walls=["cream", "sage", "terracotta", "warm_beige"], sofa=["red", "green", "rust"], accent=["mustard", "cream", "green"], kitchen_floor="tiles_terracotta", bath_floor="tiles_checker", bath_wall="tiles_white_subway", trim=(0.93, 0.90, 0.84), cabinet=(0.42, 0.52, 0.40), top="wood_grain_light"),
-        "farmhouse": dict(floor="wood_planks_grey", wood="wood_grain_light", wood_dark="wood_grain_dark", walls=["white", "pale_blue", "cream", "light_grey"], sofa=["beige", "blue", "grey"], accent=["blue", "red", "cream"], kitchen_floor="tiles_checker", bath_floor="tiles_white", bath_wall="tiles_white_subway", trim=(0.97, 0.97, 0.96), cabinet=(0.93, 0.93, 0.90), top="wood_grain_light"),
+        "rustic": dict(floor="wood_planks_honey", wood="wood_grain_red", wood_dark="wood_grain_dark", walls=["cream", "sage", "terracotta", "warm_beige"], sofa=["red", "green", "rust"], accent=["mustard", "cream", "green"], kitchen_floor="tiles_terracotta", bath_floor="tiles_checker", bath_wall="tiles_white_subway", trim=(0.93, 0.90, 0.84), cabinet=(0.42, 0.52, 0.40), top="wood_grain_light", backsplash="tiles_green_subway"),
+        "farmhouse": dict(floor="wood_planks_grey", wood="wood_grain_light", wood_dark="wood_grain_dark", walls=["white", "pale_blue", "cream", "light_grey"], sofa=["beige", "blue", "grey"], accent=["blue", "red", "cream"], kitchen_floor="tiles_checker", bath_floor="tiles_white", bath_wall="tiles_white_subway", trim=(0.97, 0.97, 0.96), cabinet=(0.93, 0.93, 0.90), top="wood_grain_light", backsplash="tiles_green_subway"),
         "cosy": dict(floor="wood_planks_walnut", wood="wood_grain_light", wood_dark="wood_grain_dark", walls=["warm_beige", "dusty_rose", "butter", "cream"], sofa=["mustard", "teal", "plum"], accent=["teal", "mustard", "rust"], kitchen_floor="tiles_terracotta", bath_floor="tiles_blue", bath_wall="tiles_white", trim=(0.95, 0.93, 0.88), cabinet=(0.80, 0.70, 0.55), top="marble"),
-        "scandinavian": dict(floor="wood_planks_oak", wood="wood_grain_light", wood_dark="wood_grain_light", walls=["white", "light_grey", "mint", "greige"], sofa=["grey", "beige", "cream"], accent=["mustard", "teal", "grey"], kitchen_floor="tiles_grey", bath_floor="tiles_grey", bath_wall="tiles_white", trim=(0.98, 0.98, 0.98), cabinet=(0.96, 0.96, 0.95), top="wood_grain_light"),
+        "scandinavian": dict(floor="wood_planks_oak", wood="wood_grain_light", wood_dark="wood_grain_light", walls=["white", "light_grey", "mint", "greige"], sofa=["grey", "beige", "cream"], accent=["mustard", "teal", "grey"], kitchen_floor="tiles_grey", bath_floor="tiles_grey", bath_wall="tiles_white", trim=(0.98, 0.98, 0.98), cabinet=(0.96, 0.96, 0.95), top="wood_grain_light", backsplash="tiles_green_subway"),
     },
     "restaurant": {
         "bistro": dict(floor="wood_planks_honey", wood="wood_grain_red", wood_dark="wood_grain_dark", walls=["butter", "cream", "terracotta"], sofa=["red", "green"], accent=["red", "green"], kitchen_floor="tiles_quarry_red", bath_floor="tiles_checker", bath_wall="tiles_white_subway", trim=(0.30, 0.20, 0.14), cabinet=(0.35, 0.22, 0.15), top="marble"),
@@ -153,6 +153,7 @@ def _palette(b: SceneBuilder, rng, kind: str, style: dict) -> Palette:
         "cabinet": (j(style["cabinet"], 0.02), "", 1.0),
         "cabinet_front": "cabinet",
         "counter_top": (white, style["top"], 0.8),
+        "backsplash": (white, style.get("backsplash", "tiles_white_subway"), 0.6),
         "stone": ((1.0, 1.0, 1.0, 1.0), "stone", 1.2) if kind != "luxury" else ((1.0, 1.0, 1.0, 1.0), "marble", 1.0),
         "brick": ((1.0, 1.0, 1.0, 1.0), "brick", 1.0),
         "cardboard": ((0.72, 0.56, 0.38, 1.0), "", 1.0),

@@ -342,10 +342,12 @@ def _kitchen_run(L, lights, modern=False, extra_tall=False):
         if kind == "counter":
             p = L.b.piece(L.name, "counter", x, y, yaw)
             fu.counter(p, w, body, front, top, handle, drawers=rng.random() < 0.4)
+            p.box("upstand", (w, 0.012, 0.16), (0, -0.31 + 0.006, 0.98), pal["backsplash"])
             tops.append((x, y, yaw, sc, w))
         elif kind == "sink":
             p = L.b.piece(L.name, "sink", x, y, yaw)
             fu.sink_unit(p, w, body, front, top, pal["black"], pal["metal"], handle=handle)
+            p.box("upstand", (w, 0.012, 0.16), (0, -0.31 + 0.006, 0.98), pal["backsplash"])
         elif kind == "dishwasher":
             p = L.b.piece(L.name, "dishwasher", x, y, yaw)
             fu.dishwasher(p, w, pal["steel"], pal["black"], top)
@@ -382,7 +384,7 @@ def _kitchen_run(L, lights, modern=False, extra_tall=False):
 def furnish_kitchen(L: RoomLayout, lights, look, modern=False, island=False):
     pal, rng = L.pal, L.rng
     side = _kitchen_run(L, lights, modern=modern, extra_tall=modern)
-    add_windows(L, 1, width=(0.8, 1.2), sill=1.05)
+    add_windows(L, 1, width=(0.8, 1.2), sill=1.22)
     if island:
         w_room, d_room = L.size
         along_x = w_room >= d_room

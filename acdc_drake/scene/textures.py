@@ -21,7 +21,7 @@ import numpy as np
 from acdc_drake.errors import AcdcInputError
 
 # Bump when any generator below changes, so stale cached PNGs are not reused.
-_VERSION = 4
+_VERSION = 6
 
 
 # ---------------------------------------------------------------- helpers --
@@ -144,7 +144,7 @@ def _tiles(name, colors, n=512, count=4, grout=(200, 200, 195), grout_px=4, chec
 
 def _painted_wall(name, n=256):
     rng = _rng(name)
-    img = 0.94 + 0.025 * _fractal(rng, n, 20.0) + 0.012 * _periodic_noise(rng, n, 0.8)
+    img = 0.95 + 0.012 * _fractal(rng, n, 20.0) + 0.008 * _periodic_noise(rng, n, 0.8)
     return _rgb(img, (255, 255, 255))
 
 
@@ -165,20 +165,22 @@ def _carpet(name, n=256):
     return _rgb(img, (255, 255, 255))
 
 
-def _marble(name, base=(236, 234, 230), vein=(120, 120, 125), n=512):
+def _marble(name, base=(236, 234, 230), vein=(165, 163, 168), n=512):
     rng = _rng(name)
     turbulence = _fractal(rng, n, 70.0, 4)
     u = np.arange(n)[None, :] * 2 * np.pi * 1 / n
     v = np.arange(n)[:, None] * 2 * np.pi * 1 / n
     s = np.abs(np.sin(u + v + 1.6 * turbulence))
-    veins = 0.8 * np.clip(1.0 - s, 0, 1) ** 14 + 0.15 * np.clip(_periodic_noise(rng, n, 25.0), 0, None) / 3
+    veins = 0.7 * np.clip(1.0 - s, 0, 1) ** 10 + 0.25 * np.clip(_periodic_noise(rng, n, 25.0), 0, None) / 3
+    # Soften the veins so they read as stone, not cracks.
+    veins = np.real(np.fft.ifft2(np.fft.fft2(veins) * np.exp(-2.0 * (np.pi**2) * 2.0**2 * (np.fft.fftfreq(n)[:, None] ** 2 + np.fft.fftfreq(n)[None, :] ** 2))))
     img = _rgb(np.ones((n, n)), base) * (1 - veins[..., None]) + _rgb(veins, vein)
     return img * (1.0 + 0.02 * _periodic_noise(rng, n, 3.0))[..., None]
 
 
 def _brushed_steel(name, n=256):
     rng = _rng(name)
-    img = 0.80 + 0.07 * _periodic_noise(rng, n, 60.0, 0.6) + 0.03 * _periodic_noise(rng, n, 20.0)
+    img = 0.84 + 0.035 * _periodic_noise(rng, n, 60.0, 0.6) + 0.02 * _periodic_noise(rng, n, 20.0)
     return _rgb(img, (205, 208, 212))
 
 
@@ -327,7 +329,7 @@ _GENERATORS = {
     "fabric_weave": _fabric,
     "carpet": _carpet,
     "marble": _marble,
-    "marble_dark": lambda nm: _marble(nm, base=(60, 60, 65), vein=(200, 200, 200)),
+    "marble_dark": lambda nm: _marble(nm, base=(60, 60, 65), vein=(150, 150, 150)),
     "brushed_steel": _brushed_steel,
     "brick": _brick,
     "stone": _stone,
