@@ -167,6 +167,18 @@ def test_every_room_reachable_from_the_entrance(scenes, kind, seed):
     assert len(start) == 1
     for room in scene.rooms:
         assert start & room_labels(room), f"{room.name} is not reachable from the entrance with {CLEARANCE_M} m clearance"
+    # Every inner door and doorway can be flown through: the middle of its
+    # opening, at 1.2-1.5 m, is in the entrance's free space.
+    for o in scene.objects:
+        if o.object_class in ("door", "doorway") and o.name.endswith("/head"):
+            p = o.p_WO.copy()
+            ok = False
+            for z in (1.2, 1.3, 1.4, 1.5):
+                p[2] = z
+                i = tmap.index_of(p[None])[0]
+                ok |= bool(free[tuple(i)]) and labels[tuple(i)] in start
+            outside = scene.room_at(o.p_WO + 0.3 * o.R_WO[:, 1]) is None or scene.room_at(o.p_WO - 0.3 * o.R_WO[:, 1]) is None
+            assert ok or outside, f"cannot fly through {o.instance}"
 
 
 def test_doorways_wide_and_high_enough(scenes):
