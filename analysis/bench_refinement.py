@@ -22,7 +22,9 @@ comparisons.
 from __future__ import annotations
 
 import argparse
+import contextlib
 import copy
+import gc
 import json
 import os
 import sys
@@ -53,6 +55,19 @@ from acdc_drake.refinement.spaces import EuclideanSpace, YawPoseSpace, wrap_angl
 from acdc_drake.refinement.trust_region import TrustRegionSampler  # noqa: E402
 
 FIGURES = REPO / "analysis" / "figures" / "refinement"
+
+
+@contextlib.contextmanager
+def no_gc_pauses():
+    """Timed sections run with the cyclic garbage collector off (as timeit
+    does): with torch and BoTorch loaded, a collection pauses ~10 ms at
+    random and would land on whichever side happened to be running."""
+    gc.collect()
+    gc.disable()
+    try:
+        yield
+    finally:
+        gc.enable()
 
 
 # ---------------------------------------------------------------------------
@@ -253,7 +268,7 @@ def run_ours(problem, seed: int, iterations: int, tau: float):
         draw_rng=np.random.default_rng([seed, 2]),
     )
     regret = [problem["f_opt"] - problem["f"](x) for x in trace.incumbents[1:]]
-    return regret, trace.overhead_ms, gp
+    return regret, trace.overhead_ms, trace.overhead_cpu_ms
 
 
 def run_botorch(problem, seed: int, iterations: int, tau: float):
@@ -263,25 +278,26 @@ def run_botorch(problem, seed: int, iterations: int, tau: float):
     sampler = TrustRegionSampler(problem["space"], **problem["sampler_kw"])
     judge = NoisyJudge(problem["f"], tau, seed)
     incumbent = init.copy()
-    regret, overhead = [], []
+    regret, overhead, overhead_cpu = [], [], []
     for _ in range(iterations):
         cands = sampler.sample(incumbent, 64, rng)
-        t1 = time.perf_counter()
+        t1, c1 = time.perf_counter(), time.process_time()
         challenger = cands[duel.choose(incumbent, cands)]
-        t2 = time.perf_counter()
+        t2, c2 = time.perf_counter(), time.process_time()
         won = judge(incumbent, challenger)
-        t3 = time.perf_counter()
+        t3, c3 = time.perf_counter(), time.process_time()
         if won:
             duel.add_comparison(challenger, incumbent)
         else:
             duel.add_comparison(incumbent, challenger)
         duel.update()
-        t4 = time.perf_counter()
+        t4, c4 = time.perf_counter(), time.process_time()
         overhead.append(1e3 * ((t2 - t1) + (t4 - t3)))
+        overhead_cpu.append(1e3 * ((c2 - c1) + (c4 - c3)))
         if won:
             incumbent = challenger.copy()
         regret.append(problem["f_opt"] - problem["f"](incumbent))
-    return regret, overhead, duel
+    return regret, overhead, overhead_cpu
 
 
 def comparison_chain(problem, n: int, tau: float, seed: int):
@@ -302,7 +318,22 @@ def comparison_chain(problem, n: int, tau: float, seed: int):
     return pairs, inc
 
 
-def overhead_by_comparisons(problem, counts, tau: float, repeats: int = 5):
+class Timer:
+    """Wall-clock and process CPU time of a block, in ms."""
+
+    def __enter__(self):
+        gc.collect()
+        gc.disable()
+        self.t, self.c = time.perf_counter(), time.process_time()
+        return self
+
+    def __exit__(self, *exc):
+        self.wall_ms = 1e3 * (time.perf_counter() - self.t)
+        self.cpu_ms = 1e3 * (time.process_time() - self.c)
+        gc.enable()
+
+
+def overhead_by_comparisons(problem, counts, tau: float, repeats: int = 7):
     """ms for one iteration (add the n-th comparison, Laplace update, joint
     draw over incumbent + 64 candidates) with n-1 comparisons already in."""
     import torch
@@ -322,19 +353,26 @@ def overhead_by_comparisons(problem, counts, tau: float, repeats: int = 5):
         for r in range(repeats):
             g = copy.deepcopy(ours_gp)
             rng = np.random.default_rng(r)
-            t0 = time.perf_counter()
-            g.add_comparison(*pairs[-1])
-            g.update()
-            choose_challenger(g, inc, cands, rng)
-            t_ours.append(1e3 * (time.perf_counter() - t0))
+            with Timer() as t:
+                g.add_comparison(*pairs[-1])
+                g.update()
+                choose_challenger(g, inc, cands, rng)
+            t_ours.append(t)
             b = copy.deepcopy(bo)
-            t0 = time.perf_counter()
-            b.add_comparison(*pairs[-1])
-            b.update()
-            b.choose(inc, cands)
-            t_bo.append(1e3 * (time.perf_counter() - t0))
-        out[str(n)] = {"ours": float(np.median(t_ours)), "botorch": float(np.median(t_bo))}
-        print(f"  overhead at {n} comparisons: ours {out[str(n)]['ours']:.2f} ms, botorch {out[str(n)]['botorch']:.2f} ms", flush=True)
+            with Timer() as t:
+                b.add_comparison(*pairs[-1])
+                b.update()
+                b.choose(inc, cands)
+            t_bo.append(t)
+        out[str(n)] = {
+            "ours": float(np.median([t.wall_ms for t in t_ours])),
+            "botorch": float(np.median([t.wall_ms for t in t_bo])),
+            "ours_cpu": float(np.median([t.cpu_ms for t in t_ours])),
+            "botorch_cpu": float(np.median([t.cpu_ms for t in t_bo])),
+        }
+        e = out[str(n)]
+        print(f"  overhead at {n} comparisons: ours {e['ours']:.2f} ms (cpu {e['ours_cpu']:.2f}), "
+              f"botorch {e['botorch']:.2f} ms (cpu {e['botorch_cpu']:.2f})", flush=True)
     del torch
     return out
 
@@ -358,18 +396,25 @@ def fit_times(problem, n: int, tau: float, seeds):
             gp.add_comparison(w, l)
             bo.add_comparison(w, l)
         gp.update()
-        t0 = time.perf_counter()
-        gp.fit_hyperparameters()
-        ours.append(1e3 * (time.perf_counter() - t0))
+        with Timer() as t:
+            gp.fit_hyperparameters()
+        ours.append(t)
         X, C = bo.tensors()
-        t0 = time.perf_counter()
-        model = PairwiseGP(X, C, likelihood=PairwiseLogitLikelihood())
-        mll = PairwiseLaplaceMarginalLogLikelihood(model.likelihood, model)
-        fit_gpytorch_mll(mll)
-        theirs.append(1e3 * (time.perf_counter() - t0))
-        print(f"  fit at {n} comparisons (seed {seed}): ours {ours[-1]:.1f} ms, botorch {theirs[-1]:.1f} ms", flush=True)
+        with Timer() as t:
+            model = PairwiseGP(X, C, likelihood=PairwiseLogitLikelihood())
+            mll = PairwiseLaplaceMarginalLogLikelihood(model.likelihood, model)
+            fit_gpytorch_mll(mll)
+        theirs.append(t)
+        print(f"  fit at {n} comparisons (seed {seed}): ours {ours[-1].wall_ms:.1f} ms (cpu {ours[-1].cpu_ms:.1f}), "
+              f"botorch {theirs[-1].wall_ms:.1f} ms (cpu {theirs[-1].cpu_ms:.1f})", flush=True)
     del torch
-    return {"ours": float(np.median(ours)), "botorch": float(np.median(theirs)), "seeds": len(seeds)}
+    return {
+        "ours": float(np.median([t.wall_ms for t in ours])),
+        "botorch": float(np.median([t.wall_ms for t in theirs])),
+        "ours_cpu": float(np.median([t.cpu_ms for t in ours])),
+        "botorch_cpu": float(np.median([t.cpu_ms for t in theirs])),
+        "seeds": len(seeds),
+    }
 
 
 def part2(args) -> dict:
@@ -383,14 +428,17 @@ def part2(args) -> dict:
         problem = make_problem(name)
         tau = calibrate_noise(problem)
         print(f"[part 2] {name}: noise temperature {tau:.4g} (20% wrong near the optimum)", flush=True)
-        R_ours, R_bo, O_ours, O_bo = [], [], [], []
+        R_ours, R_bo, O_ours, O_bo, C_ours, C_bo = [], [], [], [], [], []
         for seed in range(args.seeds):
-            r1, o1, _ = run_ours(problem, seed, args.iterations, tau)
-            r2, o2, _ = run_botorch(problem, seed, args.iterations, tau)
+            with no_gc_pauses():
+                r1, o1, c1 = run_ours(problem, seed, args.iterations, tau)
+            with no_gc_pauses():
+                r2, o2, c2 = run_botorch(problem, seed, args.iterations, tau)
             R_ours.append(r1), R_bo.append(r2), O_ours.append(o1), O_bo.append(o2)
+            C_ours.append(c1), C_bo.append(c2)
             print(f"  seed {seed}: final regret ours {r1[-1]:.4f} botorch {r2[-1]:.4f}; "
                   f"overhead at last iter ours {o1[-1]:.2f} ms botorch {o2[-1]:.2f} ms", flush=True)
-        R_ours, R_bo, O_ours, O_bo = map(np.array, (R_ours, R_bo, O_ours, O_bo))
+        R_ours, R_bo, O_ours, O_bo, C_ours, C_bo = map(np.array, (R_ours, R_bo, O_ours, O_bo, C_ours, C_bo))
         # Overhead "at 100 comparisons": iterations 91-100 of every seed.
         tail = slice(max(0, args.iterations - 10), args.iterations)
         entry = {
@@ -404,6 +452,13 @@ def part2(args) -> dict:
                 "ours_median_last10": float(np.median(O_ours[:, tail])),
                 "botorch_median_last10": float(np.median(O_bo[:, tail])),
             },
+            "overhead_cpu_ms_per_iter": {
+                "ours_median_all": float(np.median(C_ours)),
+                "botorch_median_all": float(np.median(C_bo)),
+                "ours_median_last10": float(np.median(C_ours[:, tail])),
+                "botorch_median_last10": float(np.median(C_bo[:, tail])),
+            },
+            "regret_mean_final": {"ours": float(np.mean(R_ours[:, -1])), "botorch": float(np.mean(R_bo[:, -1]))},
         }
         result["problems"][name] = entry
         print(f"  {name}: final regret median ours {entry['final_regret_median']['ours']:.4f} "
@@ -421,6 +476,7 @@ def part2(args) -> dict:
     }
     _plot_regret(result)
     o = result["problems"]["pose4d"]["overhead_ms_per_iter"]
+    oc = result["problems"]["pose4d"]["overhead_cpu_ms_per_iter"]
     fit = result["fit_ms"]["100"]
     result["targets"] = {
         "final_regret_no_worse": {
@@ -429,6 +485,11 @@ def part2(args) -> dict:
         "overhead_at_most_one_fifth": o["ours_median_last10"] <= 0.2 * o["botorch_median_last10"],
         "overhead_under_5ms_at_100": o["ours_median_last10"] < 5.0,
         "fit_10x_faster": fit["ours"] * 10.0 <= fit["botorch"],
+        "cpu_time": {
+            "overhead_at_most_one_fifth": oc["ours_median_last10"] <= 0.2 * oc["botorch_median_last10"],
+            "overhead_under_5ms_at_100": oc["ours_median_last10"] < 5.0,
+            "fit_10x_faster": fit["ours_cpu"] * 10.0 <= fit["botorch_cpu"],
+        },
     }
     return result
 
@@ -675,6 +736,7 @@ def main(argv=None) -> int:
         summary["part2"] = {
             "final_regret_median": {k: v["final_regret_median"] for k, v in p2["problems"].items()},
             "overhead_ms_per_iter": {k: v["overhead_ms_per_iter"] for k, v in p2["problems"].items()},
+            "overhead_cpu_ms_per_iter": {k: v["overhead_cpu_ms_per_iter"] for k, v in p2["problems"].items()},
             **{k: p2[k] for k in ("fit_ms", "overhead_ms_by_comparisons", "targets")},
         }
     print(json.dumps(summary, indent=1))

@@ -33,7 +33,10 @@ class RefinementTrace:
 
     incumbents: list[np.ndarray] = field(default_factory=list)  # after each iteration (index 0: initial)
     duels: list[DuelRecord] = field(default_factory=list)
-    overhead_ms: list[float] = field(default_factory=list)  # GP update + acquisition per iteration
+    overhead_ms: list[float] = field(default_factory=list)  # GP update + acquisition per iteration (wall)
+    # The same in process CPU time: on a shared machine it excludes
+    # the time the process waits descheduled.
+    overhead_cpu_ms: list[float] = field(default_factory=list)
     sampling_ms: list[float] = field(default_factory=list)  # candidate sampling per iteration
     fit_ms: list[float] = field(default_factory=list)  # evidence fits, when enabled
 
@@ -79,20 +82,21 @@ def _refine_loop(initial, judge, gp, sampler, iterations, candidates, rng, fit_e
     for it in range(iterations):
         t0 = time.perf_counter()
         cands = sampler.sample(incumbent, candidates, rng)
-        t1 = time.perf_counter()
+        t1, c1 = time.perf_counter(), time.process_time()
         m = choose_challenger(gp, incumbent, cands, draw_rng)
         challenger = cands[m]
-        t2 = time.perf_counter()
+        t2, c2 = time.perf_counter(), time.process_time()
         won = bool(judge(incumbent, challenger))
-        t3 = time.perf_counter()
+        t3, c3 = time.perf_counter(), time.process_time()
         if won:
             gp.add_comparison(challenger, incumbent)
         else:
             gp.add_comparison(incumbent, challenger)
         gp.update()
-        t4 = time.perf_counter()
+        t4, c4 = time.perf_counter(), time.process_time()
         trace.sampling_ms.append(1e3 * (t1 - t0))
         trace.overhead_ms.append(1e3 * ((t2 - t1) + (t4 - t3)))
+        trace.overhead_cpu_ms.append(1e3 * ((c2 - c1) + (c4 - c3)))
         if fit_every and (it + 1) % fit_every == 0:
             tf = time.perf_counter()
             gp.fit_hyperparameters(**(fit_kwargs or {}))

@@ -17,25 +17,37 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from scipy import linalg as sla
 from scipy.linalg.blas import dsyrk
+from scipy.linalg.lapack import dpotrf, dpotrs, dtrtrs
 from scipy.optimize import minimize
 from scipy.special import expit, log_expit
 from threadpoolctl import threadpool_limits
 
 
-# The matrices are built here and always finite: skip scipy's finite checks,
-# which cost as much as the factorisation at this size.
+# Direct LAPACK calls: the matrices here are small (tens to hundreds wide)
+# and always finite, and scipy.linalg's checking wrappers cost as much as the
+# factorisations themselves.
 def cholesky(A: np.ndarray, lower: bool = True) -> np.ndarray:
-    return sla.cholesky(A, lower=lower, check_finite=False)
+    """Lower Cholesky factor (reads the lower triangle of A only)."""
+    c, info = dpotrf(A, lower=1, clean=1)
+    if info != 0:
+        raise np.linalg.LinAlgError(f"matrix not positive definite (LAPACK dpotrf info {info})")
+    return c
 
 
 def cho_solve(c_and_lower, b: np.ndarray) -> np.ndarray:
-    return sla.cho_solve(c_and_lower, b, check_finite=False)
+    x, info = dpotrs(c_and_lower[0], b, lower=1)
+    if info != 0:
+        raise ValueError(f"LAPACK dpotrs info {info}")
+    return x
 
 
 def solve_triangular(a, b, lower: bool = True, trans: str = "N") -> np.ndarray:
-    return sla.solve_triangular(a, b, lower=lower, trans=trans, check_finite=False)
+    """Solve L x = b (trans "N") or L^T x = b (trans "T") with L lower."""
+    x, info = dtrtrs(a, b, lower=1, trans=1 if trans == "T" else 0)
+    if info != 0:
+        raise np.linalg.LinAlgError(f"singular triangular factor (LAPACK dtrtrs info {info})")
+    return x
 
 
 @dataclass
@@ -164,16 +176,17 @@ class PreferenceGP:
         v = v0.copy()
         w, l, c = self.winners, self.losers, self.counts
         n = len(v)
-        psi = 0.5 * v @ v - self._log_lik(L @ v)
+        U = L[w] - L[l]  # A L: the rows of L differenced per comparison
+        f = L @ v
+        psi = 0.5 * v @ v - self._log_lik(f)
         R = None
         for _ in range(max_iter):
-            f = L @ v
             d = f[w] - f[l]
             s = expit(d)
             g_pair = c * (1.0 - s)  # d loglik / d d
             grad_f = np.bincount(w, g_pair, n) - np.bincount(l, g_pair, n)
             grad = v - L.T @ grad_f
-            G = (L[w] - L[l]) * np.sqrt(c * s * (1.0 - s))[:, None]
+            G = U * np.sqrt(c * s * (1.0 - s))[:, None]
             # lower triangle of G^T G (BLAS rejects an empty G)
             H = dsyrk(1.0, G, trans=1, lower=1) if len(G) else np.zeros((n, n))
             H[np.diag_indices(n)] += 1.0
@@ -185,11 +198,12 @@ class PreferenceGP:
             t = 1.0
             while True:
                 v_new = v + t * step
-                psi_new = 0.5 * v_new @ v_new - self._log_lik(L @ v_new)
+                f_new = L @ v_new
+                psi_new = 0.5 * v_new @ v_new - self._log_lik(f_new)
                 if psi_new <= psi + 1e-4 * t * (grad @ step) or t < 1e-8:
                     break
                 t *= 0.5
-            v, psi = v_new, psi_new
+            v, psi, f = v_new, psi_new, f_new
         return L, v, R
 
     def update(self) -> None:
