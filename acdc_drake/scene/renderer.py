@@ -43,9 +43,10 @@ COLOR_RENDERER = "color"
 LABEL_RENDERER = "label"
 NEAR_M, FAR_M = 0.02, 40.0
 # Lighting, tuned by eye on the montages in analysis/figures/scenes.
-LIGHT_GAIN = 1.6
+LIGHT_GAIN = 1.9
 LIGHT_QUADRATIC_ATTENUATION = 0.5
-HEADLIGHT_INTENSITY = 0.45
+HEADLIGHT_INTENSITY = 0.5
+MAX_LIGHTS_PER_ROOM = 2
 # Drake reserves the top of the 16-bit label range.
 _MAX_INSTANCES = 30000
 
@@ -83,7 +84,17 @@ class SceneRenderer:
         builder = DiagramBuilder()
         self._color_sg = builder.AddSystem(SceneGraph())
         self._color_sg.set_name("color_scene_graph")
-        self._color_sg.AddRenderer(COLOR_RENDERER, MakeRenderEngineVtk(self._color_params()))
+        # One colour engine per lit room, each with only that room's lamps:
+        # VTK's cost grows with the number of lights per pixel, and without
+        # shadows a lamp would light every room through the walls anyway.
+        self._room_engine: dict[str, str] = {}
+        for room in scene.rooms:
+            name = f"{COLOR_RENDERER}/{room.name}"
+            self._color_sg.AddRenderer(name, MakeRenderEngineVtk(self._color_params(self._room_lights(room))))
+            self._room_engine[room.name] = name
+        if not self._room_engine:
+            lamps = [(l.position, l.intensity) for l in scene.lights[:MAX_LIGHTS_PER_ROOM]]
+            self._color_sg.AddRenderer(COLOR_RENDERER, MakeRenderEngineVtk(self._color_params(lamps)))
         self._label_sg = builder.AddSystem(SceneGraph())
         self._label_sg.set_name("label_scene_graph")
         self._label_sg.AddRenderer(
@@ -102,21 +113,35 @@ class SceneRenderer:
         self.set_intrinsics(self.intrinsics)
 
     # ---- construction -------------------------------------------------
-    def _color_params(self) -> RenderEngineVtkParams:
-        lights = []
-        for light in self.scene.lights:
-            lights.append(
-                LightParameter(
-                    type="point",
-                    color=Rgba(1.0, 0.96, 0.9, 1.0),
-                    position=list(light.position),
-                    frame="world",
-                    intensity=LIGHT_GAIN * float(light.intensity),
-                    # Without shadows every lamp lights every room through
-                    # the walls; a steep fall-off keeps light in its room.
-                    attenuation_values=[1.0, 0.0, LIGHT_QUADRATIC_ATTENUATION],
-                )
+    def _room_lights(self, room) -> list[tuple[tuple, float]]:
+        """(position, intensity) of the lamps this room's engine uses: the
+        MAX_LIGHTS_PER_ROOM lamps nearest its centre, scaled so that the room
+        centre receives what all of the scene's lamps would give it (the
+        exposure the generator chose)."""
+        if not self.scene.lights:
+            return []
+        c = room.center
+        positions = np.array([l.position for l in self.scene.lights], dtype=float)
+        intensity = np.array([l.intensity for l in self.scene.lights], dtype=float)
+        falloff = 1.0 / (1.0 + LIGHT_QUADRATIC_ATTENUATION * np.sum((positions - c) ** 2, axis=1))
+        inside = [i for i, l in enumerate(self.scene.lights) if room.contains(l.position, margin=0.05)]
+        pool = inside or list(range(len(self.scene.lights)))
+        chosen = sorted(pool, key=lambda i: -falloff[i])[:MAX_LIGHTS_PER_ROOM]
+        scale = np.sum(intensity * falloff) / max(1e-9, np.sum(intensity[chosen] * falloff[chosen]))
+        return [(tuple(positions[i]), float(intensity[i] * scale)) for i in chosen]
+
+    def _color_params(self, room_lights) -> RenderEngineVtkParams:
+        lights = [
+            LightParameter(
+                type="point",
+                color=Rgba(1.0, 0.96, 0.9, 1.0),
+                position=list(position),
+                frame="world",
+                intensity=LIGHT_GAIN * intensity,
+                attenuation_values=[1.0, 0.0, LIGHT_QUADRATIC_ATTENUATION],
             )
+            for position, intensity in room_lights
+        ]
         # A dim headlight keeps corners that no ceiling light reaches from
         # rendering black (real cameras auto-expose).
         lights.append(
@@ -185,11 +210,30 @@ class SceneRenderer:
         K = intrinsics.K()
         info = CameraInfo(intrinsics.width, intrinsics.height, K[0, 0], K[1, 1], K[0, 2], K[1, 2])
         clip = ClippingRange(NEAR_M, FAR_M)
-        self._color_camera = ColorRenderCamera(RenderCameraCore(COLOR_RENDERER, info, clip, RigidTransform()))
+        engines = list(self._room_engine.values()) or [COLOR_RENDERER]
+        self._color_cameras = {
+            e: ColorRenderCamera(RenderCameraCore(e, info, clip, RigidTransform())) for e in engines
+        }
+        self._default_engine = engines[0]
         self._label_camera = ColorRenderCamera(RenderCameraCore(LABEL_RENDERER, info, clip, RigidTransform()))
+        # Depth does not depend on lights: any engine will do.
         self._depth_camera = DepthRenderCamera(
-            RenderCameraCore(COLOR_RENDERER, info, clip, RigidTransform()), DepthRange(NEAR_M + 1e-3, FAR_M - 1)
+            RenderCameraCore(engines[0], info, clip, RigidTransform()), DepthRange(NEAR_M + 1e-3, FAR_M - 1)
         )
+
+    def _engine_for(self, X_WC: RigidTransform) -> str:
+        """The colour engine of the room the camera is in (or nearest to)."""
+        if not self._room_engine:
+            return self._default_engine
+        p = X_WC.translation()
+        room = self.scene.room_at(p)
+        if room is None:
+            def gap(r):
+                dx = max(r.xy_min[0] - p[0], 0.0, p[0] - r.xy_max[0])
+                dy = max(r.xy_min[1] - p[1], 0.0, p[1] - r.xy_max[1])
+                return dx * dx + dy * dy
+            room = min(self.scene.rooms, key=gap)
+        return self._room_engine[room.name]
 
     def _query(self, labels: bool = False):
         if labels:
@@ -199,7 +243,8 @@ class SceneRenderer:
     # ---- images --------------------------------------------------------
     def render_color(self, X_WC: RigidTransform) -> np.ndarray:
         """(H, W, 3) uint8 RGB."""
-        image = self._query().RenderColorImage(self._color_camera, self._world, X_WC)
+        camera = self._color_cameras[self._engine_for(X_WC)]
+        image = self._query().RenderColorImage(camera, self._world, X_WC)
         return np.array(image.data[:, :, :3], copy=True)
 
     def render_depth(self, X_WC: RigidTransform) -> np.ndarray:
