@@ -92,7 +92,7 @@ def test_recovers_from_a_gust(vehicle):
     target = (0.0, 0.0, 1.2)
     path = _path(refs.hover_reference(target, duration=6.0))
     gust = Gust(start_s=1.0, duration_s=1.0, velocity_m_s=np.array([4.0, 0.0, 0.0]))
-    flight = fly(path, vehicle, ControllerConfig(), duration_s=4.0, extra_gusts=[gust])
+    flight = fly(path, vehicle, ControllerConfig(control_period_s=0.02), duration_s=4.0, extra_gusts=[gust])
     err = np.linalg.norm(flight.positions - np.array(target), axis=1)
     during = (flight.times > 1.0) & (flight.times < 2.5)
     assert err[during].max() > 0.005  # the gust did push it
@@ -109,7 +109,7 @@ def test_saturation_is_handled(vehicle):
     path = _path(refs.hover_reference(tuple(target), duration=5.0))
     x0 = hover_state(vehicle, target - [0.0, 0.0, 1.2])
     x0[9] = -2.0
-    flight = fly(path, vehicle, ControllerConfig(), duration_s=3.0, x0=x0)
+    flight = fly(path, vehicle, ControllerConfig(control_period_s=0.02), duration_s=3.0, x0=x0)
     cmds = np.asarray(flight.log.commands)
     assert cmds.max() >= vehicle.rotor_thrust_max_n - 1e-6  # saturated
     assert cmds.max() <= vehicle.rotor_thrust_max_n + 1e-9 and cmds.min() >= vehicle.rotor_thrust_min_n - 1e-9
@@ -203,8 +203,8 @@ def test_controller_takes_the_plan_from_trajectory_ports(vehicle):
     named = refs.minimum_jerk(duration=3.0, start=(0, 0, 1), goal=(1.0, 0.5, 1.3))
     builder = DiagramBuilder()
     plant = builder.AddSystem(QuadrotorPlant(vehicle))
-    controller = builder.AddSystem(MpccController(vehicle, ControllerConfig()))
-    estimator = builder.AddSystem(MocapImuEstimator(0.01))
+    controller = builder.AddSystem(MpccController(vehicle, ControllerConfig(control_period_s=0.02)))
+    estimator = builder.AddSystem(MocapImuEstimator(0.02))
     pos = builder.AddSystem(ConstantValueSource(AbstractValue.Make(named.position)))
     yaw = builder.AddSystem(ConstantValueSource(AbstractValue.Make(named.yaw)))
     builder.Connect(pos.get_output_port(), controller.GetInputPort("position_trajectory"))
