@@ -30,8 +30,18 @@ class ScanConfig:
     pitch_mean_deg: float = -8.0
     # Seconds spent turning on the spot in the middle of each room.
     room_pan_s: float = 8.0
-    # Seed of the path's smooth random wander and of the odometry noise.
+    # Seed of the path's smooth random wander.
     seed: int = 0
+    # LIDAR-like depth sweeps of the rig (the paper's map comes from a
+    # LIDAR): every `lidar_every_s` seconds, depth views at these yaw
+    # offsets (deg, about the rig's up axis) and pitches (deg), each
+    # `lidar_width` x `lidar_height` px with a 90 deg field of view.
+    # An empty yaw list disables them.
+    lidar_every_s: float = 1.0
+    lidar_yaw_offsets_deg: list[float] = field(default_factory=lambda: [0.0, 90.0, 180.0, 270.0])
+    lidar_pitches_deg: list[float] = field(default_factory=lambda: [35.0, -35.0])
+    lidar_width: int = 160
+    lidar_height: int = 120
 
 
 @dataclass
@@ -116,6 +126,8 @@ class MapConfig:
 
     # Voxel edge length (m); the simulated scene uses the scene's grid.
     voxel_size_m: float = 0.1
+    # Also fuse the scan's LIDAR-like depth sweeps, where it has them.
+    use_lidar: bool = True
     # Fuse every n-th frame's depth into the map.
     frame_stride: int = 2
     # Use every n-th depth pixel in each direction for the map.
@@ -129,6 +141,9 @@ class MapConfig:
     # Voxels within this radius (m) of the scanner's path are free (it
     # moved through them).
     trajectory_free_radius_m: float = 0.2
+    # Depth points closer than this to a voxel face do not occupy the voxel
+    # (see mapping.fuse_depth_views); about the depth quantisation.
+    surface_face_tolerance_m: float = 0.003
     # A voxel is occupied when it holds at least this many depth points.
     min_surface_hits: int = 2
     # TSDF mesh for rendering: voxel size (m) and truncation (m).

@@ -39,6 +39,19 @@ def grid_for_points(points: np.ndarray, resolution: float, pad_voxels: int = 2) 
     return lo, shape
 
 
+def depth_views(sequence: ScanSequence, T_WC: np.ndarray, frames: list[int], use_lidar: bool = True):
+    """(depth, K, T_W_view) of the scan's camera frames and, when the scan
+    has them and `use_lidar`, of its LIDAR-like sweeps (rigidly mounted on
+    the rig, so their poses follow the fused camera poses)."""
+    views = [(sequence.read_depth(i), sequence.K, T_WC[i]) for i in frames]
+    lidar = sequence.lidar
+    if use_lidar and lidar is not None:
+        for s, i in enumerate(lidar.frames):
+            for k in range(lidar.T_C_view.shape[1]):
+                views.append((lidar.read_depth(s, k), lidar.K, T_WC[i] @ lidar.T_C_view[s, k]))
+    return views
+
+
 def fuse_traversability(
     sequence: ScanSequence,
     T_WC: np.ndarray,
@@ -47,38 +60,52 @@ def fuse_traversability(
     shape: tuple[int, int, int] | None = None,
     frames: list[int] | None = None,
 ) -> TraversabilityMap:
-    """Voxel traversability map from depth images at the fused poses."""
-    frames = list(range(sequence.num_frames)) if frames is None else frames
+    """Voxel traversability map from the scan's depth at the fused poses."""
+    frames = list(range(sequence.num_frames)) if frames is None else list(frames)
+    views = depth_views(sequence, T_WC, frames, config.use_lidar)
+    return fuse_depth_views(views, T_WC[frames, :3, 3], config, origin, shape)
+
+
+def fuse_depth_views(
+    views: list[tuple[np.ndarray, np.ndarray, np.ndarray]],
+    path_points: np.ndarray,
+    config: MapConfig,
+    origin: np.ndarray | None = None,
+    shape: tuple[int, int, int] | None = None,
+) -> TraversabilityMap:
+    """Voxel fusion of depth images (depth (m), K, T_W_view); `path_points`
+    are the scanner's positions (carved free)."""
     res = config.voxel_size_m
-    depths = {i: sequence.read_depth(i) for i in frames}
     if origin is None or shape is None:
-        pts = np.concatenate(
-            [backproject(depths[i], sequence.K, T_WC[i], 4 * config.pixel_stride, config.max_depth_m) for i in frames]
-        )
+        pts = np.concatenate([backproject(d, K, T, 4 * config.pixel_stride, config.max_depth_m) for d, K, T in views])
         # The scanner's own positions belong in the map too.
-        origin, shape = grid_for_points(np.concatenate([pts, T_WC[frames, :3, 3]]), res)
+        origin, shape = grid_for_points(np.concatenate([pts, path_points]), res)
     origin = np.asarray(origin, dtype=float)
     shape = tuple(int(s) for s in shape)
     hits = np.zeros(shape, dtype=np.int32)
     free_count = np.zeros(shape, dtype=np.int32)
     idx = np.stack(np.meshgrid(*(np.arange(s) for s in shape), indexing="ij"), axis=-1).reshape(-1, 3)
     centers = origin + (idx + 0.5) * res
-    K = sequence.K
-    H, W = sequence.height, sequence.width
     flat_free = free_count.reshape(-1)
-    for i in frames:
-        depth = depths[i]
+    for depth, K, T in views:
+        H, W = depth.shape
         # Surface points -> hit counts.
-        pts = backproject(depth, K, T_WC[i], config.pixel_stride, config.max_depth_m)
-        vox = np.floor((pts - origin) / res).astype(int)
-        ok = np.all((vox >= 0) & (vox < np.array(shape)), axis=1)
+        pts = backproject(depth, K, T, config.pixel_stride, config.max_depth_m)
+        rel = (pts - origin) / res
+        vox = np.floor(rel).astype(int)
+        # A surface that only touches a voxel's face (to within the depth
+        # quantisation) does not occupy it: the reference rasteriser marks
+        # a voxel occupied when its centre is closer than half a voxel to
+        # an obstacle, which a face-aligned wall is not.
+        frac = rel - vox
+        tol = config.surface_face_tolerance_m / res
+        interior = np.all((frac > tol) & (frac < 1.0 - tol), axis=1)
+        ok = interior & np.all((vox >= 0) & (vox < np.array(shape)), axis=1)
         np.add.at(hits, tuple(vox[ok].T), 1)
         # Free space: voxel centres in front of the measured surface.
-        T_CW_R = T_WC[i][:3, :3].T
-        p_C = (centers - T_WC[i][:3, 3]) @ T_CW_R.T
+        p_C = (centers - T[:3, 3]) @ T[:3, :3]
         z = p_C[:, 2]
-        front = (z > 0.1) & (z < config.max_depth_m)
-        sel = np.nonzero(front)[0]
+        sel = np.nonzero((z > 0.1) & (z < config.max_depth_m))[0]
         u = np.round(K[0, 0] * p_C[sel, 0] / z[sel] + K[0, 2]).astype(int)
         v = np.round(K[1, 1] * p_C[sel, 1] / z[sel] + K[1, 2]).astype(int)
         inside = (u >= 0) & (u < W) & (v >= 0) & (v < H)
@@ -90,7 +117,7 @@ def fuse_traversability(
     # The space the scanner itself moved through is free.
     if config.trajectory_free_radius_m > 0:
         near_path = np.zeros(shape, dtype=bool)
-        vox = np.floor((T_WC[frames, :3, 3] - origin) / res).astype(int)
+        vox = np.floor((np.asarray(path_points) - origin) / res).astype(int)
         ok = np.all((vox >= 0) & (vox < np.array(shape)), axis=1)
         near_path[tuple(vox[ok].T)] = True
         r = int(np.ceil(config.trajectory_free_radius_m / res))

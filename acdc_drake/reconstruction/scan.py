@@ -308,6 +308,55 @@ def simulate_scan(
     )
 
 
+def lidar_view_offsets(T_WC: np.ndarray, config: ScanConfig) -> np.ndarray:
+    """(V, 4, 4) poses of the LIDAR-like views in the camera frame of a
+    rig pose: yaw offsets about the world vertical and absolute pitches,
+    from the camera's position.  Fixed to the rig, so reused with the fused
+    poses."""
+    from acdc_drake.scene.camera import pose_from_transform
+    from pydrake.math import RigidTransform
+
+    x, y, z, yaw, _, _ = pose_from_transform(RigidTransform(T_WC))
+    out = []
+    for off in config.lidar_yaw_offsets_deg:
+        for pitch in config.lidar_pitches_deg:
+            T_view = camera_pose(x, y, z, yaw + math.radians(off), math.radians(pitch)).GetAsMatrix4()
+            out.append(np.linalg.solve(T_WC, T_view))
+    return np.array(out)
+
+
+def render_lidar_sweeps(
+    scene: SceneModel, T_WC: np.ndarray, config: ScanConfig, out_dir: Path
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Depth sweeps every `lidar_every_s`: returns (frames, T_C_view, K)
+    and writes out_dir/<sweep>_<view>.png (mm)."""
+    import cv2
+    from pydrake.math import RigidTransform
+
+    from acdc_drake.scene.renderer import SceneRenderer
+
+    intrinsics = CameraIntrinsics(config.lidar_width, config.lidar_height, 90.0)
+    renderer = SceneRenderer(scene, intrinsics)
+    out_dir = Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    step = max(int(round(config.lidar_every_s * config.rate_hz)), 1)
+    frames = np.arange(0, len(T_WC), step)
+    offsets = np.stack([lidar_view_offsets(T_WC[i], config) for i in frames])
+    for s, i in enumerate(frames):
+        for k, T_CV in enumerate(offsets[s]):
+            depth = renderer.render_depth(RigidTransform(T_WC[i] @ T_CV))
+            mm = np.where(np.isfinite(depth), np.clip(depth * 1000.0, 0, 65535), 0).astype(np.uint16)
+            cv2.imwrite(str(out_dir / f"{s:05d}_{k}.png"), mm)
+    return frames, offsets, intrinsics.K()
+
+
+def _camera_fields(config: ScanConfig) -> dict:
+    """The fields that change the camera frames (not the LIDAR sweeps)."""
+    import dataclasses
+
+    return {k: v for k, v in dataclasses.asdict(config).items() if not k.startswith("lidar_")}
+
+
 def load_or_simulate_scan(
     scene: SceneModel,
     tmap: TraversabilityMap,
@@ -317,17 +366,30 @@ def load_or_simulate_scan(
     renderer=None,
 ) -> ScanSequence:
     """The scene's simulated scan, rendered once and cached under
-    cache_dir()/reconstruction/scans/<scene hash>_<config hash>/."""
+    cache_dir()/reconstruction/scans/<scene hash>_<config hash>/ (the
+    LIDAR-like sweeps in a sibling entry)."""
     from acdc_drake.reconstruction.cache import atomic_entry, config_hash, is_complete, reconstruction_cache_root
+    from acdc_drake.reconstruction.sequence import LidarSweeps
 
     intrinsics = intrinsics or CameraIntrinsics()
-    key = f"{scene.name}_{scene.content_hash()}_{config_hash(scan_config, intrinsics)}"
+    key = f"{scene.name}_{scene.content_hash()}_{config_hash(_camera_fields(scan_config), intrinsics)}"
     entry = reconstruction_cache_root() / "scans" / key
     if not is_complete(entry):
         with atomic_entry(entry) as tmp:
             seq = simulate_scan(scene, tmap, tmp, scan_config, odometry_config, intrinsics, renderer)
             np.save(tmp / "T_WC.npy", seq.reference_T_WC)
     T_WC = np.load(entry / "T_WC.npy")
+    lidar = None
+    if scan_config.lidar_yaw_offsets_deg and scan_config.lidar_pitches_deg:
+        lidar_entry = entry.parent / f"{key}_lidar_{config_hash(scan_config)}"
+        if not is_complete(lidar_entry):
+            with atomic_entry(lidar_entry) as tmp:
+                frames, offsets, K = render_lidar_sweeps(scene, T_WC, scan_config, tmp / "depth")
+                np.savez(tmp / "sweeps.npz", frames=frames, T_C_view=offsets, K=K)
+        with np.load(lidar_entry / "sweeps.npz") as data:
+            lidar = LidarSweeps(
+                frames=data["frames"], T_C_view=data["T_C_view"], K=data["K"], depth_dir=lidar_entry / "depth"
+            )
     names = sorted(p.name for p in (entry / "image").iterdir())
     return ScanSequence(
         name=f"{scene.name}_scan",
@@ -342,4 +404,5 @@ def load_or_simulate_scan(
         reference_T_WC=T_WC,
         depth_paths=[entry / "depth" / n.replace(".jpg", ".png") for n in names],
         depth_scale=1000.0,
+        lidar=lidar,
     )

@@ -21,6 +21,28 @@ IMAGE_SUFFIXES = (".jpg", ".jpeg", ".png")
 
 
 @dataclass
+class LidarSweeps:
+    """LIDAR-like depth views rigidly mounted on the scanning rig."""
+
+    frames: np.ndarray  # (S,) camera frame index of each sweep
+    T_C_view: np.ndarray  # (S, V, 4, 4) pose of each view in the camera frame
+    K: np.ndarray  # 3x3 intrinsics of the views
+    depth_dir: Path  # depth PNGs "<sweep>_<view>.png" (mm)
+    depth_scale: float = 1000.0
+
+    def depth_path(self, sweep: int, view: int) -> Path:
+        return self.depth_dir / f"{sweep:05d}_{view}.png"
+
+    def read_depth(self, sweep: int, view: int) -> np.ndarray:
+        import cv2
+
+        d = cv2.imread(str(self.depth_path(sweep, view)), cv2.IMREAD_UNCHANGED)
+        if d is None:
+            raise AcdcInputError(f"LIDAR depth image {self.depth_path(sweep, view)} cannot be read: re-run the scan")
+        return d.astype(np.float32) / self.depth_scale
+
+
+@dataclass
 class ScanSequence:
     name: str
     image_dir: Path
@@ -38,6 +60,7 @@ class ScanSequence:
     # Depth images (16-bit PNG, `depth_scale` units per metre), one per frame.
     depth_paths: list[Path] | None = None
     depth_scale: float = 1000.0
+    lidar: LidarSweeps | None = None
 
     @property
     def num_frames(self) -> int:
@@ -73,6 +96,11 @@ class ScanSequence:
             h.update(self.image_path(i).read_bytes())
             if self.depth_paths is not None:
                 h.update(self.depth_paths[i].read_bytes())
+        if self.lidar is not None:
+            h.update(np.round(self.lidar.T_C_view, 9).tobytes())
+            for s in range(len(self.lidar.frames)):
+                for v in range(self.lidar.T_C_view.shape[1]):
+                    h.update(self.lidar.depth_path(s, v).read_bytes())
         h.update(np.round(self.K, 6).tobytes())
         h.update(np.round(self.odometry, 9).tobytes())
         h.update(np.round(self.T_W0, 9).tobytes())
