@@ -18,13 +18,14 @@ def test_every_texture_is_a_deterministic_tileable_rgb_image():
             # spine boundary, a hard edge like any other between two books.
             continue
         a = img.astype(float)
-        # The seam between tiles is no stronger than the texture's own
-        # neighbouring-pixel differences (allowing for grout and plank lines).
-        inner_u = np.mean(np.abs(np.diff(a, axis=1)))
-        inner_v = np.mean(np.abs(np.diff(a, axis=0)))
-        seam_u = np.mean(np.abs(a[:, 0] - a[:, -1]))
+        # The seam between two tiles is not much stronger than the strongest edge
+        # inside the texture at the same orientation (grout, mortar and
+        # plank joints are edges by design; an untileable noise would jump).
+        rows = np.mean(np.abs(np.diff(a, axis=0)), axis=(1, 2))
+        cols = np.mean(np.abs(np.diff(a, axis=1)), axis=(0, 2))
         seam_v = np.mean(np.abs(a[0] - a[-1]))
-        assert seam_u < 4 * inner_u + 8 and seam_v < 4 * inner_v + 8, name
+        seam_u = np.mean(np.abs(a[:, 0] - a[:, -1]))
+        assert seam_v <= 1.5 * rows.max() + 2 and seam_u <= 1.5 * cols.max() + 2, name
     assert np.array_equal(texture_image("wood_planks_oak"), texture_image("wood_planks_oak"))
 
 
