@@ -107,3 +107,28 @@ def test_atomic_entry_leaves_nothing_on_failure(tmp_path):
     with atomic_entry(final) as tmp:
         (tmp / "data.txt").write_text("ok")
     assert is_complete(final) and (final / "data.txt").read_text() == "ok"
+
+
+def test_render_source_is_checked_where_it_enters(tmp_path):
+    from acdc_drake.reconstruction.system import ReconstructionFrontEnd, check_render_source
+
+    with pytest.raises(AcdcInputError, match="render_source 'photo' is unknown"):
+        check_render_source(ReconstructionConfig(render_source="photo"))
+    seq = ScanSequence(
+        name="s", image_dir=tmp_path, image_names=[], K=np.eye(3), width=64, height=48, rate_hz=10.0,
+        odometry=np.zeros((0, 4, 4)),
+    )
+    with pytest.raises(AcdcInputError, match="no ground-truth scene"):
+        ReconstructionFrontEnd.from_sequence(seq, ReconstructionConfig(render_source="ground_truth"))
+
+
+def test_unknown_robust_kernel_is_an_input_error():
+    from acdc_drake.reconstruction.config import PoseGraphConfig
+    from acdc_drake.reconstruction.pose_graph import fuse_poses
+    from acdc_drake.reconstruction.sfm import SfmModel
+
+    T = _poses(12)
+    odo = np.stack([np.linalg.solve(T[i], T[i + 1]) for i in range(11)])
+    model = SfmModel({i: T[i] for i in range(12)}, 0, 500.0)
+    with pytest.raises(AcdcInputError, match="robust_kernel 'tukey'"):
+        fuse_poses(odo, T[0], [model], 10.0, OdometryConfig(), PoseGraphConfig(robust_kernel="tukey"))
