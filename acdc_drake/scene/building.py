@@ -214,7 +214,7 @@ def build_shell(b: SceneBuilder, plan: FloorPlan, room_mats: dict[str, dict[str,
         cp = b.piece(room.name, "ceiling", cx, cy)
         cp.box("slab", (x1 - x0, y1 - y0, 0.1), (0, 0, H + 0.05), m.get("ceiling", pal["ceiling"]))
         for side in SIDES:
-            line, lo, hi = side_line(room, side)
+            _, lo, hi = side_line(room, side)
             if side in ("W", "E"):
                 lo, hi = lo + half, hi - half
             gaps = []
@@ -252,7 +252,6 @@ def build_shell(b: SceneBuilder, plan: FloorPlan, room_mats: dict[str, dict[str,
 
 
 def _wall_box(wp, room, side, s0, s1, z0, z1, mat, part="segment", inset=0.0):
-    line, _, _ = side_line(room, side)
     t = WALL_T / 2 + inset
     mid = (s0 + s1) / 2
     c = side_point(room, side, mid, t / 2)

@@ -246,7 +246,7 @@ def furnish_living_room(L: RoomLayout, lights, look, fireplace=False):
     fu.tv(p, tw - 0.2, pal["screen"], pal["black"], stand=True, z=0.12)
     add_windows(L, look["windows"], curtains=pal["curtain"] if look["curtains"] else None)
     # Armchair beside the seating group, side table with a lamp next to the sofa.
-    arm = _wall_piece(L, "armchair", 0.85, 0.85, 0.86, lambda p: fu.sofa(p, 0.85, pal["fabric_accent"], pal["cushion"], pal["wood_dark"], d=0.85, n_seats=1))
+    _wall_piece(L, "armchair", 0.85, 0.85, 0.86, lambda p: fu.sofa(p, 0.85, pal["fabric_accent"], pal["cushion"], pal["wood_dark"], d=0.85, n_seats=1))
     st = L.on_wall(side, 0.45, 0.45, 0.55, s=s + (sofa_w / 2 + 0.3) * (1 if rng.random() < 0.5 else -1))
     if st:
         p = L.b.piece(L.name, "side_table", st[0], st[1], st[2])
@@ -662,8 +662,6 @@ def furnish_entrance_restaurant(L: RoomLayout, lights, look):
             if o.kind == "front_door":
                 p = L.wall_point(side, o.center, 0.45)
                 _rug(L, p[0], p[1], 1.2 if side in "SN" else 0.7, 0.7 if side in "SN" else 1.2, pal["rug_b"])
-    w_room, d_room = L.size
-    cx, cy = (L.x0 + L.x1) / 2 + float(rng.uniform(-0.3, 0.3)), (L.y0 + L.y1) / 2 + float(rng.uniform(-0.2, 0.2))
     placed = False
     for side in [SIDES[i] for i in rng.permutation(4)]:
         spot = L.on_wall(side, 0.65, 0.5, 1.15, margin=0.3)
@@ -944,7 +942,6 @@ def furnish_open_living_area(L: RoomLayout, lights, look):
         fu.vase_with_flowers(bp, pal["ceramic"], pal["foliage"], pal["flowers"], h=0.3)
     rw, rd = (sofa_w + 1.4, dist + 0.2) if fside in "SN" else (dist + 0.2, sofa_w + 1.4)
     _rug(L, mid[0], mid[1], rw, rd, pal["rug_a"], border=pal["rug_b"])
-    R = fu.rot_z(fyaw)
     for sx in (-1, 1):
         a = L.wall_point(fside, fs + sx * (sofa_w / 2 + 0.75), 0.5 + 0.45 + dist / 2 + 0.2)
         aw = 0.85
