@@ -59,6 +59,7 @@ def _metrics(plan, samples) -> dict:
     return {
         "lap_s": plan.duration,
         "solve_s": plan.solve_s,
+        "solve_cpu_s": plan.solve_cpu_s,
         "plan_s": plan.plan_s,
         "max_rotor_thrust_N": float(r.max()),
         "min_rotor_thrust_N": float(r.min()),
@@ -174,7 +175,7 @@ def main(argv=None) -> int:
         growth = {}
         for n in GROWTH:
             c = tour_case(GROWTH_SCENE, n, files, config, write=False)
-            growth[str(n)] = {k: c[k] for k in ("solve_s", "plan_s", "lap_s", "pieces", "violation_ratio",
+            growth[str(n)] = {k: c[k] for k in ("solve_s", "solve_cpu_s", "plan_s", "lap_s", "pieces", "violation_ratio",
                                                  "min_clearance_m", "inside_corridor_fraction", "converged")}
             print("growth", n, json.dumps(growth[str(n)]))
         result["solve_s_by_waypoints"] = {k: v["solve_s"] for k, v in growth.items()}
@@ -182,6 +183,7 @@ def main(argv=None) -> int:
     solves = [c["solve_s"] for c in result["cases"].values()]
     if solves:
         result["median_solve_s"] = float(np.median(solves))
+        result["median_solve_cpu_s"] = float(np.median([c["solve_cpu_s"] for c in result["cases"].values()]))
         result["all_solves_under_5s"] = bool(max(solves) < 5.0)
         result["all_targets_met"] = bool(all(c["target_met"] for c in result["cases"].values()))
     result["bench_wall_s"] = time.perf_counter() - t_all

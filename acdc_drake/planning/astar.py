@@ -33,8 +33,8 @@ _OFFSETS = np.array(
 _STEP = np.linalg.norm(_OFFSETS, axis=1)
 
 
-def astar(tmap: TraversabilityMap, start, goal, clearance_weight: float = 2.0,
-          clearance_scale_m: float = 1.0, min_clearance_m: float = 0.0) -> np.ndarray:
+def astar(tmap: TraversabilityMap, start, goal, clearance_weight: float = 1.0,
+          clearance_scale_m: float = 0.6, min_clearance_m: float = 0.0) -> np.ndarray:
     """Voxel indices (N, 3) of the cheapest path from the voxel of `start` to
     the voxel of `goal` (world points).  Raises PathNotFound."""
     shape = np.array(tmap.shape)
@@ -58,45 +58,46 @@ def astar(tmap: TraversabilityMap, start, goal, clearance_weight: float = 2.0,
     n = flat_blocked.size
     g_score = np.full(n, np.inf)
     parent = np.full(n, -1, dtype=np.int64)
-    closed = np.zeros(n, dtype=bool)
+    # One array for "blocked or already expanded": one lookup per neighbour.
+    done = flat_blocked.copy()
     s_flat, g_flat = int(s @ strides), int(g @ strides)
     res = tmap.resolution
-
-    def coords(flat):
-        return np.stack([flat // strides[0], (flat // strides[1]) % shape[1], flat % shape[2]], axis=-1)
-
     # Straight-line distance to the goal of every voxel, computed once.
     ii, jj, kk = np.meshgrid(*(np.arange(n_) - g_ for n_, g_ in zip(shape, g)), indexing="ij", sparse=True)
     heuristic = (res * np.sqrt(ii**2 + jj**2 + kk**2)).reshape(-1)
+
+    def coords(flat):
+        return np.stack([flat // strides[0], (flat // strides[1]) % shape[1], flat % shape[2]], axis=-1)
 
     g_score[s_flat] = 0.0
     # Ties in f go to the deeper node (larger g): far fewer expansions on the
     # plateaus of open space, same optimal cost.
     heap = [(heuristic[s_flat], -0.0, s_flat)]
+    push, pop = heapq.heappush, heapq.heappop
+    reached = False
     while heap:
-        _, neg_g, u = heapq.heappop(heap)
-        g_u = -neg_g
-        if closed[u]:
+        _, neg_g, u = pop(heap)
+        if done[u]:
             continue
-        closed[u] = True
+        done[u] = True
         if u == g_flat:
+            reached = True
             break
         nbr = u + offsets
-        ok = ~flat_blocked[nbr] & ~closed[nbr]
-        if not ok.any():
-            continue
+        ok = ~done[nbr]
         nbr = nbr[ok]
-        cand = g_u + steps[ok] * step_cost[nbr]
-        better = cand < g_score[nbr]
-        if not better.any():
+        if nbr.size == 0:
             continue
+        cand = step_cost[nbr] * steps[ok] - neg_g
+        better = cand < g_score[nbr]
         nbr, cand = nbr[better], cand[better]
+        if nbr.size == 0:
+            continue
         g_score[nbr] = cand
         parent[nbr] = u
-        h = heuristic[nbr]
-        for f_v, g_v, v in zip((cand + h).tolist(), (-cand).tolist(), nbr.tolist()):
-            heapq.heappush(heap, (f_v, g_v, v))
-    if not closed[g_flat]:
+        for f_v, g_v, v in zip((cand + heuristic[nbr]).tolist(), (-cand).tolist(), nbr.tolist()):
+            push(heap, (f_v, g_v, v))
+    if not reached:
         raise PathNotFound("no connected free space links the two voxels")
     path = [g_flat]
     while path[-1] != s_flat:

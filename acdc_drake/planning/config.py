@@ -60,8 +60,8 @@ class PlannerConfig:
     # Vehicle file under models/vehicle/ (shared with the controller).
     vehicle: str = "indoor_quad"
     # A* edge cost = length * (1 + clearance_weight * max(0, 1 - clearance / clearance_scale_m)).
-    clearance_weight: float = 2.0
-    clearance_scale_m: float = 1.0
+    clearance_weight: float = 1.0
+    clearance_scale_m: float = 0.6
     # Largest half-width of a corridor box across its segment (m).
     max_box_half_width_m: float = 1.0
     # How far a box may extend past its segment's ends (m).

@@ -292,3 +292,24 @@ def transported_frame_inputs(model: QuadrotorModel, acc, jerk, snap, x0=None) ->
         "rotor_thrusts": rotor,
         "yaw": np.arctan2(x[:, 1], x[:, 0]),
     }
+
+
+def fixed_heading_inputs(model: QuadrotorModel, acc, jerk, snap, x_ref) -> dict:
+    """Rotor thrusts and body rates of the non-spinning vehicle when its body
+    x axis at this instant is known approximately, as `x_ref` (..., 3): the
+    frame is x = x_ref projected normal to the thrust axis, w_z = 0.  Used
+    to tighten the racing constraints once a previous solution fixed the
+    heading history; complex-step safe."""
+    b = transport_bounds(model, acc, jerk, snap)
+    z, z_d, z_dd = b["z_body"], b["z_d"], b["z_dd"]
+    x = x_ref - _dot(x_ref, z)[..., None] * z
+    x = x / np.sqrt(_dot(x, x))[..., None]
+    y = _cross(z, x)
+    w1, w2 = -_dot(y, z_d), _dot(x, z_d)
+    a1, a2 = -_dot(y, z_dd), _dot(x, z_dd)
+    J = np.asarray(model.inertia, dtype=float)
+    torque = np.stack([J[0] * a1, J[1] * a2, (J[1] - J[0]) * w1 * w2], axis=-1)
+    wrench = np.concatenate([(model.mass_kg * b["collective_acc"])[..., None], torque], axis=-1)
+    rotor = wrench @ np.linalg.inv(model.allocation()).T
+    return {"rotor_thrusts": rotor, "body_rates": np.stack([w1, w2], axis=-1),
+            "collective_acc": b["collective_acc"]}

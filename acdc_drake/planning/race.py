@@ -59,7 +59,7 @@ def plan_race(track: RaceTrack, model: QuadrotorModel, limits: DynamicLimits, so
         position=traj, yaw=None, model=model, limits=limits, chart="transport",
         pass_times=traj.breaks[crossing_knots], solve_s=result.solve_s, plan_s=0.0, optimal=result.optimal,
         status=result.status, warm_start_duration=result.warm_start_duration, gates=track.gates,
-        piece_box=[-1] * problem.num_pieces, attempts=result.attempts,
+        piece_box=[-1] * problem.num_pieces, attempts=result.attempts, solve_cpu_s=result.solve_cpu_s,
     )
     plan.plan_s = time.perf_counter() - t0
     return plan

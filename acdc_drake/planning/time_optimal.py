@@ -47,7 +47,13 @@ from acdc_drake.planning.polynomial import (
     basis_derivatives,
     basis_gram,
 )
-from acdc_drake.planning.quadrotor import QuadrotorModel, flat_to_inputs, transport_bounds
+from acdc_drake.planning.quadrotor import (
+    QuadrotorModel,
+    fixed_heading_inputs,
+    flat_to_inputs,
+    transport_bounds,
+    transported_frame_inputs,
+)
 from acdc_drake.planning.sets import Ball, HPolytope
 
 log = logging.getLogger(__name__)
@@ -101,6 +107,7 @@ class TraversalResult:
     max_violation_ratio: float  # at check_rate_hz, over the hard limits
     warm_start_duration: float
     attempts: list = field(default_factory=list)
+    solve_cpu_s: float = 0.0  # CPU time of this process during the solve
 
 
 _COMPLEX_STEP = 1e-30
@@ -115,9 +122,10 @@ class DynamicsEvaluator:
 
     def __init__(self, model: QuadrotorModel, limits: DynamicLimits, num_pieces: int,
                  samples_per_piece: int, yaw: float, margin: float, chart: str = "zxy",
-                 flatness: bool = True):
+                 flatness: bool = True, x_ref: np.ndarray | None = None):
         self.model, self.limits, self.K, self.S = model, limits, num_pieces, samples_per_piece
         self.yaw, self.chart, self.flatness = yaw, chart, flatness
+        self.x_ref = x_ref  # (K, S, 3) body x per sample, non-spinning chart only
         self.sigma = (np.arange(samples_per_piece) + 1.0) / samples_per_piece
         # Basis derivatives of orders 1..4 at the samples: (4, S, 8).
         self.H = np.stack([basis_derivatives(self.sigma, m) for m in range(1, 5)])
@@ -129,6 +137,11 @@ class DynamicsEvaluator:
             # Rotor thrusts and body rates left out (screened as far from
             # their limits); the 1 kHz check still decides.
             self.outputs = []
+        elif chart == "transport" and x_ref is not None:
+            # Exact for the heading history of the previous solution.
+            self.outputs = ["f1", "f2", "f3", "f4", "wx", "wy", "collective_acc"]
+            lo += [mid - half] * 4 + [-limits.body_rate_xy * shrink] * 2 + [MIN_COLLECTIVE_ACC]
+            hi += [mid + half] * 4 + [limits.body_rate_xy * shrink] * 2 + [np.inf]
         elif chart == "transport":
             # Sufficient conditions for the non-spinning frame (see
             # quadrotor.transport_bounds); w_z = 0 by construction.
@@ -175,6 +188,11 @@ class DynamicsEvaluator:
         shape = D.shape[:-2]
         if not self.flatness:
             cols, first_optional = [], 0
+        elif self.chart == "transport" and self.x_ref is not None:
+            r = fixed_heading_inputs(self.model, D[..., 1, :], D[..., 2, :], D[..., 3, :], self.x_ref)
+            cols = ([r["rotor_thrusts"][..., i] for i in range(4)] + [r["body_rates"][..., i] for i in range(2)]
+                    + [r["collective_acc"]])
+            first_optional = 7
         elif self.chart == "transport":
             r = transport_bounds(self.model, D[..., 1, :], D[..., 2, :], D[..., 3, :])
             cols = [r["rotor_upper"], r["rotor_lower"], r["rate_xy2"], r["collective_acc"]]
@@ -513,7 +531,21 @@ class TimeOptimalPlanner:
         return _time_scaled(base, self._smallest_feasible_scale(base, problem, lo, hi, 0.01))
 
     # ----- the nonlinear program ------------------------------------------
-    def _solve_nlp(self, problem, start: PiecewiseHermite, samples: int, margin: float, flatness: bool = True):
+    def heading_history(self, traj: PiecewiseHermite, samples: int) -> np.ndarray:
+        """(K, S, 3) body x of the non-spinning frame of `traj` at the
+        program's sample points (frame carried along at the check rate)."""
+        from acdc_drake.planning.checks import sample_times
+
+        t = sample_times(traj.duration, self.options.check_rate_hz)
+        d = [traj.evaluate(t, m) for m in (2, 3, 4)]
+        x = transported_frame_inputs(self.model, *d)["x_body"]
+        sigma = (np.arange(samples) + 1.0) / samples
+        ts = traj.breaks[:-1, None] + sigma[None, :] * traj.durations[:, None]
+        idx = np.clip(np.searchsorted(t, ts), 0, len(t) - 1)
+        return x[idx]
+
+    def _solve_nlp(self, problem, start: PiecewiseHermite, samples: int, margin: float, flatness: bool = True,
+                   x_ref: np.ndarray | None = None):
         K = problem.num_pieces
         o = self.options
         # Scale the knot derivatives so that the decision variables are O(1):
@@ -541,7 +573,8 @@ class TimeOptimalPlanner:
         if self.limits.acc_max > 0:
             a = self.limits.acc_max / datum_scale[2]
             prog.AddBoundingBoxConstraint(-a, a, X[:, 2].reshape(-1))
-        dyn = DynamicsEvaluator(self.model, self.limits, K, samples, problem.yaw, margin, problem.chart, flatness)
+        dyn = DynamicsEvaluator(self.model, self.limits, K, samples, problem.yaw, margin, problem.chart, flatness,
+                                x_ref)
         if dyn.num_rows:
             b = prog.AddConstraint(_as_drake_function(dyn.evaluate, K, scale), dyn.lower, dyn.upper, x,
                                    description="flatness_limits")
@@ -644,19 +677,21 @@ class TimeOptimalPlanner:
         warm start and say so."""
         self._validate(problem)
         o = self.options
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         start = self.feasible_warm_start(problem)
         attempts = []
         best = None  # (trajectory, converged, status, slow-down)
         seed = start
         failures = 0
         flatness = self._flatness_needed(start, problem)
+        x_ref = None  # racing: heading history of the best solution so far
         for round_ in range(max(1, o.nlp_rounds) + o.retries):
-            traj, ok, status = self._solve_nlp(problem, seed, o.samples_per_piece, o.constraint_margin, flatness)
+            traj, ok, status = self._solve_nlp(problem, seed, o.samples_per_piece, o.constraint_margin, flatness,
+                                               x_ref)
             usable = (np.all(np.isfinite(traj.knots)) and np.all(traj.durations > 0)
                       and self._set_residual(traj, problem) <= 1e-6)
             entry = {"round": round_, "status": status, "success": ok, "nlp_duration": traj.duration,
-                     "flatness_constraints": flatness}
+                     "flatness_constraints": flatness, "heading_fixed": x_ref is not None}
             attempts.append(entry)
             if usable and not flatness and not self._flatness_far(traj, problem):
                 # Screened-out limits came close: solve again with them.
@@ -676,19 +711,30 @@ class TimeOptimalPlanner:
             improved = best is None or fixed.duration < best[0].duration * (1 - 1e-3)
             if improved and fixed.duration < start.duration:
                 best = (fixed, ok and lam == 1.0, status, lam)
+            if problem.chart == "transport" and x_ref is None and o.nlp_rounds > 1:
+                # Next rounds: exact limits for the heading history found so far
+                # instead of the worst case over all headings.
+                x_ref = self.heading_history(best[0] if best else fixed, o.samples_per_piece)
+                seed = best[0] if best else fixed
+                continue
             if (ok and lam == 1.0) or not improved or len([a for a in attempts if "rejected" not in a]) >= o.nlp_rounds:
                 break
+            if x_ref is not None:
+                x_ref = self.heading_history(best[0], o.samples_per_piece)
+                seed = best[0]
+                continue
             seed = fixed
         solve_s = time.perf_counter() - t0
         if best is None:
             msg = "; ".join(f"{a['status']}" + (f" ({a['rejected']})" if "rejected" in a else "") for a in attempts)
             log.warning("time-optimal solve failed (%s); returning the feasible warm start", msg)
             return TraversalResult(start, solve_s, False, "warm start only: " + msg,
-                                   self._dense_check(start, problem, exact=True), start.duration, attempts)
+                                   self._dense_check(start, problem, exact=True), start.duration, attempts,
+                                   time.process_time() - c0)
         traj, converged, status, lam = best
         rounds = len(attempts)
         note = f"{status} ({rounds} round{'s' if rounds > 1 else ''})"
         if lam != 1.0:
             note += f"; slowed down x{lam:.4f} to meet the limits between samples"
         return TraversalResult(traj, solve_s, converged, note, self._dense_check(traj, problem, exact=True),
-                               start.duration, attempts)
+                               start.duration, attempts, time.process_time() - c0)

@@ -33,7 +33,7 @@ class PlannedTrajectory:
     limits: DynamicLimits
     chart: str  # attitude chart of the rotor-thrust check (see quadrotor.py)
     pass_times: np.ndarray  # when each waypoint / gate crossing is passed
-    solve_s: float  # the time-optimal solve (warm start + NLP + checks)
+    solve_s: float  # wall time of the time-optimal solve (warm start + NLP + checks)
     plan_s: float  # everything (A*, corridor, solve, yaw)
     optimal: bool
     status: str
@@ -45,6 +45,7 @@ class PlannedTrajectory:
     piece_box: list = field(default_factory=list)  # box index of each piece
     gates: list = field(default_factory=list)
     attempts: list = field(default_factory=list)  # per-round record of the nonlinear solve
+    solve_cpu_s: float = 0.0  # CPU time of the solve (the machine may be shared)
 
     @property
     def duration(self) -> float:
@@ -126,6 +127,13 @@ def plan_tour(waypoints: list[Waypoint], tmap, config: PlannerConfig | None = No
             raise AcdcInputError(
                 f"{_describe(k, wp)} is {max(d - half_diag, 0):.2f} m from the nearest obstacle, closer than "
                 f"planning.safety_margin_m = {config.safety_margin_m} m: move it into open space or lower the margin"
+            )
+
+    for k in range(len(waypoints) - 1):
+        if np.linalg.norm(waypoints[k + 1].position - waypoints[k].position) < 2.0 * res:
+            raise AcdcInputError(
+                f"{_describe(k + 1, waypoints[k + 1])} is within {2 * res:.2f} m of the previous waypoint: "
+                "merge the two or move one apart"
             )
 
     # --- A* + shortcut, leg by leg ----------------------------------------
@@ -213,6 +221,7 @@ def plan_tour(waypoints: list[Waypoint], tmap, config: PlannerConfig | None = No
         solve_s=result.solve_s, plan_s=0.0, optimal=result.optimal, status=result.status,
         warm_start_duration=result.warm_start_duration, yaw_rate_max=yaw_rate_max, waypoints=list(waypoints),
         polyline=polyline, boxes=boxes, piece_box=piece_box, attempts=result.attempts,
+        solve_cpu_s=result.solve_cpu_s,
     )
     # The optimisation held yaw fixed; the final check flies the real yaw.
     if plan.samples(config.solver.check_rate_hz)["violation_ratio"] > 0:

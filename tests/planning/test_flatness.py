@@ -79,3 +79,15 @@ def test_complex_step_safety():
     up = flat_to_inputs(m, a, j + e * dj, s, zero, zero, zero)["rotor_thrusts"]
     dn = flat_to_inputs(m, a, j - e * dj, s, zero, zero, zero)["rotor_thrusts"]
     assert np.allclose(out_c["rotor_thrusts"].imag / h, (up - dn) / (2 * e), rtol=1e-5, atol=1e-6)
+
+
+def test_fixed_heading_inputs_match_the_transported_frame():
+    from acdc_drake.planning.quadrotor import fixed_heading_inputs
+
+    m = QuadrotorModel()
+    t = np.linspace(0, 2, 4001)
+    d = _smooth_flat(t)
+    exact = transported_frame_inputs(m, d[2], d[3], d[4])
+    approx = fixed_heading_inputs(m, d[2], d[3], d[4], exact["x_body"])
+    assert np.allclose(approx["rotor_thrusts"], exact["rotor_thrusts"], atol=1e-9)
+    assert np.allclose(approx["body_rates"], exact["body_rates"][:, :2], atol=1e-9)
