@@ -726,6 +726,9 @@ def main(argv=None) -> int:
     if "2" in parts:
         out["part2"] = part2(args)
     out["wall_s"] = time.perf_counter() - t0
+    # Timings on a shared machine depend on what else runs: record it.
+    out["load_average_1_5_15_min"] = list(os.getloadavg())
+    out["cpu_count"] = os.cpu_count()
     Path(args.out).parent.mkdir(parents=True, exist_ok=True)
     Path(args.out).write_text(json.dumps(out, indent=1))
     summary = {}
