@@ -183,7 +183,7 @@ def main(argv=None) -> int:
         "hardware_model": {k: v for k, v in vars(hw).items()},
         "targets": TARGETS,
         "trajectories": rows,
-        "hil_summary_figure": str(summary_png),
+        "hil_summary_figure": str(summary_png.relative_to(REPO)) if summary_png.is_relative_to(REPO) else str(summary_png),
         "wall_time_s": time.time() - t_start,
     }
     result["targets_met"] = {
