@@ -180,6 +180,7 @@ def main(argv=None) -> int:
         "indoor_hardware_max_err_m_max": max(r["max_err_m"] for r in indoor_hw) if indoor_hw else None,
         "collisions_total": int(sum(r[k]["collisions"] for r in rows for k in ("ideal", "hardware"))),
         "scene_trajectory": scene_note,
+        "scene_content_hash": scene.content_hash() if scene is not None else None,
         "hardware_model": {k: v for k, v in vars(hw).items()},
         "targets": TARGETS,
         "trajectories": rows,
