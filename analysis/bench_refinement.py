@@ -592,7 +592,16 @@ def part1(args) -> dict:
     renderer = SceneRenderer(scene, CameraIntrinsics(args.width, args.height, 90.0))
     views = RendererViews(renderer, space, with_depth=False)
     embedder = EfficientNetImageEmbedder()
-    target = pick_target_pose(scene, tmap, args.room)
+    if args.target == "overview":
+        # The room's overview pose (corner, looking at the centre), levelled.
+        from acdc_drake.scene.camera import pose_from_transform
+        from acdc_drake.scene.views import room_overview_pose
+
+        room = next(r for r in scene.rooms if r.name == args.room)
+        x, y, z, yaw, _, _ = pose_from_transform(room_overview_pose(room, tmap, height_m=1.3))
+        target = np.array([x, y, z, yaw])
+    else:
+        target = pick_target_pose(scene, tmap, args.room)
     target_img = views.render(target).color
     base = ReferenceViewOracle(embedder, target_img)
     rng = np.random.default_rng(args.seed)
@@ -636,6 +645,7 @@ def part1(args) -> dict:
         "scene": args.scene,
         "scene_content_hash": scene.content_hash(),
         "room": args.room,
+        "target_rule": args.target,
         "embedding": embedder.identity() + " (frozen ImageNet weights, pooled features, unit norm)",
         "render_size": [args.width, args.height],
         "trust_region": {"radius_m": config.trust_radius_m, "rot_deg": config.trust_rot_deg},
@@ -678,7 +688,7 @@ def _plot_robustness(runs, target_img, args) -> None:
     ax.axhline(0.95, color="k", ls=":", lw=1)
     ax.set_xlabel("iteration (comparisons)")
     ax.set_ylabel("cosine similarity to the target view")
-    ax.set_title(f"reference-view refinement, {args.scene}/{args.room}")
+    ax.set_title(f"reference-view refinement, {args.scene}/{args.room} ({args.target} target)")
     ax.legend(loc="lower right", fontsize=8)
     for k, r in enumerate(runs):
         before, after = r["_images"]
@@ -695,6 +705,7 @@ def _plot_robustness(runs, target_img, args) -> None:
             if col == 1:
                 a.set_ylabel(f"{r['final_cos']:.2f}", fontsize=8)
     suffix = ("" if args.trust_rot_deg == 30.0 else f"_rot{args.trust_rot_deg:g}") + (f"_fit{args.fit_every}" if args.fit_every else "")
+    suffix += "" if args.target == "open" else f"_{args.target}"
     fig.savefig(FIGURES / f"robustness_reference_view{suffix}.png", dpi=110, bbox_inches="tight")
     plt.close(fig)
 
@@ -710,6 +721,9 @@ def main(argv=None) -> int:
     ap.add_argument("--by-comparisons", type=int, nargs="+", default=[25, 50, 100, 200, 400])
     ap.add_argument("--scene", default="cottage")
     ap.add_argument("--room", default="living_room")
+    ap.add_argument("--target", choices=("open", "overview"), default="open",
+                    help="part 1: T* far from the room centre with 1 m clearance, looking at the centre (open), "
+                    "or the room's levelled overview pose from a corner (overview)")
     ap.add_argument("--fit-every", type=int, default=0, help="part 1: refit kernel hyperparameters every N comparisons (0: fixed)")
     ap.add_argument("--trust-rot-deg", type=float, default=30.0, help="part 1: yaw half-width of the trust region")
     ap.add_argument("--seed", type=int, default=0, help="part 1: initial poses and refinement seed")
