@@ -55,7 +55,7 @@ class OdometryConfig:
     # White rotation noise per frame (deg).
     rotation_noise_deg: float = 0.1
     # Random-walk yaw bias: rate drift density (deg/s per sqrt(s)).
-    yaw_drift_deg_per_s_sqrt_s: float = 0.02
+    yaw_drift_deg_per_s_sqrt_s: float = 0.005
     # Scale error of the odometry (fraction, e.g. 0.01 = 1 % too long).
     scale_error: float = 0.01
     seed: int = 0
@@ -82,6 +82,9 @@ class SfmConfig:
     # image 2x: slower, more features; 0 is native resolution).
     max_num_features: int = 1024
     first_octave: int = 0
+    # SIFT detection threshold (pycolmap's default is 0.0067); lower finds
+    # features on faint textures such as painted walls.
+    peak_threshold: float = 0.0067
     # Sequential matching: each frame is matched with the next `overlap`.
     sequential_overlap: int = 6
     # Vocabulary-free loop closure: every `loop_keyframe_stride`-th frame is
@@ -98,6 +101,30 @@ class SfmConfig:
     ba_global_frames_ratio: float = 1.4
     # CPU threads for extraction, matching and mapping.
     num_threads: int = 2
+
+
+@dataclass
+class ScanMatchingConfig:
+    """ICP between the rig's depth scans (consecutive and revisits)."""
+
+    enabled: bool = True
+    # Without LIDAR sweeps, a camera depth frame every this many seconds.
+    every_s: float = 1.0
+    # Point cloud: depth pixel stride, range cap (m), voxel filter (m).
+    pixel_stride: int = 4
+    max_depth_m: float = 6.0
+    voxel_m: float = 0.05
+    # Revisits: scans whose odometry positions are this close (m) and at
+    # least `loop_min_scan_gap` scans apart.
+    loop_max_distance_m: float = 1.5
+    loop_min_scan_gap: int = 10
+    # Accept an alignment with at least this inlier fraction and at most
+    # this inlier RMSE (m).
+    min_fitness: float = 0.6
+    max_rmse_m: float = 0.03
+    # Factor noise: rotation (deg) and translation (m).
+    rotation_sigma_deg: float = 0.3
+    translation_sigma_m: float = 0.01
 
 
 @dataclass
@@ -163,6 +190,7 @@ class ReconstructionConfig:
     scan: ScanConfig = field(default_factory=ScanConfig)
     odometry: OdometryConfig = field(default_factory=OdometryConfig)
     sfm: SfmConfig = field(default_factory=SfmConfig)
+    scan_matching: ScanMatchingConfig = field(default_factory=ScanMatchingConfig)
     pose_graph: PoseGraphConfig = field(default_factory=PoseGraphConfig)
     map: MapConfig = field(default_factory=MapConfig)
     # Fewer frames than this cannot be reconstructed.

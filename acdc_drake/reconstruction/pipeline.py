@@ -75,7 +75,8 @@ def _validate(sequence: ScanSequence, config: ReconstructionConfig) -> None:
 
 def cache_key(sequence: ScanSequence, config: ReconstructionConfig, grid: GridSpec | None, build_mesh: bool) -> str:
     return f"{sequence.name}_{sequence.content_hash()}_" + config_hash(
-        config.sfm, config.pose_graph, config.map, config.odometry, config.min_registered_fraction, grid, build_mesh
+        config.sfm, config.scan_matching, config.pose_graph, config.map, config.odometry, config.min_registered_fraction,
+        grid, build_mesh,
     )
 
 
@@ -120,11 +121,26 @@ def _compute(sequence, config, grid, build_mesh, out_dir: Path) -> Reconstructio
     stats["sfm_seconds"] = t1 - t0
     stats["sfm_model_sizes"] = [len(m.frame_poses) for m in models]
     num_registered = len(set().union(*(m.frame_poses for m in models))) if models else 0
-    if num_registered < config.min_registered_fraction * len(sfm_frames):
+    matches = []
+    num_scans = 0
+    if config.scan_matching.enabled:
+        from acdc_drake.reconstruction.scan_matching import match_scans, scan_frames
+
+        matches = match_scans(sequence, T_odo, config.scan_matching)
+        num_scans = len(scan_frames(sequence, config.scan_matching))
+        stats["scan_matching_seconds"] = time.perf_counter() - t1
+        stats["num_scans"] = num_scans
+        stats["num_scan_matches"] = len(matches)
+        stats["num_scan_loop_matches"] = sum(1 for m in matches if m.j - m.i > sequence.rate_hz * 5)
+    sfm_ok = num_registered >= config.min_registered_fraction * len(sfm_frames)
+    consecutive = sum(1 for m in matches if m.j - m.i <= sequence.rate_hz * 5)
+    scans_ok = num_scans > 1 and consecutive >= config.min_registered_fraction * (num_scans - 1)
+    if not (sfm_ok or scans_ok):
         raise AcdcInputError(
             f"SfM registered only {num_registered} of {len(sfm_frames)} frames of scan {sequence.name!r} "
-            f"(reconstruction.min_registered_fraction = {config.min_registered_fraction}): the frames do not "
-            "overlap or are too textureless; record a slower, denser scan"
+            f"(reconstruction.min_registered_fraction = {config.min_registered_fraction})"
+            + (f" and only {consecutive} of {max(num_scans - 1, 0)} consecutive depth scans aligned" if config.scan_matching.enabled else "")
+            + ": the frames do not overlap or are too textureless; record a slower, denser scan"
         )
     if sequence.reference_T_WC is not None and models:
         # Evaluation only: the largest SfM model alone, Sim(3)-aligned.
@@ -134,10 +150,15 @@ def _compute(sequence, config, grid, build_mesh, out_dir: Path) -> Reconstructio
         stats["sfm_only_ate_rmse_m"] = ate_rmse(
             np.array([models[0].frame_poses[f][:3, 3] for f in frames]), sequence.reference_T_WC[frames, :3, 3]
         )
-    fusion = fuse_poses(sequence.odometry, sequence.T_W0, models, sequence.rate_hz, config.odometry, config.pose_graph)
+    sm = config.scan_matching
+    t_graph = time.perf_counter()
+    fusion = fuse_poses(
+        sequence.odometry, sequence.T_W0, models, sequence.rate_hz, config.odometry, config.pose_graph,
+        scan_matches=matches, scan_sigmas=(sm.rotation_sigma_deg, sm.translation_sigma_m),
+    )
     t2 = time.perf_counter()
     stats.update(
-        pose_graph_seconds=t2 - t1,
+        pose_graph_seconds=t2 - t_graph,
         model_scales=fusion.model_scales,
         num_sfm_factors=fusion.num_sfm_factors,
         num_sfm_outliers=fusion.num_sfm_outliers,

@@ -75,7 +75,11 @@ def fuse_poses(
     rate_hz: float,
     odometry_config: OdometryConfig,
     config: PoseGraphConfig,
+    scan_matches: list | None = None,
+    scan_sigmas: tuple[float, float] = (0.3, 0.01),
 ) -> FusionResult:
+    """Fused trajectory from odometry, SfM models and (optionally) depth
+    scan matches (`ScanMatch`es with sigmas (rotation deg, translation m))."""
     import gtsam
 
     n = len(odometry) + 1
@@ -147,6 +151,12 @@ def fuse_poses(
                 graph.add(factor)
                 sfm_factors.append((a, b, T_ab, sig))
                 num_sfm += 1
+
+    for m in scan_matches or []:
+        sig = np.array([np.radians(scan_sigmas[0])] * 3 + [scan_sigmas[1]] * 3)
+        graph.add(
+            gtsam.BetweenFactorPose3(m.i, m.j, gtsam.Pose3(m.T_ij), _robust(gtsam.noiseModel.Diagonal.Sigmas(sig), config))
+        )
 
     params = gtsam.LevenbergMarquardtParams()
     params.setMaxIterations(100)

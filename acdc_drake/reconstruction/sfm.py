@@ -100,6 +100,7 @@ def run_sfm(
     extraction.num_threads = config.num_threads
     extraction.sift.max_num_features = config.max_num_features
     extraction.sift.first_octave = config.first_octave
+    extraction.sift.peak_threshold = config.peak_threshold
     pycolmap.extract_features(
         database,
         image_dir,

@@ -9,7 +9,7 @@ import pytest
 
 from acdc_drake.errors import AcdcInputError
 from acdc_drake.reconstruction.cache import atomic_entry, is_complete, reconstruction_cache_root
-from acdc_drake.reconstruction.config import OdometryConfig, ReconstructionConfig, SfmConfig
+from acdc_drake.reconstruction.config import OdometryConfig, ReconstructionConfig, ScanMatchingConfig, SfmConfig
 from acdc_drake.reconstruction.pipeline import reconstruct
 from acdc_drake.reconstruction.sequence import ScanSequence, load_image_sequence, read_open3d_log
 
@@ -80,7 +80,7 @@ def test_frames_that_cannot_register_fail_and_leave_no_cache_entry(tmp_path, cac
     seq = load_image_sequence(tmp_path / "img", _poses(12), 50.0, 10.0, OdometryConfig(), depth_dir=tmp_path / "depth")
     every_frame = SfmConfig(frame_stride=1, keyframe_translation_m=0.0, keyframe_rotation_deg=0.0)
     with pytest.raises(AcdcInputError, match="registered only 0 of 12"):
-        reconstruct(seq, ReconstructionConfig(sfm=every_frame))
+        reconstruct(seq, ReconstructionConfig(sfm=every_frame, scan_matching=ScanMatchingConfig(enabled=False)))
     root = reconstruction_cache_root()
     assert not root.exists() or os.listdir(root) == []
 
