@@ -288,12 +288,19 @@ class PreferenceGP:
         K = K0.copy()
         K[np.diag_indices_from(K)] += params.eps
         L = cholesky(K)
-        # Warm start from the last mode in f (not v: v depends on K's scale).
-        f_prev = getattr(self, "_f_warm", None)
-        v0 = solve_triangular(L, f_prev) if f_prev is not None and len(f_prev) == len(K) else self._v
+        # Warm start in f (v depends on K's scale), extrapolated to the new
+        # hyperparameters with the mode's sensitivity from the last gradient.
+        theta = params.as_log_vector()
+        warm = getattr(self, "_f_warm", None)
+        if warm is not None and len(warm[0]) == len(K):
+            f_prev, theta_prev, sens = warm
+            f0 = f_prev if sens is None else f_prev + sens @ (theta - theta_prev)
+            v0 = solve_triangular(L, f0)
+        else:
+            v0 = self._v
         L, v, R = self._mode(L, v0)
         f = L @ v
-        self._f_warm = f
+        self._f_warm = (f, theta, None)
         w, l, c = self.winners, self.losers, self.counts
         logz = self._log_lik(f) - 0.5 * v @ v - float(np.sum(np.log(np.diag(R))))
         if not with_grad:
@@ -317,11 +324,12 @@ class PreferenceGP:
         dpair = c * s * (1.0 - s)
         X = (V.T @ V) * dpair[:, None] * dpair[None, :]
         grads = []
-        for dK in (
+        sens = np.zeros((n, 3))  # d f_mode / d theta = (I + K W)^-1 dK g
+        for j, dK in enumerate((
             K0 * (sq_t / params.trans_lengthscale**2),
             None if sq_r is None else K0 * (sq_r / params.rot_lengthscale**2),
             K0,
-        ):
+        )):
             if dK is None:
                 grads.append(0.0)
                 continue
@@ -330,6 +338,8 @@ class PreferenceGP:
             trace_term = float(dpair @ np.diag(Q)) - float(np.sum(X * Q))
             dKg = dK @ g
             grads.append(0.5 * g @ dKg + u @ dKg - 0.5 * trace_term)
+            sens[:, j] = L @ cho_solve((R, True), solve_triangular(L, dKg))
+        self._f_warm = (f, theta, sens)
         return logz, np.array(grads)
 
     def fit_hyperparameters(
