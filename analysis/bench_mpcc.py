@@ -34,7 +34,7 @@ from acdc_drake.control.flight import fly, tracking_metrics  # noqa: E402
 from acdc_drake.control.reference import ReferencePath  # noqa: E402
 from acdc_drake.control.vehicle import load_vehicle  # noqa: E402
 
-RACING_OVERRIDES = {"weights.schedule": 2000.0, "osqp_eps": 1e-5, "osqp_max_iter": 8000}
+RACING_OVERRIDES = {"weights.schedule": 2000.0, "osqp_polish": True}
 TARGETS = {"solve_ms_median": 10.0, "solve_ms_p99": 25.0, "indoor_hardware_rmse_m": 0.05, "indoor_hardware_max_err_m": 0.15}
 
 
@@ -132,11 +132,10 @@ def main(argv=None) -> int:
             if kind == "racing":
                 # Racing tuning: at ~10 m/s a small timing slip is a large
                 # distance, so progress is held harder to the clock, and the
-                # QP is solved more accurately (at 1e-4 the tracking error
-                # was 4x larger).
+                # QP solution is polished (without it the inexact QP
+                # solutions made the tracking error ~10x larger).
                 cfg.weights.schedule = RACING_OVERRIDES["weights.schedule"]
-                cfg.osqp_eps = RACING_OVERRIDES["osqp_eps"]
-                cfg.osqp_max_iter = RACING_OVERRIDES["osqp_max_iter"]
+                cfg.osqp_polish = RACING_OVERRIDES["osqp_polish"]
             row.setdefault("controller_overrides", dict(RACING_OVERRIDES) if kind == "racing" else {})
             flight = fly(path, vehicle, cfg, hardware, label=label)
             metrics = tracking_metrics(flight, scene if kind == "indoor_scene" else None)

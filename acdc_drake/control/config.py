@@ -60,6 +60,9 @@ class ControllerConfig:
     disturbance_accel_max: float = 4.0  # m/s^2, observer saturation
     osqp_eps: float = 1e-4  # OSQP absolute and relative tolerance
     osqp_max_iter: int = 2000
+    # OSQP's solution polishing (one extra factorisation on the guessed active
+    # set): ~1.4 ms more per step; pays off on fast (racing) references.
+    osqp_polish: bool = False
     # After this many consecutive QP failures the controller gives up and
     # hovers, then lands, with a geometric fallback controller.
     max_consecutive_solver_failures: int = 3

@@ -77,7 +77,7 @@ class MpccSolver:
         self.options.SetOption(sid, "eps_abs", config.osqp_eps)
         self.options.SetOption(sid, "eps_rel", config.osqp_eps)
         self.options.SetOption(sid, "max_iter", config.osqp_max_iter)
-        self.options.SetOption(sid, "polishing", 0)
+        self.options.SetOption(sid, "polishing", int(config.osqp_polish))
         self.options.SetOption(sid, "verbose", 0)
         self._build_program()
         self.X_nom = None  # (N+1, 18)
