@@ -28,6 +28,11 @@ OPPOSITE = {"S": "N", "N": "S", "W": "E", "E": "W"}
 SIDE_YAW = {"S": 0.0, "N": math.pi, "W": -math.pi / 2, "E": math.pi / 2}
 
 
+class LayoutError(RuntimeError):
+    """A drawn floor plan or placement cannot hold what it must (the
+    generator then draws again)."""
+
+
 @dataclass
 class Opening:
     """A gap in the wall between `room_a` and `room_b` (None: outside).
@@ -68,7 +73,7 @@ class FloorPlan:
         side, line, lo, hi = _shared_edge(ra, rb)
         margin = WALL_T / 2 + 0.12 + (JAMB if kind != "open" else 0.0) + width / 2
         if hi - lo < 2 * margin - 1e-9:
-            raise ValueError(f"rooms {a} and {b} share {hi - lo:.2f} m of wall, too short for a {width:.2f} m opening")
+            raise LayoutError(f"rooms {a} and {b} share {hi - lo:.2f} m of wall, too short for a {width:.2f} m opening")
         f = float(rng.uniform(0.15, 0.85)) if frac is None else frac
         center = lo + margin + (hi - lo - 2 * margin) * f
         o = Opening(
@@ -122,7 +127,7 @@ def _shared_edge(ra: Room, rb: Room):
         return "N", ay1, max(ax0, bx0), min(ax1, bx1)
     if abs(ay0 - by1) < eps:
         return "S", ay0, max(ax0, bx0), min(ax1, bx1)
-    raise ValueError(f"rooms {ra.name} and {rb.name} share no wall")
+    raise LayoutError(f"rooms {ra.name} and {rb.name} share no wall")
 
 
 def side_line(room: Room, side: str):
@@ -196,7 +201,7 @@ def resolve_door_swings(plan: FloorPlan) -> None:
             if _leaf_fits(plan, o, taken):
                 break
         else:
-            raise ValueError(f"no room for the leaf of the door between {o.room_a} and {o.room_b}")
+            raise LayoutError(f"no room for the leaf of the door between {o.room_a} and {o.room_b}")
         taken.append((o.room_a, o.side_a) + leaf_interval(o)[:2])
 
 
@@ -479,7 +484,7 @@ def add_windows(L: RoomLayout, count: int, width=(0.9, 1.5), sill=0.9, top=2.15,
             if not all(L.plan.is_exterior(L.room, side, q) for q in (s - w / 2 - 0.1, s, s + w / 2 + 0.1)):
                 continue
             extra = 0.45 if curtains else 0.1
-            if not L.wall_interval_free(side, s - w / 2 - extra, s + w / 2 + extra, ("door", "window", "tall", "upper", "hood", "art")):
+            if not L.wall_interval_free(side, s - w / 2 - extra, s + w / 2 + extra, ("door", "window", "tall", "upper", "hood", "art", "appliance")):
                 continue
             # Nothing standing at the wall may reach the sill.
             q0, q1 = L.wall_point(side, s - w / 2 - 0.15, 0.0), L.wall_point(side, s + w / 2 + 0.15, 0.16)

@@ -18,7 +18,7 @@ import numpy as np
 
 from acdc_drake.errors import AcdcInputError
 from acdc_drake.scene import rooms as R
-from acdc_drake.scene.building import FloorPlan, RoomLayout, build_shell
+from acdc_drake.scene.building import FloorPlan, LayoutError, RoomLayout, build_shell
 from acdc_drake.scene.furniture import SceneBuilder
 from acdc_drake.scene.model import Light, Room, SceneModel
 
@@ -376,7 +376,22 @@ def generate_scene(kind: str, seed: int) -> SceneModel:
         raise AcdcInputError(f"scene seed must be an integer, got {seed!r}") from None
     if seed < 0:
         raise AcdcInputError(f"scene seed must be non-negative, got {seed}")
-    rng = np.random.default_rng(seed)
+    # A few draws of sizes and placements cannot fit a required piece; then
+    # the layout is drawn again from a sub-stream of the same seed, so the
+    # result stays a deterministic function of (kind, seed).
+    for attempt in range(_MAX_ATTEMPTS):
+        rng = np.random.default_rng(seed if attempt == 0 else [seed, attempt])
+        try:
+            return _build(kind, seed, rng)
+        except LayoutError as err:
+            last = err
+    raise RuntimeError(f"generator could not lay out {kind} seed {seed} in {_MAX_ATTEMPTS} attempts: {last}")
+
+
+_MAX_ATTEMPTS = 6
+
+
+def _build(kind: str, seed: int, rng: np.random.Generator) -> SceneModel:
     b = SceneBuilder()
     style_name = _pick(rng, sorted(STYLES[kind]))
     style = STYLES[kind][style_name]

@@ -15,11 +15,11 @@ import math
 import numpy as np
 
 from acdc_drake.scene import furniture as fu
-from acdc_drake.scene.building import OPPOSITE, SIDE_YAW, SIDES, RoomLayout, add_ceiling_lights, add_windows
+from acdc_drake.scene.building import OPPOSITE, SIDE_YAW, SIDES, LayoutError, RoomLayout, add_ceiling_lights, add_windows
 
 
-class PlacementError(RuntimeError):
-    pass
+class PlacementError(LayoutError):
+    """A required piece does not fit the room as drawn."""
 
 
 def _need(spot, what, L):
@@ -247,7 +247,8 @@ def furnish_living_room(L: RoomLayout, lights, look, fireplace=False):
     add_windows(L, look["windows"], curtains=pal["curtain"] if look["curtains"] else None)
     # Armchair beside the seating group, side table with a lamp next to the sofa.
     _wall_piece(L, "armchair", 0.85, 0.85, 0.86, lambda p: fu.sofa(p, 0.85, pal["fabric_accent"], pal["cushion"], pal["wood_dark"], d=0.85, n_seats=1))
-    st = L.on_wall(side, 0.45, 0.45, 0.55, s=s + (sofa_w / 2 + 0.3) * (1 if rng.random() < 0.5 else -1))
+    # Side table with its lamp: 1 m tall together, so never under a window.
+    st = L.on_wall(side, 0.45, 0.45, 1.0, s=s + (sofa_w / 2 + 0.3) * (1 if rng.random() < 0.5 else -1), avoid=("door", "window"))
     if st:
         p = L.b.piece(L.name, "side_table", st[0], st[1], st[2])
         fu.table(p, 0.45, 0.45, 0.55, pal["wood"], pal["wood_dark"])
@@ -364,6 +365,9 @@ def _kitchen_run(L, lights, modern=False, extra_tall=False):
             L.wall_blocks[side].append((sc - w / 2, sc + w / 2, "upper"))
     # Things on the worktop.
     for i, (x, y, yaw, sc, w) in enumerate(tops):
+        if i < 3:
+            # Keep a window from coming down behind what stands on the worktop.
+            L.wall_blocks[side].append((sc - w / 2, sc + w / 2, "appliance"))
         if i == 0 and w >= 0.55:
             p = L.b.piece(L.name, "microwave", x, y, yaw, z=0.9)
             fu.microwave(p, pal["steel"] if modern else pal["ceramic"], pal["black"])

@@ -190,3 +190,15 @@ def test_doorways_wide_and_high_enough(scenes):
                 lo, hi = o.aabb()
                 assert lo[2] >= 2.1 - 1e-6, o.name
                 assert max(hi[0] - lo[0], hi[1] - lo[1]) >= 1.0 + 2 * 0.06 - 1e-6, o.name
+
+
+def test_training_and_held_out_seeds_all_generate():
+    """Later stages train on many seeds and evaluate on seeds >= 1000: every
+    one must produce a complete scene (programme checked, geometry spot-checked
+    above)."""
+    from acdc_drake.scene import HELD_OUT_SEED_START
+
+    for kind in SCENE_KINDS:
+        for seed in list(range(21, 101)) + list(range(HELD_OUT_SEED_START, HELD_OUT_SEED_START + 20)):
+            scene = generate_scene(kind, seed)
+            assert REQUIRED_ROOM_TYPES[kind] <= {r.room_type for r in scene.rooms}, (kind, seed)
