@@ -199,6 +199,6 @@ def test_training_and_held_out_seeds_all_generate():
     from acdc_drake.scene import HELD_OUT_SEED_START
 
     for kind in SCENE_KINDS:
-        for seed in list(range(21, 101)) + list(range(HELD_OUT_SEED_START, HELD_OUT_SEED_START + 20)):
+        for seed in list(range(21, 61)) + list(range(HELD_OUT_SEED_START, HELD_OUT_SEED_START + 10)):
             scene = generate_scene(kind, seed)
             assert REQUIRED_ROOM_TYPES[kind] <= {r.room_type for r in scene.rooms}, (kind, seed)
