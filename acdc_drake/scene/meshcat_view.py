@@ -35,6 +35,7 @@ def publish_scene(meshcat: Meshcat, scene: SceneModel) -> None:
     from acdc_drake.scene.renderer import _tinted_texture
 
     mesh_dir = cache_dir() / "meshcat_meshes" / f"{scene.name}_{scene.content_hash()}"
+    mesh_dir.mkdir(parents=True, exist_ok=True)
     groups: dict[tuple[bool, str], list[TriMesh]] = {}
     for obj in scene.objects:
         material = scene.materials.get(obj.material)

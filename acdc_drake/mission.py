@@ -1,0 +1,271 @@
+"""The whole ACDC loop as one Drake diagram.
+
+    ReconstructionFrontEnd --scan--> DirectorSystem --initial waypoints-->
+    PoseRefiner --refined waypoints--> PlannerWaypoints --> TrajectoryPlanner
+    --position/yaw trajectories--> MpccController <--estimate-- estimator
+    <--state-- QuadrotorPlant;  QuadrotorPlant --state--> OnboardCamera
+    (footage) and the quadrotor geometry --> Meshcat.
+
+The upstream systems compute once (their outputs are cached on their
+inputs); the controller pulls the plan at its first update.  `run_mission`
+evaluates the plan first to learn the flight's duration, then simulates.
+"""
+
+from __future__ import annotations
+
+import math
+import sys
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+from pydrake.common.value import AbstractValue
+from pydrake.systems.analysis import Simulator
+from pydrake.systems.framework import DiagramBuilder, LeafSystem
+from pydrake.systems.primitives import DiscreteTimeDelay, LogVectorOutput
+
+from acdc_drake.errors import AcdcInputError
+
+
+def _log(message: str) -> None:
+    print(f"[acdc] {message}", file=sys.stderr, flush=True)
+
+
+class PlannerWaypoints(LeafSystem):
+    """Refined waypoints (refinement's dataclass) -> planner `Waypoint`s."""
+
+    def __init__(self):
+        super().__init__()
+        from acdc_drake.planning.waypoint import Waypoint
+
+        self._Waypoint = Waypoint
+        self._in = self.DeclareAbstractInputPort("refined_waypoints", AbstractValue.Make([]))
+        self.DeclareAbstractOutputPort(
+            "waypoints", lambda: AbstractValue.Make([]), self._calc,
+            prerequisites_of_calc={self.input_port_ticket(self._in.get_index())},
+        )
+
+    def _calc(self, context, output):
+        refined = self._in.Eval(context)
+        output.set_value([
+            self._Waypoint(np.array([w.x, w.y, w.z]), float(w.yaw), w.description) for w in refined
+        ])
+
+
+class OnboardCamera(LeafSystem):
+    """Renders the gimballed onboard view at `fps` from the plant state and
+    appends it to an MP4 writer (the footage the flight films)."""
+
+    def __init__(self, renderer, writer, fps: float, camera_pitch_rad: float = 0.0,
+                 camera_offset_B=(0.08, 0.0, -0.01), state_size: int = 17):
+        super().__init__()
+        self.renderer, self.writer = renderer, writer
+        self.pitch = camera_pitch_rad
+        self.offset = np.asarray(camera_offset_B, float)
+        self.frames = 0
+        self.thumbnails: list[tuple[float, np.ndarray]] = []
+        self._state = self.DeclareVectorInputPort("state", state_size)
+        self.DeclarePeriodicPublishEvent(1.0 / fps, 0.0, self._shoot)
+
+    def _shoot(self, context):
+        from acdc_drake.control.dynamics import quat_to_rotation, quat_yaw
+        from acdc_drake.scene.camera import camera_pose
+
+        x = np.asarray(self._state.Eval(context), float)
+        q = x[3:7] / np.linalg.norm(x[3:7])
+        R_WB = quat_to_rotation(q[None])[0]
+        p_WC = x[:3] + R_WB @ self.offset
+        image = self.renderer.render_color(camera_pose(*p_WC, float(quat_yaw(q)), self.pitch))
+        self.writer.append_data(image)
+        if self.frames % 30 == 0:
+            self.thumbnails.append((context.get_time(), image[::4, ::4].copy()))
+        self.frames += 1
+
+
+@dataclass
+class MissionResult:
+    initial_waypoints: list
+    refined_waypoints: list
+    plan: object
+    flight: object
+    environment_text: str
+    footage_frames: int
+    files: dict = field(default_factory=dict)
+    timings_s: dict = field(default_factory=dict)
+
+
+def run_mission(scenario, setup, out_dir: Path, meshcat=None) -> MissionResult:
+    """Build the diagram for `scenario`, plan, fly, film; write outputs."""
+    import imageio.v2 as imageio
+
+    from acdc_drake.control.controller import MpccController
+    from acdc_drake.control.flight import FlightResult, MocapImuEstimator, WindSource, hardware_vehicle, seeded_gusts
+    from acdc_drake.control.dynamics import hover_state
+    from acdc_drake.control.plant import QuadrotorPlant
+    from acdc_drake.control.vehicle import load_vehicle
+    from acdc_drake.director.system import DirectorSystem
+    from acdc_drake.perception.encoder import make_encoder, set_torch_threads
+    from acdc_drake.planning.system import TrajectoryPlanner
+    from acdc_drake.reconstruction.system import ReconstructionFrontEnd
+    from acdc_drake.refinement.refiner import RendererViews, make_oracle, make_space
+    from acdc_drake.refinement.system import PoseRefiner
+
+    timings: dict[str, float] = {}
+    t0 = time.time()
+    out_dir.mkdir(parents=True, exist_ok=True)
+    execution = scenario.execution
+    builder = DiagramBuilder()
+
+    _log("reconstruction front end: exploration scan, SfM + pose graph, traversability (cached)")
+    frontend = builder.AddNamedSystem(
+        "reconstruction_front_end",
+        ReconstructionFrontEnd.from_scene(setup.scene, scenario.reconstruction, setup.intrinsics),
+    )
+    tmap = frontend.result.traversability
+    timings["reconstruction"] = time.time() - t0
+
+    set_torch_threads(scenario.perception.num_threads)
+    encoder = make_encoder(scenario.perception)
+    director = builder.AddNamedSystem(
+        "director", DirectorSystem(scenario.prompt, encoder, scenario.director, scenario.perception.top_k)
+    )
+    builder.Connect(frontend.GetOutputPort("scan"), director.GetInputPort("scan"))
+
+    from acdc_drake.scene.camera import CameraIntrinsics
+
+    # Refinement compares views at its own (smaller) size; the footage uses
+    # the scenario's camera.
+    rc = scenario.refinement
+    view_renderer = frontend.scene_handle.make_renderer(
+        CameraIntrinsics(rc.render_width, rc.render_height, setup.intrinsics.fov_x_deg)
+    )
+    renderer = frontend.scene_handle.make_renderer(setup.intrinsics)
+    space = make_space(rc)
+    refiner = builder.AddNamedSystem(
+        "pose_refiner",
+        PoseRefiner(rc, RendererViews(view_renderer, space), make_oracle(rc, encoder=encoder), tmap),
+    )
+    builder.Connect(director.GetOutputPort("initial_waypoints"), refiner.GetInputPort("initial_waypoints"))
+    to_planner = builder.AddNamedSystem("planner_waypoints", PlannerWaypoints())
+    builder.Connect(refiner.GetOutputPort("refined_waypoints"), to_planner.get_input_port())
+    planner = builder.AddNamedSystem("trajectory_planner", TrajectoryPlanner(tmap, scenario.planning))
+    builder.Connect(to_planner.get_output_port(), planner.GetInputPort("waypoints"))
+
+    vehicle = load_vehicle(scenario.control.vehicle.vehicle)
+    hardware = execution.hardware if execution.hardware_like else None
+    true_vehicle = vehicle if hardware is None else hardware_vehicle(vehicle, hardware)
+    gain = None if hardware is None else hardware.thrust_map_gain
+    plant = builder.AddNamedSystem("quadrotor_plant", QuadrotorPlant(true_vehicle, thrust_map_gain=gain))
+    controller = builder.AddNamedSystem("mpcc_controller", MpccController(vehicle, scenario.control))
+    builder.Connect(planner.GetOutputPort("position_trajectory"), controller.GetInputPort("position_trajectory"))
+    builder.Connect(planner.GetOutputPort("yaw_trajectory"), controller.GetInputPort("yaw_trajectory"))
+    estimator = builder.AddNamedSystem("state_estimator", MocapImuEstimator(scenario.control.control_period_s, hardware))
+    builder.Connect(plant.GetOutputPort("state"), estimator.get_input_port())
+    builder.Connect(estimator.GetOutputPort("estimated_state"), controller.GetInputPort("estimated_state"))
+    delay = None
+    if hardware is not None and hardware.latency_s > 0:
+        step = 0.005
+        delay = builder.AddNamedSystem(
+            "command_latency", DiscreteTimeDelay(step, max(1, int(round(hardware.latency_s / step))), 4)
+        )
+        builder.Connect(controller.GetOutputPort("rotor_thrust_command"), delay.get_input_port())
+        builder.Connect(delay.get_output_port(), plant.GetInputPort("rotor_thrust_command"))
+    else:
+        builder.Connect(controller.GetOutputPort("rotor_thrust_command"), plant.GetInputPort("rotor_thrust_command"))
+    wind = None
+    if hardware is not None:
+        # Gusts are drawn once the plan's duration is known (below).
+        wind = builder.AddNamedSystem("wind", WindSource([]))
+        builder.Connect(wind.get_output_port(), plant.GetInputPort("wind_velocity"))
+    state_log = LogVectorOutput(plant.GetOutputPort("state"), builder, 0.01)
+
+    footage_path = out_dir / "footage.mp4"
+    writer = imageio.get_writer(str(footage_path.with_suffix(".tmp.mp4")), fps=execution.footage_fps,
+                                codec="libx264", quality=7, macro_block_size=8, ffmpeg_log_level="error")
+    camera = builder.AddNamedSystem(
+        "onboard_camera",
+        OnboardCamera(renderer, writer, execution.footage_fps, math.radians(execution.camera_pitch_deg)),
+    )
+    builder.Connect(plant.GetOutputPort("state"), camera.get_input_port())
+
+    visualizer = None
+    if meshcat is not None:
+        from pydrake.geometry import MeshcatVisualizer, SceneGraph
+
+        from acdc_drake.control.visual import add_quadrotor_geometry
+
+        scene_graph = builder.AddNamedSystem("visual_scene_graph", SceneGraph())
+        add_quadrotor_geometry(builder, scene_graph, plant.GetOutputPort("state"))
+        visualizer = MeshcatVisualizer.AddToBuilder(builder, scene_graph, meshcat)
+
+    diagram = builder.Build()
+    diagram.set_name("acdc_mission")
+    simulator = Simulator(diagram)
+    context = simulator.get_mutable_context()
+
+    try:
+        # Pull the plan through the agent: direction, refinement, planning.
+        t1 = time.time()
+        refined = refiner.GetOutputPort("refined_waypoints").Eval(refiner.GetMyContextFromRoot(context))
+        timings["direction_and_refinement"] = time.time() - t1
+        t1 = time.time()
+        plan = planner.GetOutputPort("plan").Eval(planner.GetMyContextFromRoot(context))
+        timings["planning"] = time.time() - t1
+        _log(f"plan: {plan.duration:.1f} s through {len(refined)} waypoints ({plan.status})")
+        if not plan.optimal and "infeasible" in str(plan.status).lower():
+            raise AcdcInputError(f"planner: {plan.status}")
+        duration = plan.duration + execution.settle_s
+        if wind is not None:
+            wind.gusts = seeded_gusts(hardware, duration)
+        x0 = hover_state(true_vehicle, np.array([refined[0].x, refined[0].y, refined[0].z]), float(refined[0].yaw))
+        plant.set_initial_state(plant.GetMyMutableContextFromRoot(context), x0)
+        if delay is not None:
+            dctx = delay.GetMyMutableContextFromRoot(context)
+            size = dctx.get_discrete_state(0).size()
+            dctx.SetDiscreteState(0, np.tile(np.full(4, vehicle.hover_thrust_n()), size // 4))
+        simulator.get_mutable_integrator().set_maximum_step_size(0.005)
+        if meshcat is not None:
+            meshcat.StartRecording(frames_per_second=30.0, set_visualizations_while_recording=False)
+        _log(f"flying {duration:.1f} s ({'hardware-like plant' if hardware else 'ideal simulation'}), filming at "
+             f"{execution.footage_fps:g} fps")
+        t1 = time.time()
+        simulator.Initialize()
+        step = 2.0
+        t = 0.0
+        while t < duration:
+            t = min(duration, t + step)
+            simulator.AdvanceTo(t)
+            print(f"\r[acdc] flight {t:5.1f} / {duration:.1f} s", end="", file=sys.stderr, flush=True)
+        print(file=sys.stderr)
+        timings["flight_and_footage"] = time.time() - t1
+    finally:
+        writer.close()
+    footage_path.with_suffix(".tmp.mp4").replace(footage_path)
+
+    log = state_log.FindLog(context)
+    flight = FlightResult(
+        label="hardware" if hardware else "ideal",
+        times=log.sample_times().copy(),
+        states=log.data().T.copy(),
+        vehicle=true_vehicle,
+        thrust_map_gain=np.ones(4) if gain is None else np.asarray(gain, float),
+        reference=controller.reference,
+        log=controller.log,
+        gusts=list(wind.gusts) if wind is not None else [],
+    )
+    files = {"footage": footage_path}
+    if meshcat is not None:
+        meshcat.StopRecording()
+        meshcat.PublishRecording()
+    timings["total"] = time.time() - t0
+    return MissionResult(
+        initial_waypoints=list(director.GetOutputPort("initial_waypoints").Eval(director.GetMyContextFromRoot(context))),
+        refined_waypoints=list(refined),
+        plan=plan,
+        flight=flight,
+        environment_text=director.environment.text() if director.environment else "",
+        footage_frames=camera.frames,
+        files=files,
+        timings_s=timings,
+    )
