@@ -18,7 +18,7 @@ from pathlib import Path
 import yaml
 from pydrake.common.yaml import yaml_load_typed
 
-from acdc_drake.control.config import ControllerConfig
+from acdc_drake.control.config import ControllerConfig, HardwareConfig
 from acdc_drake.director.config import DirectorConfig
 from acdc_drake.errors import AcdcInputError
 from acdc_drake.perception.config import PerceptionConfig
@@ -65,6 +65,22 @@ class VisualizationConfig:
 
 
 @dataclass
+class ExecutionConfig:
+    """How the planned flight is executed and filmed (paper Sec. IV)."""
+
+    # Fly the "hardware" plant (mass, inertia, motor, thrust-map errors,
+    # latency, estimation noise, gusts) rather than the controller's model.
+    hardware_like: bool = True
+    hardware: HardwareConfig = field(default_factory=HardwareConfig)
+    # Onboard camera frame rate (the footage's fps) and gimbal pitch (deg,
+    # positive looks up).
+    footage_fps: float = 30.0
+    camera_pitch_deg: float = 0.0
+    # Simulated time after the plan ends, to settle at the last waypoint.
+    settle_s: float = 1.5
+
+
+@dataclass
 class Scenario:
     """Everything one run needs.  Every field has a documented default, so a
     scenario file names only what it changes."""
@@ -86,6 +102,7 @@ class Scenario:
     refinement: RefinementConfig = field(default_factory=RefinementConfig)
     planning: PlannerConfig = field(default_factory=PlannerConfig)
     control: ControllerConfig = field(default_factory=ControllerConfig)
+    execution: ExecutionConfig = field(default_factory=ExecutionConfig)
     visualization: VisualizationConfig = field(default_factory=VisualizationConfig)
 
 
