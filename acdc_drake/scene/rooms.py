@@ -693,6 +693,11 @@ def furnish_dining_hall(L: RoomLayout, lights, look):
     _wall_piece(L, "sideboard", 1.4, 0.5, 0.9, lambda p: fu.cabinet(p, 1.4, 0.5, 0.9, pal["wood_dark"], pal["wood"], pal["metal"], doors=3))
     for _ in range(2):
         _plant(L, height=float(rng.uniform(1.0, 1.5)))
+    booth_spots = []
+    for _ in range(int(rng.integers(0, 3))):
+        spot = _booth(L)
+        if spot:
+            booth_spots.append(spot)
     w_room, d_room = L.size
     pitch_x, pitch_y = float(rng.uniform(2.0, 2.3)), float(rng.uniform(2.0, 2.3))
     nx, ny = int((w_room - 0.6) // pitch_x), int((d_room - 0.6) // pitch_y)
@@ -726,11 +731,37 @@ def furnish_dining_hall(L: RoomLayout, lights, look):
                     spots.append((cx, cy))
     if tables < 4:
         raise PlacementError(f"only {tables} tables fit in {L.name}")
+    spots += booth_spots
     for cx, cy in spots:
         p = L.b.piece(L.name, "vase", cx, cy, 0.0, z=0.76)
         fu.vase_with_flowers(p, pal["ceramic"], pal["foliage"], pal["flowers"], h=0.25)
     _paintings(L, 3)
     _lights(L, lights, look, style="pendant", spots=spots, drop=min(0.55, L.H - 2.2))
+
+
+def _booth(L: RoomLayout):
+    """Banquette against a wall (upholstered bench with a high back), a
+    table in front of it and two chairs across.  Returns the table centre."""
+    pal = L.pal
+    w, depth = 1.5, 0.55 + 0.75 + 0.62
+    spot = L.on_any_wall(w, depth, 1.1, avoid=("door", "window", "tall"))
+    if spot is None:
+        return None
+    _, _, yaw, s, side = spot
+    q = L.wall_point(side, s, 0.01 + 0.275)
+    p = L.b.piece(L.name, "booth", float(q[0]), float(q[1]), yaw)
+    p.box("base", (w, 0.55, 0.4), (0, 0, 0.2), pal["wood_dark"])
+    p.box("seat", (w - 0.04, 0.5, 0.08), (0, 0.02, 0.44), pal["fabric_sofa"])
+    p.box("back", (w, 0.14, 0.7), (0, -0.205, 0.4 + 0.35), pal["fabric_sofa"])
+    p.box("back_cap", (w, 0.16, 0.04), (0, -0.205, 1.12), pal["wood_dark"])
+    t = L.wall_point(side, s, 0.01 + 0.55 + 0.05 + 0.35)
+    tp = L.b.piece(L.name, "dining_table", float(t[0]), float(t[1]), yaw)
+    fu.table(tp, 1.2, 0.7, 0.76, pal["wood"], pal["wood_dark"], style="pedestal")
+    for dx in (-0.3, 0.3):
+        c = L.wall_point(side, s + dx, 0.01 + 0.55 + 0.05 + 0.7 + 0.2)
+        cp = L.b.piece(L.name, "chair", float(c[0]), float(c[1]), yaw + math.pi)
+        fu.chair(cp, pal["wood_dark"], pal["fabric_accent"])
+    return float(t[0]), float(t[1])
 
 
 def furnish_bar(L: RoomLayout, lights, look):
