@@ -68,6 +68,11 @@ class PlannerConfig:
     box_end_extension_m: float = 0.3
     # Polynomial pieces per corridor box.
     pieces_per_box: int = 1
+    # A free waypoint closer to an obstacle than the corridor allows is moved
+    # to the nearest clear point at most this far away (m) and the plan's
+    # status says so; 0 makes it an error instead.  (Waypoints inside an
+    # obstacle are always an error.)
+    waypoint_nudge_m: float = 0.3
     # Waypoint position tolerance (m) used when a Waypoint gives none.
     default_waypoint_tolerance_m: float = 0.0
     limits: MotionLimits = field(default_factory=MotionLimits)

@@ -114,6 +114,8 @@ def plan_tour(waypoints: list[Waypoint], tmap, config: PlannerConfig | None = No
     surface = ObstacleSurface(tmap)
 
     # --- check the waypoints --------------------------------------------
+    waypoints = [Waypoint(w.position.copy(), w.yaw, w.description, w.tolerance_m, dict(w.extra)) for w in waypoints]
+    nudges = []
     for k, wp in enumerate(waypoints):
         if not np.all(np.isfinite(wp.position)):
             raise AcdcInputError(f"{_describe(k, wp)} has a non-finite coordinate")
@@ -121,13 +123,21 @@ def plan_tour(waypoints: list[Waypoint], tmap, config: PlannerConfig | None = No
             raise AcdcInputError(
                 f"{_describe(k, wp)} is inside an obstacle or outside the map: move it into free space"
             )
-        d = float(np.min(np.linalg.norm(surface.near(wp.position, box_radius + res) - wp.position, axis=1),
-                         initial=np.inf))
+        d = _surface_distance(surface, wp.position, box_radius + res)
         if d < box_radius:
-            raise AcdcInputError(
-                f"{_describe(k, wp)} is {max(d - half_diag, 0):.2f} m from the nearest obstacle, closer than "
-                f"planning.safety_margin_m = {config.safety_margin_m} m: move it into open space or lower the margin"
-            )
+            moved = _nudge(tmap, surface, wp.position, box_radius, config.waypoint_nudge_m)
+            if moved is None:
+                raise AcdcInputError(
+                    f"{_describe(k, wp)} is {max(d - half_diag, 0):.2f} m from the nearest obstacle, closer than "
+                    f"planning.safety_margin_m = {config.safety_margin_m} m, and no point within "
+                    f"planning.waypoint_nudge_m = {config.waypoint_nudge_m} m is clear: move it into open space "
+                    "or lower the margin"
+                )
+            shift = float(np.linalg.norm(moved - wp.position))
+            log.warning("%s is too close to an obstacle; moved %.3f m into open space", _describe(k, wp), shift)
+            nudges.append((k, shift))
+            wp.extra["nudged_from"] = wp.position.copy()
+            wp.position = moved
 
     for k in range(len(waypoints) - 1):
         if np.linalg.norm(waypoints[k + 1].position - waypoints[k].position) < 2.0 * res:
@@ -139,10 +149,22 @@ def plan_tour(waypoints: list[Waypoint], tmap, config: PlannerConfig | None = No
     # --- A* + shortcut, leg by leg ----------------------------------------
     polyline = [waypoints[0].position]
     waypoint_vertex = [0]
+    # Each waypoint joins the A* graph at its own voxel or, when that voxel
+    # lacks the graph's clearance, at the nearest one that has it and that
+    # a clear straight segment reaches.
+    anchors = []
+    for k, wp in enumerate(waypoints):
+        anchor = _graph_anchor(tmap, surface, wp.position, box_radius, astar_radius)
+        if anchor is None:
+            raise AcdcInputError(
+                f"{_describe(k, wp)} has no free space around it that keeps {config.safety_margin_m} m from "
+                "obstacles along a path: move it into open space or lower planning.safety_margin_m"
+            )
+        anchors.append(anchor)
     for k in range(len(waypoints) - 1):
         a, b = waypoints[k], waypoints[k + 1]
         try:
-            voxels = astar(tmap, a.position, b.position, config.clearance_weight, config.clearance_scale_m,
+            voxels = astar(tmap, anchors[k], anchors[k + 1], config.clearance_weight, config.clearance_scale_m,
                            astar_radius)
         except PathNotFound:
             voxels = None
@@ -151,8 +173,7 @@ def plan_tour(waypoints: list[Waypoint], tmap, config: PlannerConfig | None = No
                 f"{_describe(k + 1, b)} cannot be reached from {_describe(k, a)}: no free path keeps "
                 f"{config.safety_margin_m} m from obstacles; move the waypoint or lower planning.safety_margin_m"
             )
-        pts = tmap.center_of(voxels)
-        pts[0], pts[-1] = a.position, b.position
+        pts = np.vstack([a.position, tmap.center_of(voxels), b.position])
         leg = shortcut(pts, surface, box_radius)
         polyline.extend(leg[1:])
         waypoint_vertex.append(len(polyline) - 1)
@@ -226,8 +247,57 @@ def plan_tour(waypoints: list[Waypoint], tmap, config: PlannerConfig | None = No
     # The optimisation held yaw fixed; the final check flies the real yaw.
     if plan.samples(config.solver.check_rate_hz)["violation_ratio"] > 0:
         plan = _slow_down_with_yaw(plan, yaws, config.solver.check_rate_hz)
+    if nudges:
+        plan.status += "; moved waypoints " + ", ".join(f"{k} by {d:.3f} m" for k, d in nudges) + " into open space"
     plan.plan_s = time.perf_counter() - t_begin
     return plan
+
+
+def _surface_distance(surface: ObstacleSurface, p, reach: float) -> float:
+    near = surface.near(p, reach)
+    return float(np.min(np.linalg.norm(near - p, axis=1))) if len(near) else np.inf
+
+
+def _nudge(tmap, surface, p, radius: float, max_shift: float):
+    """The nearest voxel centre within max_shift of p that keeps `radius`
+    from the surface voxels (and has the A* graph's clearance), or None."""
+    if max_shift <= 0:
+        return None
+    res = tmap.resolution
+    lo = tmap.index_of(p - max_shift)[0]
+    hi = tmap.index_of(p + max_shift)[0] + 1
+    lo, hi = np.maximum(lo, 0), np.minimum(hi, np.array(tmap.shape))
+    grid = np.stack(np.meshgrid(*(np.arange(lo[i], hi[i]) for i in range(3)), indexing="ij"), -1).reshape(-1, 3)
+    if not len(grid):
+        return None
+    need = radius + 0.5 * np.sqrt(3.0) * res
+    ok = tmap.distance_m[grid[:, 0], grid[:, 1], grid[:, 2]] >= need
+    cand = tmap.center_of(grid[ok])
+    dist = np.linalg.norm(cand - p, axis=1)
+    cand, dist = cand[dist <= max_shift], dist[dist <= max_shift]
+    for i in np.argsort(dist):
+        if _surface_distance(surface, cand[i], radius + res) >= radius:
+            return cand[i]
+    return None
+
+
+def _graph_anchor(tmap, surface, p, radius: float, graph_radius: float):
+    """Where the waypoint p joins the A* graph: its voxel centre if that has
+    the graph's clearance, else the nearest voxel centre (within 0.5 m) that
+    has it and that a clear segment from p reaches."""
+    own = tmap.index_of(p)[0]
+    if tmap.distance_m[tuple(own)] >= graph_radius and segment_is_clear(surface, p, tmap.center_of(own)[0], radius):
+        return tmap.center_of(own)[0]
+    reach = 0.5
+    lo = np.maximum(tmap.index_of(p - reach)[0], 0)
+    hi = np.minimum(tmap.index_of(p + reach)[0] + 1, np.array(tmap.shape))
+    grid = np.stack(np.meshgrid(*(np.arange(lo[i], hi[i]) for i in range(3)), indexing="ij"), -1).reshape(-1, 3)
+    grid = grid[tmap.distance_m[grid[:, 0], grid[:, 1], grid[:, 2]] >= graph_radius]
+    cand = tmap.center_of(grid)
+    for i in np.argsort(np.linalg.norm(cand - p, axis=1)):
+        if segment_is_clear(surface, p, cand[i], radius):
+            return cand[i]
+    return None
 
 
 def _slow_down_with_yaw(plan: PlannedTrajectory, yaws, rate_hz) -> PlannedTrajectory:

@@ -52,11 +52,26 @@ def test_waypoint_inside_an_obstacle_is_an_input_error(tmap):
         plan_tour(wps, tmap, PlannerConfig())
 
 
-def test_waypoint_too_close_to_a_wall_is_an_input_error(tmap):
+def test_waypoint_too_close_to_a_wall_is_an_input_error_without_nudging(tmap):
     wps = _waypoints()
     wps[2] = Waypoint([7.85, 2.0, 1.5], 0.0, "against the wall")
     with pytest.raises(AcdcInputError, match="waypoint 2.*closer than planning.safety_margin_m"):
-        plan_tour(wps, tmap, PlannerConfig())
+        plan_tour(wps, tmap, PlannerConfig(waypoint_nudge_m=0.0))
+
+
+def test_waypoint_a_little_too_close_is_moved_into_open_space_and_reported(tmap, scene):
+    wps = _waypoints()
+    wps[2] = Waypoint([7.75, 2.0, 1.5], 0.0, "near the wall")
+    plan = plan_tour(wps, tmap, PlannerConfig())
+    moved = plan.waypoints[2]
+    shift = np.linalg.norm(moved.position - wps[2].position)
+    assert 0 < shift <= 0.3
+    assert np.allclose(moved.extra["nudged_from"], wps[2].position)
+    assert "moved waypoints 2 by" in plan.status
+    s = plan.samples(1000.0)
+    assert s["violation_ratio"] == 0.0
+    assert scene.signed_distance(s["position"]).min() >= 0.25
+    assert np.allclose(plan.position.evaluate(plan.pass_times[2:3])[0], moved.position, atol=1e-6)
 
 
 def test_unreachable_waypoint_is_an_input_error():
@@ -73,3 +88,15 @@ def test_vehicle_that_cannot_hover_is_an_input_error(tmap):
     heavy.rotor_thrust_max_n = 1.7  # ... more than a rotor gives
     with pytest.raises(AcdcInputError, match="hover"):
         plan_tour(_waypoints(), tmap, PlannerConfig(), vehicle=heavy)
+
+
+def test_waypoint_outside_the_astar_graph_is_joined_by_a_clear_segment(tmap, scene):
+    # 0.37 m from the wall's occupied voxels: enough for the corridor, not
+    # for the A* graph (which keeps an extra voxel half-diagonal).
+    wps = _waypoints()
+    wps[2] = Waypoint([7.68, 2.0, 1.5], 0.0, "fairly near the wall")
+    plan = plan_tour(wps, tmap, PlannerConfig())
+    assert "moved" not in plan.status
+    assert np.allclose(plan.position.evaluate(plan.pass_times[2:3])[0], wps[2].position, atol=1e-6)
+    s = plan.samples(1000.0)
+    assert s["violation_ratio"] == 0.0 and scene.signed_distance(s["position"]).min() >= 0.25
