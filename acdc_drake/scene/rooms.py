@@ -531,6 +531,15 @@ def furnish_bedroom(L: RoomLayout, lights, look, master=False):
             bp = L.b.piece(L.name, "bench", float(fb[0]), float(fb[1]), yaw)
             fu.bench(bp, 1.3, pal["wood_dark"], pal["wood_dark"], cushion=pal["fabric_accent"])
         _wall_piece(L, "armchair", 0.85, 0.85, 0.86, lambda p: fu.sofa(p, 0.85, pal["fabric_accent"], pal["cushion"], pal["wood_dark"], d=0.85, n_seats=1))
+        # A TV facing the bed on the opposite wall.
+        opp = OPPOSITE[side]
+        for s_tv in (s, None):
+            s_tv = L.wall_mount(opp, 1.2, s=s_tv, depth=0.08, z0=1.05)
+            if s_tv is not None:
+                q = L.wall_point(opp, s_tv, 0.0)
+                tvp = L.b.piece(L.name, "tv", float(q[0]), float(q[1]), SIDE_YAW[opp])
+                fu.tv(tvp, 1.1, pal["screen"], pal["black"], stand=False, z=1.1)
+                break
     if rng.random() < 0.7:
         _plant(L)
     if rng.random() < 0.4 or master:
