@@ -231,10 +231,12 @@ def _plan_cottage(rng) -> tuple[FloorPlan, list]:
     plan = FloorPlan(rooms, H)
     plan.exterior_door("entrance", "S", 1.0, _u(rng, 0.3, 0.7))
     if rng.random() < 0.5:
-        plan.connect("entrance", "living_room", "open", _u(rng, 1.6, 2.2), rng, height=2.3)
+        plan.connect("entrance", "living_room", "open", _u(rng, 1.6, 2.2), rng, frac=_u(rng, 0.55, 0.95), height=2.3)
     else:
-        plan.connect("entrance", "living_room", "doorway", _u(rng, 1.1, 1.4), rng, height=2.15)
-    plan.connect("entrance", "dining_room", "doorway", _u(rng, 1.1, 1.3), rng, height=2.15)
+        plan.connect("entrance", "living_room", "doorway", _u(rng, 1.1, 1.4), rng, frac=_u(rng, 0.55, 0.95), height=2.15)
+    # Side openings towards the back of the hall leave its front for a
+    # bench and a console by the front door.
+    plan.connect("entrance", "dining_room", "doorway", _u(rng, 1.1, 1.3), rng, frac=_u(rng, 0.55, 0.95), height=2.15)
     plan.connect("entrance", "corridor", "doorway", _u(rng, 1.05, 1.2), rng, height=2.15)
     plan.connect("dining_room", "kitchen", "doorway", _u(rng, 1.1, 1.3), rng, height=2.15)
     plan.connect("kitchen", "breakfast_nook", "open", round(Kw - 1.5, 2), rng, frac=0.5, height=2.3)

@@ -181,8 +181,10 @@ def furnish_entrance(L: RoomLayout, lights, look, luxury=False):
             q = L.wall_point(side, s, 0.0)
             mp = L.b.piece(L.name, "mirror", float(q[0]), float(q[1]), SIDE_YAW[side], z=1.25)
             fu.mirror(mp, 0.7, 0.8, pal["frame"], pal["mirror"])
-    _wall_piece(L, "bench", 1.1, 0.4, 0.5, lambda p: fu.bench(p, 1.1, pal["wood"], pal["wood_dark"], cushion=pal["cushion"]))
-    _corner_piece(L, "coat_rack", 0.44, 0.44, 1.75, lambda p: fu.coat_rack(p, pal["wood_dark"], pal["metal"]))
+    bench = _wall_piece(L, "bench", 1.1, 0.4, 0.5, lambda p: fu.bench(p, 1.1, pal["wood"], pal["wood_dark"], cushion=pal["cushion"]))
+    rack = _corner_piece(L, "coat_rack", 0.44, 0.44, 1.75, lambda p: fu.coat_rack(p, pal["wood_dark"], pal["metal"]))
+    # A hall needs something that makes it one: a console, a bench or a coat rack.
+    _need(ct or bench or rack, "console, bench or coat rack", L)
     if rng.random() < 0.6:
         _wall_piece(L, "shoe_cabinet", 0.8, 0.32, 0.5, lambda p: fu.cabinet(p, 0.8, 0.32, 0.5, pal["cabinet"], pal["cabinet"], pal["metal"], doors=2))
     _plant(L)

@@ -107,6 +107,8 @@ def test_programme_labels_and_materials(scenes, kind, seed):
         # A light in the upper part of every room (under its ceiling fixture).
         assert any(r.contains(l.position) and r.height / 2 < l.position[2] < r.height for l in scene.lights), r.name
         assert "ceiling_light" in by_room[r.name]
+    # An entrance is furnished as one.
+    assert by_room["entrance"] & {"console_table", "bench", "coat_rack", "host_stand"}
     # All parts of one instance share its class.
     classes: dict[str, str] = {}
     for o in scene.objects:
