@@ -54,28 +54,61 @@ def random_recall(n: int, m: int, k: int = K) -> float:
     return 1.0 - math.comb(n - m, k) / math.comb(n, k)
 
 
+def load_or_render_scan(scene, tmap, n_frames: int, seed: int):
+    """(frames, labels, poses, instance classes); renders are cached on disk
+    (keyed by scene content and scan settings) so that re-running the bench
+    after retraining the heads does not re-render."""
+    import dataclasses
+    import hashlib
+
+    from acdc_drake.perception.views import ViewPose, render_scan
+    from acdc_drake.scene.traversability import cache_dir
+
+    key = hashlib.sha256(repr((scene.content_hash(), n_frames, seed, 640, 480, 1)).encode()).hexdigest()[:16]
+    path = cache_dir() / "bench_scans" / f"{scene.kind}_{scene.seed}_{key}.npz"
+    if path.exists():
+        with np.load(path, allow_pickle=False) as d:
+            poses = [ViewPose(**p) for p in json.loads(str(d["poses"]))]
+            return list(d["frames"]), list(d["labels"]), poses, json.loads(str(d["classes"]))
+    scan = render_scan(scene, tmap, n_frames, seed)
+    classes = [scan.renderer.instance_class(i) for i in range(len(scan.renderer.instances))]
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_suffix(".tmp.npz")
+    np.savez_compressed(tmp, frames=np.stack(scan.frames), labels=np.stack(scan.labels),
+                        poses=json.dumps([dataclasses.asdict(p) for p in scan.poses]), classes=json.dumps(classes))
+    tmp.replace(path)
+    return scan.frames, scan.labels, scan.poses, classes
+
+
+def visible_classes(label: np.ndarray, classes: list[str]) -> set[str]:
+    ids, counts = np.unique(label[label >= 0], return_counts=True)
+    share: dict[str, float] = {}
+    for i, c in zip(ids, counts):
+        share[classes[i]] = share.get(classes[i], 0.0) + c / label.size
+    return {c for c, f in share.items() if f >= MIN_VISIBLE_FRACTION and c not in STRUCTURAL_CLASSES}
+
+
 def bench_scene(kind: str, seed: int, n_frames: int, encoder, fps_log: list) -> dict:
-    from acdc_drake.perception.views import render_scan
     from acdc_drake.scene import load_scene
     from acdc_drake.scene.traversability import load_or_compute_traversability
 
-    scene = load_scene(kind, seed)
+    try:
+        scene = load_scene(kind, seed)
+    except Exception as exc:  # noqa: BLE001 - a variation the generator cannot build
+        return {"kind": kind, "seed": seed, "skipped": f"generator failed: {exc}"}
     tmap = load_or_compute_traversability(scene)
     t0 = time.time()
-    scan = render_scan(scene, tmap, n_frames, seed)
+    frames, labels, poses, classes = load_or_render_scan(scene, tmap, n_frames, seed)
     render_s = time.time() - t0
-    renderer = scan.renderer
     # Ground truth per frame: the camera's room type and visible classes.
-    frame_rooms = [p.room_type for p in scan.poses]
-    frame_classes = [
-        {c for c, f in renderer.visible_classes(lab).items() if f >= MIN_VISIBLE_FRACTION and c not in STRUCTURAL_CLASSES}
-        for lab in scan.labels
-    ]
-    encoder.embed_images(scan.frames[:8])  # warm-up (tracing, allocation)
-    t0 = time.time()
-    frame_emb = encoder.embed_images(scan.frames)
-    fps = len(scan.frames) / (time.time() - t0)
-    fps_log.append(fps)
+    frame_rooms = [p.room_type for p in poses]
+    frame_classes = [visible_classes(lab, classes) for lab in labels]
+    encoder.embed_images(frames[:8])  # warm-up (allocation)
+    t0, c0 = time.time(), time.process_time()
+    frame_emb = encoder.embed_images(frames)
+    wall, cpu = time.time() - t0, time.process_time() - c0
+    fps = len(frames) / wall
+    fps_log.append((fps, len(frames) / (cpu / 2.0), os.getloadavg()[0]))
 
     results = {"room": [], "object": []}
     for room_type in sorted(set(frame_rooms)):
@@ -86,7 +119,7 @@ def bench_scene(kind: str, seed: int, n_frames: int, encoder, fps_log: list) -> 
         truth = np.array([cls in fc for fc in frame_classes])
         for tpl in OBJECT_TEMPLATES:
             results["object"].append((tpl.format(a_object=article(words(cls))), truth))
-    out = {"kind": kind, "seed": seed, "frames": len(scan.frames), "render_seconds": round(render_s, 1),
+    out = {"kind": kind, "seed": seed, "frames": len(frames), "render_or_load_seconds": round(render_s, 1),
            "image_embed_fps": fps}
     for what, queries in results.items():
         texts = [q[0] for q in queries]
@@ -105,9 +138,9 @@ def bench_scene(kind: str, seed: int, n_frames: int, encoder, fps_log: list) -> 
 
     text = results["room"][0][0]
     s = cosine_similarities(encoder.embed_texts([text]), frame_emb)[0]
-    xy = np.array([[p.x, p.y] for p in scan.poses])
-    yaw = np.array([p.yaw for p in scan.poses])
-    plot_retrieval_heatmap(FIGURES / f"heatmap_{kind}_{seed}.png", text, s, xy, yaw, scan.frames, K, scene,
+    xy = np.array([[p.x, p.y] for p in poses])
+    yaw = np.array([p.yaw for p in poses])
+    plot_retrieval_heatmap(FIGURES / f"heatmap_{kind}_{seed}.png", text, s, xy, yaw, frames, K, scene,
                            f'{kind} seed {seed} (held out): "{text}"')
     return out
 
@@ -142,6 +175,8 @@ def main() -> int:
     ap.add_argument("--kinds", nargs="+", default=["cottage", "restaurant", "luxury"])
     ap.add_argument("--frames", type=int, default=120, help="scan frames per scene")
     ap.add_argument("--threads", type=int, default=2)
+    ap.add_argument("--heads_dir", default=PerceptionConfig.lit_heads_dir, help="trained LiT heads")
+    ap.add_argument("--skip_icl", action="store_true", help="skip the ICL living-room check")
     args = ap.parse_args()
 
     from acdc_drake.scene import HELD_OUT_SEED_START
@@ -149,7 +184,7 @@ def main() -> int:
     if any(s < HELD_OUT_SEED_START for s in args.seeds):
         print(f"--seeds must be held out (>= {HELD_OUT_SEED_START})", file=sys.stderr)
         return 2
-    cfg = PerceptionConfig(num_threads=args.threads)
+    cfg = PerceptionConfig(num_threads=args.threads, lit_heads_dir=args.heads_dir)
     encoder = make_encoder(cfg)
     fps_log: list[float] = []
     scenes = []
@@ -157,9 +192,15 @@ def main() -> int:
         for seed in args.seeds:
             r = bench_scene(kind, seed, args.frames, encoder, fps_log)
             scenes.append(r)
+            if "skipped" in r:
+                print(f"{kind} seed {seed}: skipped ({r['skipped']})", flush=True)
+                continue
             print(f"{kind} seed {seed}: room {r['recall_at_3_room']:.3f} (random {r['random_recall_at_3_room']:.3f}), "
                   f"object {r['recall_at_3_object']:.3f} (random {r['random_recall_at_3_object']:.3f}), "
                   f"{r['image_embed_fps']:.1f} fps", flush=True)
+
+    skipped = [s for s in scenes if "skipped" in s]
+    scenes = [s for s in scenes if "skipped" not in s]
 
     def pooled(key: str) -> float:
         vals = [q["hit"] for s in scenes for q in s[f"{key}_queries"]]
@@ -182,16 +223,23 @@ def main() -> int:
         "random_recall_at_3_object": pooled_random("object"),
         "room_queries": sum(len(s["room_queries"]) for s in scenes),
         "object_queries": sum(len(s["object_queries"]) for s in scenes),
-        "image_embed_fps": float(np.median(fps_log)),
+        "image_embed_fps": float(np.median([f[0] for f in fps_log])),
+        # Frames per second of the 2 threads' CPU time: what 2 unshared
+        # cores would give; the wall-clock number above is what we got on
+        # the shared machine (load average alongside).
+        "image_embed_fps_per_2_cpu_seconds": float(np.median([f[1] for f in fps_log])),
+        "load_average_1min_during_embedding": [round(f[2], 2) for f in fps_log],
         "threads": args.threads,
+        "skipped_scenes": skipped,
         "targets": {"recall_at_3_room": 0.9, "recall_at_3_object": 0.75, "image_embed_fps": 30},
         "scenes": scenes,
     }
-    result["icl_livingroom"] = bench_icl(encoder)
+    result["icl_livingroom"] = {"skipped": "--skip_icl"} if args.skip_icl else bench_icl(encoder)
     Path(args.out).parent.mkdir(parents=True, exist_ok=True)
     Path(args.out).write_text(json.dumps(result, indent=2) + "\n")
     summary = {k: result[k] for k in ("recall_at_3_room", "recall_at_3_object", "random_recall_at_3_room",
-                                       "random_recall_at_3_object", "image_embed_fps", "room_queries", "object_queries")}
+                                       "random_recall_at_3_object", "image_embed_fps", "image_embed_fps_per_2_cpu_seconds",
+                                       "room_queries", "object_queries")}
     print(json.dumps(summary, indent=2))
     print("icl top-3:", json.dumps(result["icl_livingroom"].get("top3"), indent=1))
     return 0

@@ -77,7 +77,7 @@ def plot_retrieval_heatmap(
     ax.set_title(title or f'"{description}"', fontsize=11)
     for rank, i in enumerate(order):
         h = 0.82 / max(k, 1)
-        iax = fig.add_axes([0.66, 0.90 - (rank + 1) * h + 0.01, 0.32, h - 0.02])
+        iax = fig.add_axes([0.66, 0.90 - (rank + 1) * h + 0.01, 0.32, h - 0.05])
         iax.imshow(frames[i])
         iax.set_xticks([])
         iax.set_yticks([])
