@@ -50,7 +50,10 @@ TOURS = [("cottage", 8), ("restaurant", 7), ("luxury", 8), ("cottage", 12), ("lu
 GROWTH = [6, 12, 24, 48]
 GROWTH_SCENE = "cottage"
 
-RACE_SOLVER = SolverConfig(smoothness_weight=0.0, warm_start_speed_mps=8.0)
+# Racing: denser samples and a thinner margin (the 1 kHz check and the
+# slow-down guard the limits between samples).
+RACE_SOLVER = SolverConfig(smoothness_weight=0.0, warm_start_speed_mps=8.0, samples_per_piece=12,
+                           constraint_margin=0.003)
 
 
 def _metrics(plan, samples) -> dict:
