@@ -28,7 +28,6 @@ import numpy as np
 REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO))
 
-from acdc_drake.planning.checks import evaluate_limits  # noqa: E402
 from acdc_drake.planning.config import PlannerConfig, SolverConfig  # noqa: E402
 from acdc_drake.planning.export import write_csv, write_json  # noqa: E402
 from acdc_drake.planning.figures import plot_plan  # noqa: E402

@@ -364,15 +364,6 @@ def _time_scaled(traj: PiecewiseHermite, lam: float) -> PiecewiseHermite:
     return PiecewiseHermite(traj.knots * (1.0 / lam) ** np.arange(4)[None, :, None], traj.durations * lam)
 
 
-def violation_ratio(values: np.ndarray, lower: np.ndarray, upper: np.ndarray, scale: np.ndarray) -> float:
-    """Largest violation of lower <= values <= upper, over each row's scale."""
-    over = np.maximum(values - upper, 0.0)
-    under = np.maximum(lower - values, 0.0)
-    v = np.maximum(over, under) / scale
-    v = v[np.isfinite(v)]
-    return float(v.max()) if v.size else 0.0
-
-
 class TimeOptimalPlanner:
     def __init__(self, model: QuadrotorModel, limits: DynamicLimits, options: SolverConfig | None = None):
         self.model, self.limits = model, limits
@@ -395,11 +386,6 @@ class TimeOptimalPlanner:
         K = problem.num_pieces
         if K < 1 or len(problem.knot_sets) != K + 1 or problem.knot_guess.shape != (K + 1, 3):
             raise ValueError("inconsistent TraversalProblem sizes")
-
-    def _check_limits_scale(self):
-        L = self.limits
-        scale = [L.thrust_max_N] * 4 + [L.body_rate_xy] * 2 + [L.body_rate_z]
-        return scale
 
     def _add_set_constraints(self, prog, p, sets, for_qp: bool):
         for s in sets:

@@ -12,7 +12,7 @@ import numpy as np
 from acdc_drake.errors import AcdcInputError, AcdcSolverError
 from acdc_drake.planning.astar import ObstacleSurface, PathNotFound, astar, segment_is_clear, shortcut
 from acdc_drake.planning.config import PlannerConfig
-from acdc_drake.planning.corridor import Box, build_corridor
+from acdc_drake.planning.corridor import build_corridor
 from acdc_drake.planning.polynomial import PiecewiseHermite
 from acdc_drake.planning.quadrotor import QuadrotorModel, model_from_vehicle
 from acdc_drake.planning.sets import Ball, HPolytope
