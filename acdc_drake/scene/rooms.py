@@ -624,6 +624,10 @@ def furnish_hallway(L: RoomLayout, lights, look, stairs=False):
         p = L.b.piece(L.name, "stairs", float(foot[0]), float(foot[1]), yaw)
         fu.stairs(p, width, run, L.H - 0.05, int(round(run / 0.24)), pal["wood"], pal["wood_dark"], pal["wood_dark"], pal["metal_dark"])
         stair_span = (s - run / 2 - 0.4, s + run / 2 + 0.4)
+        # Across the hallway, the middle of the strip the stair leaves free.
+        depth = (L.y1 - L.y0) if along_x else (L.x1 - L.x0)
+        free_mid = L.wall_point(side, s, width + (depth - width) / 2)
+        stair_lateral = float(free_mid[1] if along_x else free_mid[0])
     cx, cy = (L.x0 + L.x1) / 2, (L.y0 + L.y1) / 2
     rl = (max(w_room, d_room) - 1.4) * 0.6
     _rug(L, cx, cy, rl if along_x else 0.8, 0.8 if along_x else rl, pal["rug_b"], cls="rug")
@@ -634,15 +638,17 @@ def furnish_hallway(L: RoomLayout, lights, look, stairs=False):
             fu.vase_with_flowers(vp, pal["ceramic"], pal["foliage"], pal["flowers"])
         _plant(L)
     _paintings(L, 3)
-    # Lights along the hallway, off the stair (its rail climbs to the ceiling).
+    # Lights along the hallway; over the stair they move to its free side
+    # (the stair's rail climbs to the ceiling).
     a, c = (L.x0, L.x1) if along_x else (L.y0, L.y1)
-    if stairs:
-        gaps = [(a, min(stair_span)), (max(stair_span), c)]
-        a, c = max(gaps, key=lambda g: g[1] - g[0])
-    n = max(1, int(round((c - a) / 3.0)))
-    ts = np.linspace(a, c, n + 2)[1:-1]
+    # Down to both ends: a long hall otherwise has dark ends.
+    n = max(1, int(round((c - a) / 2.5)) + 1)
+    ts = np.linspace(a + 0.9, c - 0.9, n) if n > 1 else [(a + c) / 2]
     mid = (L.y0 + L.y1) / 2 if along_x else (L.x0 + L.x1) / 2
-    spots = [(float(t), mid) if along_x else (mid, float(t)) for t in ts]
+    spots = []
+    for t in ts:
+        lateral = stair_lateral if stairs and stair_span[0] < t < stair_span[1] else mid
+        spots.append((float(t), lateral) if along_x else (lateral, float(t)))
     _lights(L, lights, look, style="flush", spots=spots)
 
 
