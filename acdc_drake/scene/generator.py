@@ -105,7 +105,6 @@ def _palette(b: SceneBuilder, rng, kind: str, style: dict) -> Palette:
     wood_tint = j((1.0, 1.0, 1.0), 0.03)
     sofa = FABRICS[_pick(rng, style["sofa"])]
     accent = FABRICS[_pick(rng, style["accent"])]
-    curtain = FABRICS[_pick(rng, style["accent"] + style["sofa"])]
     rug_a = FABRICS[_pick(rng, ["cream", "beige", "grey", "red", "blue", "teal", "rust", "navy"])]
     art = []
     for name in rng.permutation(["art_landscape_0", "art_landscape_1", "art_landscape_2", "art_abstract_0", "art_abstract_1", "art_abstract_2"])[:3]:
@@ -116,7 +115,7 @@ def _palette(b: SceneBuilder, rng, kind: str, style: dict) -> Palette:
         "door_frame": "trim",
         "window_frame": "trim",
         "frame": "wood_dark",
-        "door_leaf": (wood_tint, style["wood"], 1.0) if kind != "luxury" else (j(style["trim"], 0.01), "", 1.0),
+        "door_leaf": "wood" if kind != "luxury" else "trim",
         "wood": (wood_tint, style["wood"], 0.8),
         "wood_dark": (wood_tint, style["wood_dark"], 0.8),
         "metal": ((0.78, 0.78, 0.80, 1.0), "brushed_steel", 0.5),
@@ -133,7 +132,7 @@ def _palette(b: SceneBuilder, rng, kind: str, style: dict) -> Palette:
         "fabric_sofa": (j(sofa), "fabric_weave", 0.35),
         "cushion": "fabric_sofa",
         "fabric_accent": (j(accent), "fabric_weave", 0.35),
-        "curtain": (j(curtain), "fabric_weave", 0.5),
+        "curtain": "fabric_accent",
         "linen": ((0.96, 0.96, 0.95, 1.0), "fabric_weave", 0.4),
         "bedding": "linen",
         "pillow": "linen",
