@@ -113,15 +113,18 @@ class ScanMatchingConfig:
     # Point cloud: depth pixel stride, range cap (m), voxel filter (m).
     pixel_stride: int = 4
     max_depth_m: float = 6.0
-    voxel_m: float = 0.05
+    voxel_m: float = 0.08
     # Revisits: scans whose odometry positions are this close (m) and at
     # least `loop_min_scan_gap` scans apart.
     loop_max_distance_m: float = 1.5
     loop_min_scan_gap: int = 10
+    # Look for a revisit from every n-th scan (its nearest later scan).
+    loop_scan_stride: int = 3
     # Accept an alignment with at least this inlier fraction and at most
-    # this inlier RMSE (m).
-    min_fitness: float = 0.6
-    max_rmse_m: float = 0.03
+    # this inlier RMSE (m; with 0.08 m voxels good alignments sit near
+    # 0.035 m, the voxel quantisation).
+    min_fitness: float = 0.5
+    max_rmse_m: float = 0.06
     # Factor noise: rotation (deg) and translation (m).
     rotation_sigma_deg: float = 0.3
     translation_sigma_m: float = 0.01

@@ -64,9 +64,13 @@ def match_scans(sequence: ScanSequence, T_odo: np.ndarray, config: ScanMatchingC
     pos = T_odo[frames, :3, 3]
     pairs = [(a, a + 1) for a in range(len(frames) - 1)]
     if config.loop_max_distance_m > 0:
+        # Revisits: every `loop_scan_stride`-th scan with its nearest scan
+        # at least `loop_min_scan_gap` scans later, if close enough.
         d = np.linalg.norm(pos[:, None] - pos[None], axis=-1)
-        for a in range(len(frames)):
-            for b in range(a + config.loop_min_scan_gap, len(frames)):
+        for a in range(0, len(frames), max(config.loop_scan_stride, 1)):
+            later = np.arange(a + config.loop_min_scan_gap, len(frames))
+            if len(later):
+                b = int(later[np.argmin(d[a, later])])
                 if d[a, b] <= config.loop_max_distance_m:
                     pairs.append((a, b))
     clouds = {}
