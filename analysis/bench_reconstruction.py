@@ -85,6 +85,9 @@ def bench_icl(config: ReconstructionConfig) -> dict:
         "sfm_model_sizes": result.stats["sfm_model_sizes"],
         "num_sfm_factors": result.stats["num_sfm_factors"],
         "num_sfm_outliers": result.stats["num_sfm_outliers"],
+        "num_scans": result.stats.get("num_scans"),
+        "num_scan_matches": result.stats.get("num_scan_matches"),
+        "num_scan_loop_matches": result.stats.get("num_scan_loop_matches"),
         "reference": "Open3D-estimated trajectory shipped with the data (not ground truth); "
         "odometry prior simulated from it with seeded noise and drift",
     }
@@ -150,7 +153,11 @@ def bench_cottage(config: ReconstructionConfig) -> dict:
         "sfm_model_sizes": result.stats["sfm_model_sizes"],
         "num_sfm_factors": result.stats["num_sfm_factors"],
         "num_sfm_outliers": result.stats["num_sfm_outliers"],
+        "num_scans": result.stats.get("num_scans"),
+        "num_scan_matches": result.stats.get("num_scan_matches"),
+        "num_scan_loop_matches": result.stats.get("num_scan_loop_matches"),
         "map_iou_definition": "IoU of free voxels against compute_traversability on the same grid",
+        "scene_content_hash": scene.content_hash(),
     }
     save_topdown_comparison(
         FIGURES / "cottage_topdown.png",

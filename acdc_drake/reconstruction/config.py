@@ -72,9 +72,9 @@ class SfmConfig:
     # stride of 1 give SfM every frame.  The defaults suit the simulated
     # 10 Hz walking scan; a slow 30 Hz handheld clip such as the ICL living
     # room wants about 0.04 m / 4 deg.
-    frame_stride: int = 4
-    keyframe_translation_m: float = 0.15
-    keyframe_rotation_deg: float = 8.0
+    frame_stride: int = 6
+    keyframe_translation_m: float = 0.25
+    keyframe_rotation_deg: float = 12.0
     # Camera model: the intrinsics are known (calibrated camera) and kept
     # fixed unless `refine_focal_length`.
     refine_focal_length: bool = False
