@@ -10,6 +10,7 @@ wood floor keeps its plank size on every object.
 from __future__ import annotations
 
 import math
+import os
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -186,7 +187,7 @@ def write_obj(mesh: TriMesh, path: Path, texture_png: Path | None = None, rgb=(1
     lines += [
         "f " + " ".join(f"{i + 1}/{i + 1}/{i + 1}" for i in face) for face in mesh.faces
     ]
-    tmp = path.with_suffix(".tmp")
+    tmp = path.with_suffix(f".{os.getpid()}.tmp")  # unique: processes share the cache
     tmp.write_text("\n".join(lines) + "\n")
     tmp.replace(path)
     return path

@@ -11,6 +11,7 @@ avoids rebuilding anything per view (DESIGN.md, section 5).
 from __future__ import annotations
 
 import hashlib
+import os
 from pathlib import Path
 
 import numpy as np
@@ -38,12 +39,13 @@ from acdc_drake.scene.camera import CameraIntrinsics
 from acdc_drake.scene.meshing import TriMesh, primitive_mesh, write_obj
 from acdc_drake.scene.model import SceneModel
 from acdc_drake.scene.traversability import cache_dir
+from acdc_drake.scene.uv_tiles import wrap_uvs_into_tiles
 
 COLOR_RENDERER = "color"
 LABEL_RENDERER = "label"
 NEAR_M, FAR_M = 0.02, 40.0
 # Lighting, tuned by eye on the montages in analysis/figures/scenes.
-LIGHT_GAIN = 1.9
+LIGHT_GAIN = 1.6
 LIGHT_QUADRATIC_ATTENUATION = 0.5
 HEADLIGHT_INTENSITY = 0.5
 MAX_LIGHTS_PER_ROOM = 2
@@ -66,7 +68,7 @@ def _tinted_texture(texture_name: str, rgba, out_dir: Path) -> Path:
             raise FileNotFoundError(f"texture {texture_name!r} could not be read from {src}")
         tint = np.array(rgba[:3][::-1], dtype=np.float32)  # BGR
         tinted = np.clip(img.astype(np.float32) * tint, 0, 255).astype(np.uint8)
-        tmp = out.with_suffix(".tmp.png")
+        tmp = out.with_suffix(f".{os.getpid()}.tmp.png")
         cv2.imwrite(str(tmp), tinted)
         tmp.replace(out)
     return out
@@ -161,7 +163,13 @@ class SceneRenderer:
         for name, meshes in sorted(by_material.items()):
             material = self.scene.materials.get(name)
             rgba = material.rgba if material else (0.8, 0.8, 0.8, 1.0)
-            obj_path = write_obj(TriMesh.merge(meshes), self._mesh_dir / f"mat_{name}.obj")
+            merged = TriMesh.merge(meshes)
+            if material and material.texture:
+                # Drake's VTK engine clamps texture coordinates to [0, 1]
+                # (pydrake cannot set ("phong", "diffuse_scale")), so cut
+                # faces at tile lines and give each piece in-tile UVs.
+                merged = wrap_uvs_into_tiles(merged)
+            obj_path = write_obj(merged, self._mesh_dir / f"mat_{name}.obj")
             self.material_meshes[name] = obj_path
             props = PerceptionProperties()
             if material and material.texture:
