@@ -195,6 +195,9 @@ def direct(
     if not descriptions:
         raise AcdcInputError(f"prompt: {prompt!r} gave no waypoint description; name a room or object to film")
     candidates = retrieve([d.text for d in descriptions])
+    for d, cands in zip(descriptions, candidates):
+        if not cands:
+            raise AcdcInputError(f"scan: no frame matches the waypoint description {d.text!r}; rescan the building")
     chosen, order = model.choose_and_order(descriptions, candidates)
     if sorted(order) != list(range(len(descriptions))) or len(chosen) != len(descriptions):
         raise AcdcInputError("director: the model returned an invalid choice or order of waypoints")

@@ -50,7 +50,7 @@ class EnvironmentDescription:
 
 
 def room_prompt(room: str) -> str:
-    return f"a photo of the {room}"
+    return f"the {room}"
 
 
 def object_prompt(obj: str) -> str:
@@ -64,13 +64,27 @@ def describe_environment(
     objects_per_frame: int = 3,
     min_object_frames: int = 2,
     objects_per_room: int = 3,
+    smooth_frames: int = 15,
+    min_room_fraction: float = 0.01,
 ) -> EnvironmentDescription:
     """Rooms and objects the scan shows, from unit-norm frame embeddings."""
     rooms = list(ROOM_TERMS)
     objects = list(OBJECT_TERMS)
-    room_sim = frame_embeddings @ encoder.embed_texts([room_prompt(r) for r in rooms]).T  # (N, R)
+    # A room's score is its best phrase ("the washroom", "the restroom", ...).
+    phrases = [(r, a) for r in rooms for a in ROOM_TERMS[r]]
+    phrase_sim = frame_embeddings @ encoder.embed_texts([room_prompt(a) for _, a in phrases]).T
+    room_sim = np.full((len(frame_embeddings), len(rooms)), -np.inf)
+    for j, (r, _) in enumerate(phrases):
+        k = rooms.index(r)
+        room_sim[:, k] = np.maximum(room_sim[:, k], phrase_sim[:, j])
+    # The scan is a walk: smooth over neighbouring frames so that one
+    # ambiguous view does not open a room of its own.
+    if smooth_frames > 1 and len(room_sim) > smooth_frames:
+        kernel = np.ones(smooth_frames) / smooth_frames
+        room_sim = np.column_stack([np.convolve(c, kernel, mode="same") for c in room_sim.T])
     obj_sim = frame_embeddings @ encoder.embed_texts([object_prompt(o) for o in objects]).T  # (N, O)
     frame_room = [rooms[i] for i in np.argmax(room_sim, axis=1)]
+    min_room_frames = max(min_room_frames, int(min_room_fraction * len(frame_embeddings)))
     # An object is shown by a frame when it is among that frame's best
     # object phrases; z-scoring per phrase removes each phrase's bias.
     z = (obj_sim - obj_sim.mean(axis=0)) / (obj_sim.std(axis=0) + 1e-9)

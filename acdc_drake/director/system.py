@@ -21,7 +21,9 @@ def direct_scan(prompt: str, scan, encoder, config: DirectorConfig, top_k: int =
 
     log = log or (lambda m: print(f"[director] {m}", file=sys.stderr, flush=True))
     frames = [scan.frame(i) for i in range(scan.num_frames)]
-    usable = [i for i in range(scan.num_frames) if bool(scan.registered[i])]
+    # Every frame has a fused pose (the pose graph covers frames SfM did not
+    # register), so every frame can be described and chosen.
+    usable = list(range(scan.num_frames))
     log(f"embedding {len(frames)} scan frames")
     retriever = FrameRetriever(encoder, frames, scan.X_WC)
     environment = describe_environment(retriever.frame_embeddings[usable], encoder, config.min_room_frames)
@@ -38,8 +40,8 @@ def direct_scan(prompt: str, scan, encoder, config: DirectorConfig, top_k: int =
 
     def retrieve(texts):
         out = []
-        for cs in retriever.retrieve(texts, k=top_k * 3):
-            cands = [f for f in cs.frames if bool(scan.registered[f.index])][:top_k]
+        for cs in retriever.retrieve(texts, k=top_k):
+            cands = cs.frames
             out.append([
                 Candidate(f.index, f.similarity, f.X_WC.translation().copy(), yaw_of(f.X_WC),
                           frames[f.index] if config.backend == "chat" else None)

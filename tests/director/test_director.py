@@ -10,24 +10,27 @@ import pytest
 from acdc_drake.director.chat import ChatClient, ChatDirectorModel
 from acdc_drake.director.director import (
     Candidate, OfflineDirectorModel, direct, shortest_open_path)
-from acdc_drake.director.environment import describe_environment, object_prompt, room_prompt
+from acdc_drake.director.environment import describe_environment
 from acdc_drake.director.vocabulary import OBJECT_TERMS, ROOM_TERMS, find_terms
 from acdc_drake.errors import AcdcInputError
 
-SUBJECTS = [room_prompt(r) for r in ROOM_TERMS] + [object_prompt(o) for o in OBJECT_TERMS]
+import re
+
+CANONICAL = list(ROOM_TERMS) + list(OBJECT_TERMS)
+ALIASES = {**ROOM_TERMS, **OBJECT_TERMS}
 
 
 class SubjectEncoder:
-    """Embeds a text as the one-hot of its vocabulary phrase, or as the mean
-    of the phrases it contains; a 'frame' is given as the texts it shows."""
+    """Embeds a text as the indicator of the vocabulary subjects it names
+    (any of their phrases, as whole words); a 'frame' is given as the text
+    of what it shows."""
 
-    dim = len(SUBJECTS)
+    dim = len(CANONICAL)
 
     def _vec(self, text):
         v = np.full(self.dim, 0.01)
-        for i, s in enumerate(SUBJECTS):
-            words = s.replace("a photo of the ", "").replace("a ", "", 1)
-            if words in text:
+        for i, c in enumerate(CANONICAL):
+            if any(re.search(r"(?<![a-z])" + re.escape(a) + r"(?![a-z])", text) for a in ALIASES[c]):
                 v[i] += 1.0
         return v / np.linalg.norm(v)
 
