@@ -1,7 +1,10 @@
 """The main job: a scenario in, the run's outputs on disk.
 
-Stages run in paper order; each writes its figures into the output
-directory.  A user error anywhere raises `AcdcInputError` before anything is
+Stages run in paper order inside one Drake diagram (`mission.py`); this
+module sets up the scene, runs the mission and writes what a person wants to
+look at: the footage, the Meshcat replay, the map with numbered waypoints,
+the before/after views of the refinement, the plan and tracking figures and
+a summary.  A user error anywhere raises `AcdcInputError` before anything is
 reported as a result.
 """
 
@@ -12,6 +15,8 @@ import sys
 import time
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
+
+import numpy as np
 
 from acdc_drake.scenario import Scenario
 
@@ -27,6 +32,7 @@ def _log(message: str) -> None:
 
 
 def run(scenario: Scenario, serve_meshcat: bool = True) -> RunOutputs:
+    from acdc_drake.mission import run_mission
     from acdc_drake.scene.figures import room_views, save_montage, save_topdown_map
     from acdc_drake.scene_setup import build_scene
 
@@ -36,33 +42,91 @@ def run(scenario: Scenario, serve_meshcat: bool = True) -> RunOutputs:
     _log(f"scene {scenario.scene!r}: generating and computing the traversability map")
     setup = build_scene(scenario)
     _log(f"scene ready: {len(setup.scene.objects)} primitives, {len(setup.scene.rooms)} rooms ({time.time() - t0:.1f} s)")
-
     out.files["map"] = save_topdown_map(setup.scene, setup.tmap, out.output_dir / "map_topdown.png")
-    _log("rendering one view per room")
-    views = room_views(setup.scene, setup.tmap, setup.renderer())
-    out.files["room_views"] = save_montage(
-        views, out.output_dir / "room_views.png", f"{setup.scene.name}: one view per room"
-    )
 
+    meshcat = None
     if scenario.visualization.meshcat:
-        from acdc_drake.scene.meshcat_view import publish_scene, publish_traversability, start_meshcat, write_static_html
+        from acdc_drake.scene.meshcat_view import publish_scene, publish_traversability, start_meshcat
 
         meshcat = start_meshcat()
         publish_scene(meshcat, setup.scene)
         if scenario.visualization.show_traversability:
             publish_traversability(meshcat, setup.tmap)
-        if scenario.visualization.write_html:
-            out.files["meshcat_html"] = write_static_html(meshcat, out.output_dir / "meshcat.html")
+            meshcat.SetProperty("/traversability", "visible", False)
         if serve_meshcat:
             _log(f"Meshcat at {meshcat.web_url()} (closes when the run ends)")
 
-    summary = {
-        "scenario": asdict(scenario),
-        "scene": {"name": setup.scene.name, "seed": setup.scene.seed, "rooms": [r.name for r in setup.scene.rooms]},
-        "seconds": round(time.time() - t0, 2),
-        "files": {k: str(v) for k, v in out.files.items()},
-    }
+    result = run_mission(scenario, setup, out.output_dir, meshcat)
+    out.files.update(result.files)
+    out.files.update(_write_mission_outputs(scenario, setup, result, out.output_dir, meshcat))
+    if scenario.visualization.meshcat and scenario.visualization.write_html:
+        from acdc_drake.scene.meshcat_view import write_static_html
+
+        out.files["meshcat_html"] = write_static_html(meshcat, out.output_dir / "meshcat.html")
+    summary = _summary(scenario, setup, result, time.time() - t0, out.files)
     path = out.output_dir / "summary.json"
     path.write_text(json.dumps(summary, indent=2))
     out.files["summary"] = path
     return out
+
+
+def _write_mission_outputs(scenario, setup, result, out_dir: Path, meshcat) -> dict:
+    from acdc_drake.control.figures import plot_flights
+    from acdc_drake.mission_figures import save_before_after, save_waypoint_map
+    from acdc_drake.planning.export import write_csv, write_json
+    from acdc_drake.planning.figures import plot_plan
+    from acdc_drake.scene.camera import CameraIntrinsics
+    from acdc_drake.scene.meshcat_view import draw_camera_frustum
+    from acdc_drake.scene.renderer import SceneRenderer
+
+    files = {}
+    plan = result.plan
+    samples = plan.samples(1000.0)
+    files["trajectory_csv"] = write_csv(out_dir / "trajectory.csv", samples)
+    files["trajectory_json"] = write_json(out_dir / "trajectory.json", plan.position, plan.yaw, plan.model, plan.chart,
+                                          extra={"pass_times": plan.pass_times.tolist()})
+    files["plan_figure"] = plot_plan(plan, samples, out_dir / "plan.png", title=f"{setup.scene.name} tour",
+                                     scene=setup.scene)
+    files["tracking_figure"] = plot_flights([result.flight], out_dir / "tracking.png",
+                                            title=f"{setup.scene.name}: planned vs flown")
+    files["waypoint_map"] = save_waypoint_map(
+        setup.scene, setup.tmap, result.initial_waypoints, result.refined_waypoints, result.flight, plan,
+        out_dir / "waypoints_map.png", title=f"{setup.scene.name}: {scenario.prompt}",
+    )
+    renderer = SceneRenderer(setup.scene, CameraIntrinsics(320, 240, setup.intrinsics.fov_x_deg))
+    files["refinement_views"] = save_before_after(
+        renderer, result.initial_waypoints, result.refined_waypoints, out_dir / "refinement_before_after.png"
+    )
+    if meshcat is not None:
+        from pydrake.geometry import Rgba
+
+        for i, w in enumerate(result.refined_waypoints):
+            draw_camera_frustum(meshcat, f"/waypoints/{i + 1:02d}", w.X_WC(), setup.intrinsics)
+        for i, w in enumerate(result.initial_waypoints):
+            draw_camera_frustum(meshcat, f"/waypoints_initial/{i + 1:02d}", w.X_WC(), setup.intrinsics,
+                                rgba=Rgba(0.2, 0.4, 1.0, 1.0))
+    return files
+
+
+def _summary(scenario, setup, result, seconds: float, files: dict) -> dict:
+    from acdc_drake.control.flight import tracking_metrics
+
+    def wp(w):
+        return {"description": w.description, "x": round(w.x, 3), "y": round(w.y, 3), "z": round(w.z, 3),
+                "yaw_deg": round(float(np.degrees(w.yaw)), 1)}
+
+    samples = result.plan.samples(1000.0)
+    return {
+        "scenario": asdict(scenario),
+        "scene": {"name": setup.scene.name, "seed": setup.scene.seed},
+        "environment": result.environment_text,
+        "initial_waypoints": [wp(w) for w in result.initial_waypoints],
+        "refined_waypoints": [wp(w) for w in result.refined_waypoints],
+        "plan": {"duration_s": round(result.plan.duration, 3), "status": result.plan.status,
+                 "solve_s": round(result.plan.solve_s, 3), "violation_ratio": float(samples["violation_ratio"])},
+        "flight": tracking_metrics(result.flight, setup.scene),
+        "footage_frames": result.footage_frames,
+        "timings_s": {k: round(v, 1) for k, v in result.timings_s.items()},
+        "seconds": round(seconds, 1),
+        "files": {k: str(v) for k, v in files.items()},
+    }
