@@ -6,7 +6,12 @@ arbitrary yaw are refined for 100 iterations with the reference-view oracle
 (cosine similarity of image embeddings to the target view).  Records the
 cosine similarity per iteration, the iteration at which it first reaches
 0.95, and the final position / yaw error to T*.  Writes a PNG with the 7
-curves and before/after thumbnails.
+curves and before/after thumbnails.  The embedding is the frozen
+EfficientNet-Lite0 feature map pooled on the grids of
+`--embedding-grids` (default: `OracleConfig.reference_embedding_grids`,
+1,2,4; `1` is the globally pooled vector).  A landscape probe (cosine vs
+yaw offset and vs position offset around T*, study embedding and global
+pool) is written to the JSON and a PNG first.
 
 Part 2 (`--parts 2`): our numpy preference GP against BoTorch's PairwiseGP
 (PairwiseLogitLikelihood), with the same trust-region candidates and the
@@ -49,6 +54,7 @@ import numpy as np  # noqa: E402
 REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO))
 
+from acdc_drake.refinement.config import OracleConfig  # noqa: E402
 from acdc_drake.refinement.dts import choose_challenger, dueling_thompson_refine  # noqa: E402
 from acdc_drake.refinement.gp import KernelParams, PreferenceGP, ProductKernel  # noqa: E402
 from acdc_drake.refinement.spaces import EuclideanSpace, YawPoseSpace, wrap_angle  # noqa: E402
@@ -570,6 +576,72 @@ class RecordingOracle:
         return self.base.prefer(a, b, description)
 
 
+LANDSCAPE_YAW_DEG = list(range(-180, 181, 15))
+LANDSCAPE_OFFSETS_M = [-1.0, -0.6, -0.4, -0.2, -0.1, -0.05, 0.0, 0.05, 0.1, 0.2, 0.4, 0.6, 1.0]
+
+
+def probe_landscape(target, views, embedder, tmap) -> dict:
+    """Cosine similarity to the target view against a yaw offset (at T*'s
+    position) and against position offsets along the camera's forward,
+    left and up axes (at T*'s yaw), for the study's embedding and, from the
+    same feature maps, the globally pooled one: is the landscape the
+    optimiser climbs informative and peaked at T*?"""
+    scales = {"study": embedder.grids, "global": (1,)}
+
+    def embed_all(poses):
+        imgs = [views.render(p).color for p in poses]
+        return {name: embedder.embed_with_grids(imgs, g) for name, g in scales.items()}
+
+    ref = embed_all([target])
+    out = {"yaw_offset_deg": LANDSCAPE_YAW_DEG, "position_offset_m": LANDSCAPE_OFFSETS_M,
+           "study_grids": list(embedder.grids), "cos_vs_yaw": {}, "cos_vs_position": {}}
+    e = embed_all([target + np.array([0, 0, 0, np.radians(d)]) for d in LANDSCAPE_YAW_DEG])
+    for name in scales:
+        out["cos_vs_yaw"][name] = (e[name] @ ref[name][0]).astype(float).tolist()
+    c, s = np.cos(target[3]), np.sin(target[3])
+    axes = {"forward": np.array([c, s, 0.0]), "left": np.array([-s, c, 0.0]), "up": np.array([0.0, 0.0, 1.0])}
+    for axis, d in axes.items():
+        poses = [np.concatenate([target[:3] + o * d, target[3:]]) for o in LANDSCAPE_OFFSETS_M]
+        free = tmap.is_free(np.array([p[:3] for p in poses]))
+        e = embed_all(poses)
+        for name in scales:
+            cos = e[name] @ ref[name][0]
+            out["cos_vs_position"].setdefault(name, {})[axis] = [float(v) if ok else None for v, ok in zip(cos, free)]
+    return out
+
+
+def _grid_suffix(args) -> str:
+    default = ",".join(map(str, OracleConfig().reference_embedding_grids))
+    return "" if args.embedding_grids == default else "_grid" + args.embedding_grids.replace(",", "-")
+
+
+def _plot_landscape(land, args) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    FIGURES.mkdir(parents=True, exist_ok=True)
+    fig, axs = plt.subplots(1, 4, figsize=(15, 3.3), sharey=True)
+    label = {"study": "grids " + "+".join(map(str, land["study_grids"])), "global": "global pool"}
+    for name, ls in (("study", "-"), ("global", "--")):
+        axs[0].plot(land["yaw_offset_deg"], land["cos_vs_yaw"][name], ls, marker=".", label=label[name])
+        for a, axis in zip(axs[1:], ("forward", "left", "up")):
+            v = [np.nan if c is None else c for c in land["cos_vs_position"][name][axis]]
+            a.plot(land["position_offset_m"], v, ls, marker=".", label=label[name])
+            a.set_xlabel(f"offset along camera {axis} (m)")
+    axs[0].set_xlabel("yaw offset (deg)")
+    axs[0].set_ylabel("cosine similarity to the target view")
+    for a in axs:
+        a.axhline(0.95, color="k", ls=":", lw=1)
+        a.grid(alpha=0.3)
+    axs[0].legend(fontsize=8)
+    fig.suptitle(f"similarity landscape around T*, {args.scene}/{args.room}", fontsize=10)
+    suffix = ("" if args.target == "open" else f"_{args.target}") + _grid_suffix(args)
+    fig.savefig(FIGURES / f"landscape_reference_view{suffix}.png", dpi=110, bbox_inches="tight")
+    plt.close(fig)
+
+
 def part1(args) -> dict:
     import torch
 
@@ -588,10 +660,15 @@ def part1(args) -> dict:
     config = RefinementConfig(iterations=args.iterations, progress=False, seed=args.seed)
     config.trust_rot_deg = args.trust_rot_deg
     config.evidence_fit.every = args.fit_every
+    if args.trans_lengthscale:
+        config.kernel.trans_lengthscale_m = args.trans_lengthscale
+    if args.rot_lengthscale_deg:
+        config.kernel.rot_lengthscale_rad = float(np.radians(args.rot_lengthscale_deg))
     space = YawPoseSpace()
     renderer = SceneRenderer(scene, CameraIntrinsics(args.width, args.height, 90.0))
     views = RendererViews(renderer, space, with_depth=False)
-    embedder = EfficientNetImageEmbedder()
+    grids = tuple(int(g) for g in args.embedding_grids.split(","))
+    embedder = EfficientNetImageEmbedder(grids=grids)
     if args.target == "overview":
         # The room's overview pose (corner, looking at the centre), levelled.
         from acdc_drake.scene.camera import pose_from_transform
@@ -604,6 +681,7 @@ def part1(args) -> dict:
         target = pick_target_pose(scene, tmap, args.room)
     target_img = views.render(target).color
     base = ReferenceViewOracle(embedder, target_img)
+    landscape = probe_landscape(target, views, embedder, tmap) if args.landscape else None
     rng = np.random.default_rng(args.seed)
     initials = sample_initial_poses(target, tmap, args.runs, rng, config)
     print(f"[part 1] {args.scene}/{args.room}: T* = {np.round(target, 3).tolist()}, "
@@ -646,13 +724,21 @@ def part1(args) -> dict:
         "scene_content_hash": scene.content_hash(),
         "room": args.room,
         "target_rule": args.target,
-        "embedding": embedder.identity() + " (frozen ImageNet weights, pooled features, unit norm)",
+        "embedding": embedder.describe(),
+        "embedding_grids": list(embedder.grids),
         "render_size": [args.width, args.height],
         "trust_region": {"radius_m": config.trust_radius_m, "rot_deg": config.trust_rot_deg},
         "evidence_fit_every": config.evidence_fit.every,
+        "kernel": {"trans_lengthscale_m": config.kernel.trans_lengthscale_m,
+                   "rot_lengthscale_deg": float(np.degrees(config.kernel.rot_lengthscale_rad)),
+                   "outputscale": config.kernel.outputscale},
         "target_pose": target.tolist(),
         "final_cos": [r["final_cos"] for r in runs],
         "initial_cos": [r["initial_cos"] for r in runs],
+        "initial_yaw_err_deg": [r["initial_yaw_err_deg"] for r in runs],
+        # With a 90 deg field of view nothing of the target view is in sight
+        # beyond about 90 deg of yaw error.
+        "starts_with_yaw_err_over_90deg": int(sum(r["initial_yaw_err_deg"] > 90 for r in runs)),
         "iters_to_0_95": iters,
         "final_pos_err_m": [r["final_pos_err_m"] for r in runs],
         "final_yaw_err_deg": [r["final_yaw_err_deg"] for r in runs],
@@ -661,6 +747,9 @@ def part1(args) -> dict:
         "median_final_yaw_err_deg": float(np.median([r["final_yaw_err_deg"] for r in runs])),
         "runs": [{k: v for k, v in r.items() if not k.startswith("_")} for r in runs],
     }
+    if landscape is not None:
+        result["landscape"] = landscape
+        _plot_landscape(landscape, args)
     result["targets"] = {
         "all_final_cos_ge_0_95": all(c >= 0.95 for c in result["final_cos"]),
         "median_iters_to_0_95_le_40": result["median_iters_to_0_95"] <= 40,
@@ -706,6 +795,7 @@ def _plot_robustness(runs, target_img, args) -> None:
                 a.set_ylabel(f"{r['final_cos']:.2f}", fontsize=8)
     suffix = ("" if args.trust_rot_deg == 30.0 else f"_rot{args.trust_rot_deg:g}") + (f"_fit{args.fit_every}" if args.fit_every else "")
     suffix += "" if args.target == "open" else f"_{args.target}"
+    suffix += _grid_suffix(args)
     fig.savefig(FIGURES / f"robustness_reference_view{suffix}.png", dpi=110, bbox_inches="tight")
     plt.close(fig)
 
@@ -725,9 +815,16 @@ def main(argv=None) -> int:
                     help="part 1: T* far from the room centre with 1 m clearance, looking at the centre (open), "
                     "or the room's levelled overview pose from a corner (overview)")
     ap.add_argument("--fit-every", type=int, default=0, help="part 1: refit kernel hyperparameters every N comparisons (0: fixed)")
+    ap.add_argument("--trans-lengthscale", type=float, default=0.0, help="part 1: kernel translation lengthscale (m; 0: config default)")
+    ap.add_argument("--rot-lengthscale-deg", type=float, default=0.0, help="part 1: kernel yaw lengthscale (deg; 0: config default)")
     ap.add_argument("--trust-rot-deg", type=float, default=30.0, help="part 1: yaw half-width of the trust region")
     ap.add_argument("--seed", type=int, default=0, help="part 1: initial poses and refinement seed")
     ap.add_argument("--torch-threads", type=int, default=1, help="part 1: threads for the image embedding")
+    ap.add_argument("--embedding-grids", default=",".join(map(str, OracleConfig().reference_embedding_grids)),
+                    help="part 1: pooling grids of the EfficientNet-Lite0 feature map for the reference-view "
+                    "embedding (1: the globally pooled 1280-d vector; default %(default)s)")
+    ap.add_argument("--no-landscape", dest="landscape", action="store_false",
+                    help="part 1: skip the similarity landscape probe around T*")
     ap.add_argument("--runs", type=int, default=7, help="initial poses in part 1")
     ap.add_argument("--width", type=int, default=320)
     ap.add_argument("--height", type=int, default=240)
@@ -747,7 +844,7 @@ def main(argv=None) -> int:
     Path(args.out).write_text(json.dumps(out, indent=1))
     summary = {}
     if "part1" in out:
-        summary["part1"] = {k: v for k, v in out["part1"].items() if k != "runs"}
+        summary["part1"] = {k: v for k, v in out["part1"].items() if k not in ("runs", "landscape")}
     if "part2" in out:
         p2 = out["part2"]
         summary["part2"] = {

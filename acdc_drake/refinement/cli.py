@@ -75,7 +75,9 @@ def cmd_refine(args) -> int:
         tx, ty, tz, tyaw = target
         from acdc_drake.refinement.embedding import EfficientNetImageEmbedder
 
-        embedder = EfficientNetImageEmbedder(num_threads=scenario.perception.num_threads or None)
+        embedder = EfficientNetImageEmbedder(
+            num_threads=scenario.perception.num_threads or None, grids=config.oracle.reference_embedding_grids
+        )
         reference = views.render(np.array([tx, ty, tz, math.radians(tyaw)])).color
     oracle = make_oracle(config, encoder=encoder, reference_image=reference, embedder=embedder)
     result = refine_pose(initial, args.description, views, oracle, config, setup.tmap, label=args.name)

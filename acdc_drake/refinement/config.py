@@ -51,6 +51,12 @@ class OracleConfig:
     near_distance_m: float = 0.5
     # Share of the image (per side) kept in the centre crop.
     center_crop_fraction: float = 0.6
+    # Reference-view oracle embedding: the frozen EfficientNet-Lite0 feature
+    # map average-pooled to each g x g grid listed, every cell unit-normalised
+    # (refinement/embedding.py).  [1] is the globally pooled 1280-d vector,
+    # which says what is in view but hardly where; the default [1, 2, 4] adds
+    # spatial cells, so the similarity is near 1 only near the target pose.
+    reference_embedding_grids: list[int] = field(default_factory=lambda: [1, 2, 4])
     # VLM oracle (empty strings fall back to the environment variables
     # ACDC_VLM_BASE_URL, ACDC_VLM_MODEL, ACDC_VLM_API_KEY).
     vlm_base_url: str = ""

@@ -319,10 +319,17 @@ class PreferenceGP:
         u = solve_triangular(L, cho_solve((R, True), L.T @ dlogz_df), lower=True, trans="T")
         # tr(W (I + K W)^-1 dK) without forming an n x n matrix: with
         # P = (K^-1 + W)^-1, W (I + K W)^-1 = W - W P W (Woodbury), W = A^T D A
-        # and A P A^T = V^T V, it is sum_p D_p Q_pp - sum((D V^T V D) * Q)
-        # where Q = A dK A^T is read off dK by index differences.
+        # and A P A^T = V^T V, it is tr(M Q) with M = D - D V^T V D and
+        # Q = A dK A^T.
         dpair = c * s * (1.0 - s)
-        X = (V.T @ V) * dpair[:, None] * dpair[None, :]
+        M = -(V.T @ V) * dpair[:, None] * dpair[None, :]
+        M[np.diag_indices_from(M)] += dpair
+        # Then tr(...) = sum(dK * A^T M A): one n x n matrix for all three
+        # hyperparameters instead of gathering A dK A^T for each.
+        A = np.zeros((len(w), n))
+        A[np.arange(len(w)), w] = 1.0
+        A[np.arange(len(w)), l] = -1.0
+        B = A.T @ (M @ A)
         grads = []
         sens = np.zeros((n, 3))  # d f_mode / d theta = (I + K W)^-1 dK g
         for j, dK in enumerate((
@@ -333,9 +340,7 @@ class PreferenceGP:
             if dK is None:
                 grads.append(0.0)
                 continue
-            rows = dK[w] - dK[l]
-            Q = rows[:, w] - rows[:, l]
-            trace_term = float(dpair @ np.diag(Q)) - float(np.sum(X * Q))
+            trace_term = float(np.vdot(dK, B))
             dKg = dK @ g
             grads.append(0.5 * g @ dKg + u @ dKg - 0.5 * trace_term)
             sens[:, j] = L @ cho_solve((R, True), solve_triangular(L, dKg))
