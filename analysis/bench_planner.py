@@ -51,8 +51,11 @@ GROWTH_SCENE = "cottage"
 
 # Racing: denser samples and a thinner margin (the 1 kHz check and the
 # slow-down guard the limits between samples).
+# IPOPT: a longer L-BFGS memory and 100 iterations (race_uzh_19wp converges
+# in about 80); one round (the exact-heading second round gained < 0.03 %
+# on race_uzh_19wp for a second full solve).
 RACE_SOLVER = SolverConfig(smoothness_weight=0.0, warm_start_speed_mps=8.0, samples_per_piece=12,
-                           constraint_margin=0.003)
+                           constraint_margin=0.003, max_iterations=100, lbfgs_history=30, nlp_rounds=1)
 
 
 def _metrics(plan, samples) -> dict:
@@ -70,7 +73,10 @@ def _metrics(plan, samples) -> dict:
         "max_speed_mps": float(samples["speed"].max()),
         "violation_ratio": samples["violation_ratio"],
         "violation_by_limit": samples["ratios"],
+        # converged: the solver converged and the result needed no slow-down;
+        # nlp_converged: the solver reported convergence in some round.
         "converged": plan.optimal,
+        "nlp_converged": bool(any(a.get("success") for a in plan.attempts if "rejected" not in a)),
         "status": plan.status,
         "warm_start_lap_s": plan.warm_start_duration,
     }
@@ -164,21 +170,23 @@ def main(argv=None) -> int:
     for name in RACES:
         if TOGT.exists() and (wanted is None or name in wanted):
             result["cases"][name] = race_case(name, files)
-            print(name, json.dumps({k: result["cases"][name][k] for k in ("lap_s", "solve_s", "violation_ratio")}))
+            print(name, json.dumps({k: result["cases"][name][k] for k in ("lap_s", "solve_s", "solve_cpu_s", "violation_ratio",
+                                                                              "nlp_converged")}))
     config = PlannerConfig()
     if wanted is None or "indoor" in wanted:
         for scene_name, n in TOURS:
             case = f"indoor_{scene_name}_{n}wp"
             result["cases"][case] = tour_case(scene_name, n, files, config)
             c = result["cases"][case]
-            print(case, json.dumps({k: c[k] for k in ("lap_s", "solve_s", "violation_ratio", "min_clearance_m",
-                                                         "inside_corridor_fraction")}))
+            print(case, json.dumps({k: c[k] for k in ("lap_s", "solve_s", "solve_cpu_s", "violation_ratio",
+                                                         "min_clearance_m", "inside_corridor_fraction", "nlp_converged")}))
     if wanted is None or "growth" in wanted:
         growth = {}
         for n in GROWTH:
             c = tour_case(GROWTH_SCENE, n, files, config, write=False)
             growth[str(n)] = {k: c[k] for k in ("solve_s", "solve_cpu_s", "plan_s", "lap_s", "pieces", "violation_ratio",
-                                                 "min_clearance_m", "inside_corridor_fraction", "converged")}
+                                                 "min_clearance_m", "inside_corridor_fraction", "converged",
+                                                 "nlp_converged")}
             print("growth", n, json.dumps(growth[str(n)]))
         result["solve_s_by_waypoints"] = {k: v["solve_s"] for k, v in growth.items()}
         result["growth_detail"] = {"scene": GROWTH_SCENE, **growth}

@@ -35,6 +35,13 @@ class SolverConfig:
     # round's result made feasible; stops early without improvement.
     nlp_rounds: int = 3
     tolerance: float = 1e-6
+    # IPOPT: absolute constraint violation accepted at convergence (the
+    # crossing sets are checked to 1e-6 m afterwards).
+    constraint_tolerance: float = 1e-7
+    # IPOPT: L-BFGS memory (Drake supplies no exact Hessian, so IPOPT runs
+    # quasi-Newton).  30 lets race_uzh_19wp converge in ~80 iterations (6:
+    # not in 200); indoor tours keep 6, cheaper per iteration at their cap.
+    lbfgs_history: int = 6
     min_piece_s: float = 0.02
     max_piece_s: float = 60.0
     # Rotor-thrust and body-rate constraints are left out of the program when

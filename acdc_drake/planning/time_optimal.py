@@ -114,6 +114,9 @@ _COMPLEX_STEP = 1e-30
 # Smallest thrust / mass (m/s^2) in the non-spinning chart: keeps the thrust
 # direction defined (it is undefined in free fall).
 MIN_COLLECTIVE_ACC = 1.0
+# Largest violation (m) of a crossing set or piece region a solution may
+# have (IPOPT is asked for SolverConfig.constraint_tolerance, below it).
+SET_RESIDUAL_M = 1e-6
 
 
 class DynamicsEvaluator:
@@ -583,6 +586,11 @@ class TimeOptimalPlanner:
             opts.SetOption(sid, "acceptable_tol", 1e-4)
             opts.SetOption(sid, "print_level", 0)
             opts.SetOption(sid, "mu_strategy", "adaptive")
+            # Drake gives IPOPT no Hessian, so it runs quasi-Newton (L-BFGS);
+            # a longer memory converges in far fewer iterations here.
+            opts.SetOption(sid, "limited_memory_max_history", int(o.lbfgs_history))
+            # Tighter than the default 1e-4: the set residual is checked at 1e-6.
+            opts.SetOption(sid, "constr_viol_tol", float(o.constraint_tolerance))
         else:
             solver = SnoptSolver()
             sid = solver.solver_id()
@@ -674,9 +682,11 @@ class TimeOptimalPlanner:
         for round_ in range(max(1, o.nlp_rounds) + o.retries):
             traj, ok, status = self._solve_nlp(problem, seed, o.samples_per_piece, o.constraint_margin, flatness,
                                                x_ref)
-            usable = (np.all(np.isfinite(traj.knots)) and np.all(traj.durations > 0)
-                      and self._set_residual(traj, problem) <= 1e-6)
+            finite = np.all(np.isfinite(traj.knots)) and np.all(traj.durations > 0)
+            residual = self._set_residual(traj, problem) if finite else np.inf
+            usable = finite and residual <= SET_RESIDUAL_M
             entry = {"round": round_, "status": status, "success": ok, "nlp_duration": traj.duration,
+                     "set_residual_m": float(residual),
                      "flatness_constraints": flatness, "heading_fixed": x_ref is not None}
             attempts.append(entry)
             if usable and not flatness and not self._flatness_far(traj, problem):
