@@ -32,8 +32,10 @@ class SolverConfig:
     # limit; it is reported as not converged.
     max_iterations: int = 40
     # Rounds of the nonlinear solve, each restarted from the previous
-    # round's result made feasible; stops early without improvement.
-    nlp_rounds: int = 3
+    # round's result made feasible; stops early without improvement.  On
+    # the five indoor bench tours a second round changed the lap by < 0.5 %
+    # for twice the solve time, hence 1.
+    nlp_rounds: int = 1
     tolerance: float = 1e-6
     # IPOPT: absolute constraint violation accepted at convergence (the
     # crossing sets are checked to 1e-6 m afterwards).
