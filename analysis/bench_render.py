@@ -45,20 +45,29 @@ def main() -> int:
         x, y, z, yaw, pitch, _ = base[i % len(base)]
         poses.append(camera_pose(x, y, z, yaw + rng.uniform(-0.3, 0.3), pitch))
 
-    def fps(render) -> float:
+    def fps(render) -> tuple[float, float]:
+        """(frames per wall second, frames per CPU second of this process).
+        On a shared machine the second is what one unshared core would give
+        (all of the process's threads are pinned to the same cores)."""
         render(poses[0])  # warm-up (shader compilation, texture upload)
-        rates = []
+        wall, cpu = [], []
         for _ in range(args.batches):
-            t = time.perf_counter()
+            t, c = time.perf_counter(), time.process_time()
             for X in poses:
                 render(X)
-            rates.append(len(poses) / (time.perf_counter() - t))
-        return float(np.median(rates))
+            wall.append(len(poses) / (time.perf_counter() - t))
+            cpu.append(len(poses) / max(1e-9, time.process_time() - c))
+        return float(np.median(wall)), float(np.median(cpu))
 
+    color, depth, label = fps(renderer.render_color), fps(renderer.render_depth), fps(renderer.render_label)
     result = {
-        "fps_color_640x480": round(fps(renderer.render_color), 2),
-        "fps_depth_640x480": round(fps(renderer.render_depth), 2),
-        "fps_label_640x480": round(fps(renderer.render_label), 2),
+        "fps_color_640x480": round(color[0], 2),
+        "fps_depth_640x480": round(depth[0], 2),
+        "fps_label_640x480": round(label[0], 2),
+        "fps_color_640x480_per_cpu_second": round(color[1], 2),
+        "fps_depth_640x480_per_cpu_second": round(depth[1], 2),
+        "fps_label_640x480_per_cpu_second": round(label[1], 2),
+        "load_average_1min": os.getloadavg()[0],
         "cores": len(os.sched_getaffinity(0)),
         "scene": args.scene,
         "primitives": len(scene.objects),
