@@ -258,6 +258,10 @@ def run_mission(scenario, setup, out_dir: Path, meshcat=None) -> MissionResult:
     if meshcat is not None:
         meshcat.StopRecording()
         meshcat.PublishRecording()
+    if director.runs != 1:
+        # The upstream systems must compute once; more means a cache
+        # dependency on time or state crept in.
+        raise RuntimeError(f"direction ran {director.runs} times during one mission")
     timings["total"] = time.time() - t0
     return MissionResult(
         initial_waypoints=list(director.GetOutputPort("initial_waypoints").Eval(director.GetMyContextFromRoot(context))),

@@ -69,6 +69,7 @@ class DirectorSystem(LeafSystem):
         self.prompt, self.encoder, self.config, self.top_k = prompt, encoder, config or DirectorConfig(), top_k
         self.environment = None
         self.directed = None
+        self.runs = 0  # how often direction really ran (once per scan)
         self._scan = self.DeclareAbstractInputPort("scan", AbstractValue.Make(object()))
         self.DeclareAbstractOutputPort(
             "initial_waypoints",
@@ -79,5 +80,6 @@ class DirectorSystem(LeafSystem):
 
     def _calc(self, context, output):
         scan = self._scan.Eval(context)
+        self.runs += 1
         initial, self.environment, self.directed = direct_scan(self.prompt, scan, self.encoder, self.config, self.top_k)
         output.set_value(initial)

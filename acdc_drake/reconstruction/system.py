@@ -127,13 +127,18 @@ class ReconstructionFrontEnd(LeafSystem):
         )
         self.scene_handle = scene_handle
         self.DeclareAbstractOutputPort(
-            "scan", lambda: AbstractValue.Make(self.exploration_scan), self._calc_scan
+            "scan", lambda: AbstractValue.Make(self.exploration_scan), self._calc_scan,
+            # Constant: never invalidated by time or state, so nothing
+            # downstream (director, refiner, planner) recomputes while flying.
+            prerequisites_of_calc={self.nothing_ticket()},
         )
         self.DeclareAbstractOutputPort(
-            "traversability_map", lambda: AbstractValue.Make(result.traversability), self._calc_map
+            "traversability_map", lambda: AbstractValue.Make(result.traversability), self._calc_map,
+            prerequisites_of_calc={self.nothing_ticket()},
         )
         self.DeclareAbstractOutputPort(
-            "scene", lambda: AbstractValue.Make(self.scene_handle), self._calc_scene
+            "scene", lambda: AbstractValue.Make(self.scene_handle), self._calc_scene,
+            prerequisites_of_calc={self.nothing_ticket()},
         )
 
     # The values never change: each port hands out the cached objects.
