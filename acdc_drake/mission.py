@@ -32,14 +32,45 @@ def _log(message: str) -> None:
     print(f"[acdc] {message}", file=sys.stderr, flush=True)
 
 
-class PlannerWaypoints(LeafSystem):
-    """Refined waypoints (refinement's dataclass) -> planner `Waypoint`s."""
+def reachable_subset(positions: np.ndarray, tmap, clearance_m: float, search_m: float = 0.3) -> list[int]:
+    """Indices of the waypoints that lie in the largest group of waypoints
+    sharing one connected region of voxels with `clearance_m` of clearance
+    (26-connected); a waypoint joins the region of the nearest such voxel
+    within `search_m`.  Waypoints outside it cannot be flown to."""
+    from scipy import ndimage
 
-    def __init__(self):
+    labels, _ = ndimage.label(tmap.distance_m >= clearance_m, structure=np.ones((3, 3, 3)))
+    r = int(np.ceil(search_m / tmap.resolution))
+    groups = []
+    for p in positions:
+        i = tmap.index_of(p[None])[0]
+        lo, hi = np.maximum(i - r, 0), np.minimum(i + r + 1, np.array(tmap.shape))
+        window = labels[lo[0]:hi[0], lo[1]:hi[1], lo[2]:hi[2]]
+        idx = np.argwhere(window > 0)
+        if len(idx) == 0:
+            groups.append(0)
+            continue
+        d = np.linalg.norm(tmap.center_of(idx + lo) - p, axis=1)
+        groups.append(int(window[tuple(idx[int(np.argmin(d))])]))
+    counts = {g: groups.count(g) for g in set(groups) if g > 0}
+    if not counts:
+        return []
+    best = max(counts, key=lambda g: (counts[g], -groups.index(g)))
+    return [k for k, g in enumerate(groups) if g == best]
+
+
+class PlannerWaypoints(LeafSystem):
+    """Refined waypoints (refinement's dataclass) -> planner `Waypoint`s,
+    keeping those the planner can connect (a waypoint in a part of the map
+    the others cannot reach at the planner's clearance is dropped, loudly)."""
+
+    def __init__(self, tmap=None, clearance_m: float = 0.0):
         super().__init__()
         from acdc_drake.planning.waypoint import Waypoint
 
         self._Waypoint = Waypoint
+        self._tmap, self._clearance = tmap, clearance_m
+        self.dropped: list[str] = []
         self._in = self.DeclareAbstractInputPort("refined_waypoints", AbstractValue.Make([]))
         self.DeclareAbstractOutputPort(
             "waypoints", lambda: AbstractValue.Make([]), self._calc,
@@ -47,9 +78,23 @@ class PlannerWaypoints(LeafSystem):
         )
 
     def _calc(self, context, output):
-        refined = self._in.Eval(context)
+        refined = list(self._in.Eval(context))
+        keep = list(range(len(refined)))
+        if self._tmap is not None and len(refined) > 1:
+            keep = reachable_subset(np.array([[w.x, w.y, w.z] for w in refined]), self._tmap, self._clearance)
+            self.dropped = [refined[k].description for k in range(len(refined)) if k not in keep]
+            for d in self.dropped:
+                _log(f"dropping waypoint {d!r}: the map connects it to no other waypoint at "
+                     f"{self._clearance:.2f} m clearance")
+            if len(keep) < 2:
+                raise AcdcInputError(
+                    "planner: fewer than two waypoints lie in one connected part of the traversability map; "
+                    "rescan the building or lower planning.safety_margin_m"
+                )
         output.set_value([
-            self._Waypoint(np.array([w.x, w.y, w.z]), float(w.yaw), w.description) for w in refined
+            self._Waypoint(np.array([refined[k].x, refined[k].y, refined[k].z]), float(refined[k].yaw),
+                           refined[k].description)
+            for k in keep
         ])
 
 
@@ -91,6 +136,7 @@ class MissionResult:
     flight: object
     environment_text: str
     footage_frames: int
+    dropped_waypoints: list = field(default_factory=list)
     files: dict = field(default_factory=dict)
     timings_s: dict = field(default_factory=dict)
 
@@ -147,7 +193,10 @@ def run_mission(scenario, setup, out_dir: Path, meshcat=None) -> MissionResult:
         PoseRefiner(rc, RendererViews(view_renderer, space), make_oracle(rc, encoder=encoder), tmap),
     )
     builder.Connect(director.GetOutputPort("initial_waypoints"), refiner.GetInputPort("initial_waypoints"))
-    to_planner = builder.AddNamedSystem("planner_waypoints", PlannerWaypoints())
+    # The planner's A* keeps safety_margin_m plus half a voxel diagonal from
+    # occupied voxel centres.
+    astar_clearance = scenario.planning.safety_margin_m + 0.5 * math.sqrt(3) * tmap.resolution
+    to_planner = builder.AddNamedSystem("planner_waypoints", PlannerWaypoints(tmap, astar_clearance))
     builder.Connect(refiner.GetOutputPort("refined_waypoints"), to_planner.get_input_port())
     planner = builder.AddNamedSystem("trajectory_planner", TrajectoryPlanner(tmap, scenario.planning))
     builder.Connect(to_planner.get_output_port(), planner.GetInputPort("waypoints"))
@@ -270,6 +319,7 @@ def run_mission(scenario, setup, out_dir: Path, meshcat=None) -> MissionResult:
         flight=flight,
         environment_text=director.environment.text() if director.environment else "",
         footage_frames=camera.frames,
+        dropped_waypoints=list(to_planner.dropped),
         files=files,
         timings_s=timings,
     )

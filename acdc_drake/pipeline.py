@@ -126,6 +126,7 @@ def _summary(scenario, setup, result, seconds: float, files: dict) -> dict:
                  "solve_s": round(result.plan.solve_s, 3), "violation_ratio": float(samples["violation_ratio"])},
         "flight": tracking_metrics(result.flight, setup.scene),
         "footage_frames": result.footage_frames,
+        "dropped_waypoints": result.dropped_waypoints,
         "timings_s": {k: round(v, 1) for k, v in result.timings_s.items()},
         "seconds": round(seconds, 1),
         "files": {k: str(v) for k, v in files.items()},
