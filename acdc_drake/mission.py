@@ -193,9 +193,9 @@ def run_mission(scenario, setup, out_dir: Path, meshcat=None) -> MissionResult:
         PoseRefiner(rc, RendererViews(view_renderer, space), make_oracle(rc, encoder=encoder), tmap),
     )
     builder.Connect(director.GetOutputPort("initial_waypoints"), refiner.GetInputPort("initial_waypoints"))
-    # The planner's A* keeps safety_margin_m plus half a voxel diagonal from
-    # occupied voxel centres.
-    astar_clearance = scenario.planning.safety_margin_m + 0.5 * math.sqrt(3) * tmap.resolution
+    # The planner's A* graph keeps safety_margin_m plus a whole voxel
+    # diagonal from occupied voxel centres (planning/tour.py).
+    astar_clearance = scenario.planning.safety_margin_m + math.sqrt(3) * tmap.resolution
     to_planner = builder.AddNamedSystem("planner_waypoints", PlannerWaypoints(tmap, astar_clearance))
     builder.Connect(refiner.GetOutputPort("refined_waypoints"), to_planner.get_input_port())
     planner = builder.AddNamedSystem("trajectory_planner", TrajectoryPlanner(tmap, scenario.planning))
