@@ -137,6 +137,7 @@ class MissionResult:
     environment_text: str
     footage_frames: int
     dropped_waypoints: list = field(default_factory=list)
+    view_renderer: object = None  # the refinement's renderer, for figures
     files: dict = field(default_factory=dict)
     timings_s: dict = field(default_factory=dict)
 
@@ -238,7 +239,6 @@ def run_mission(scenario, setup, out_dir: Path, meshcat=None) -> MissionResult:
     )
     builder.Connect(plant.GetOutputPort("state"), camera.get_input_port())
 
-    visualizer = None
     if meshcat is not None:
         from pydrake.geometry import MeshcatVisualizer, SceneGraph
 
@@ -246,7 +246,7 @@ def run_mission(scenario, setup, out_dir: Path, meshcat=None) -> MissionResult:
 
         scene_graph = builder.AddNamedSystem("visual_scene_graph", SceneGraph())
         add_quadrotor_geometry(builder, scene_graph, plant.GetOutputPort("state"))
-        visualizer = MeshcatVisualizer.AddToBuilder(builder, scene_graph, meshcat)
+        MeshcatVisualizer.AddToBuilder(builder, scene_graph, meshcat)
 
     diagram = builder.Build()
     diagram.set_name("acdc_mission")
@@ -320,6 +320,7 @@ def run_mission(scenario, setup, out_dir: Path, meshcat=None) -> MissionResult:
         environment_text=director.environment.text() if director.environment else "",
         footage_frames=camera.frames,
         dropped_waypoints=list(to_planner.dropped),
+        view_renderer=view_renderer,
         files=files,
         timings_s=timings,
     )

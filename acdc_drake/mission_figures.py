@@ -9,7 +9,7 @@ from pathlib import Path
 import numpy as np
 
 
-def save_waypoint_map(scene, tmap, initial, refined, flight, plan, path: Path, title: str = "") -> Path:
+def save_waypoint_map(scene, tmap, initial, refined, flight, path: Path, title: str = "") -> Path:
     import matplotlib
 
     matplotlib.use("Agg")

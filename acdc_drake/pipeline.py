@@ -33,7 +33,7 @@ def _log(message: str) -> None:
 
 def run(scenario: Scenario, serve_meshcat: bool = True) -> RunOutputs:
     from acdc_drake.mission import run_mission
-    from acdc_drake.scene.figures import room_views, save_montage, save_topdown_map
+    from acdc_drake.scene.figures import save_topdown_map
     from acdc_drake.scene_setup import build_scene
 
     out = RunOutputs(Path(scenario.output_dir))
@@ -58,30 +58,28 @@ def run(scenario: Scenario, serve_meshcat: bool = True) -> RunOutputs:
 
     result = run_mission(scenario, setup, out.output_dir, meshcat)
     out.files.update(result.files)
-    out.files.update(_write_mission_outputs(scenario, setup, result, out.output_dir, meshcat))
+    samples = result.plan.samples(1000.0)  # 1 kHz check, shared by the outputs and the summary
+    out.files.update(_write_mission_outputs(scenario, setup, result, samples, out.output_dir, meshcat))
     if scenario.visualization.meshcat and scenario.visualization.write_html:
         from acdc_drake.scene.meshcat_view import write_static_html
 
         out.files["meshcat_html"] = write_static_html(meshcat, out.output_dir / "meshcat.html")
-    summary = _summary(scenario, setup, result, time.time() - t0, out.files)
+    summary = _summary(scenario, setup, result, samples, time.time() - t0, out.files)
     path = out.output_dir / "summary.json"
     path.write_text(json.dumps(summary, indent=2))
     out.files["summary"] = path
     return out
 
 
-def _write_mission_outputs(scenario, setup, result, out_dir: Path, meshcat) -> dict:
+def _write_mission_outputs(scenario, setup, result, samples: dict, out_dir: Path, meshcat) -> dict:
     from acdc_drake.control.figures import plot_flights
     from acdc_drake.mission_figures import save_before_after, save_waypoint_map
     from acdc_drake.planning.export import write_csv, write_json
     from acdc_drake.planning.figures import plot_plan
-    from acdc_drake.scene.camera import CameraIntrinsics
     from acdc_drake.scene.meshcat_view import draw_camera_frustum
-    from acdc_drake.scene.renderer import SceneRenderer
 
     files = {}
     plan = result.plan
-    samples = plan.samples(1000.0)
     files["trajectory_csv"] = write_csv(out_dir / "trajectory.csv", samples)
     files["trajectory_json"] = write_json(out_dir / "trajectory.json", plan.position, plan.yaw, plan.model, plan.chart,
                                           extra={"pass_times": plan.pass_times.tolist()})
@@ -90,12 +88,11 @@ def _write_mission_outputs(scenario, setup, result, out_dir: Path, meshcat) -> d
     files["tracking_figure"] = plot_flights([result.flight], out_dir / "tracking.png",
                                             title=f"{setup.scene.name}: planned vs flown")
     files["waypoint_map"] = save_waypoint_map(
-        setup.scene, setup.tmap, result.initial_waypoints, result.refined_waypoints, result.flight, plan,
+        setup.scene, setup.tmap, result.initial_waypoints, result.refined_waypoints, result.flight,
         out_dir / "waypoints_map.png", title=f"{setup.scene.name}: {scenario.prompt}",
     )
-    renderer = SceneRenderer(setup.scene, CameraIntrinsics(320, 240, setup.intrinsics.fov_x_deg))
     files["refinement_views"] = save_before_after(
-        renderer, result.initial_waypoints, result.refined_waypoints, out_dir / "refinement_before_after.png"
+        result.view_renderer, result.initial_waypoints, result.refined_waypoints, out_dir / "refinement_before_after.png"
     )
     if meshcat is not None:
         from pydrake.geometry import Rgba
@@ -108,14 +105,13 @@ def _write_mission_outputs(scenario, setup, result, out_dir: Path, meshcat) -> d
     return files
 
 
-def _summary(scenario, setup, result, seconds: float, files: dict) -> dict:
+def _summary(scenario, setup, result, samples: dict, seconds: float, files: dict) -> dict:
     from acdc_drake.control.flight import tracking_metrics
 
     def wp(w):
         return {"description": w.description, "x": round(w.x, 3), "y": round(w.y, 3), "z": round(w.z, 3),
                 "yaw_deg": round(float(np.degrees(w.yaw)), 1)}
 
-    samples = result.plan.samples(1000.0)
     return {
         "scenario": asdict(scenario),
         "scene": {"name": setup.scene.name, "seed": setup.scene.seed},

@@ -13,7 +13,6 @@ Two backends behind one interface (`DirectorModel`):
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 from typing import Protocol, Sequence
 
@@ -219,8 +218,3 @@ def make_director_model(config: DirectorConfig) -> DirectorModel:
 
         return ChatDirectorModel.from_config(config)
     raise AcdcInputError(f"director.backend: unknown backend {config.backend!r}; choose 'offline' or 'chat'")
-
-
-def yaw_of(X_WC) -> float:
-    axis = X_WC.rotation().matrix()[:, 2]
-    return math.atan2(axis[1], axis[0])

@@ -9,9 +9,10 @@ from pydrake.common.value import AbstractValue
 from pydrake.systems.framework import LeafSystem
 
 from acdc_drake.director.config import DirectorConfig
-from acdc_drake.director.director import Candidate, direct, make_director_model, yaw_of
+from acdc_drake.director.director import Candidate, direct, make_director_model
 from acdc_drake.director.environment import describe_environment
 from acdc_drake.refinement.system import InitialWaypoint
+from acdc_drake.scene.camera import pose_from_transform
 
 
 def direct_scan(prompt: str, scan, encoder, config: DirectorConfig, top_k: int = 3, log=None):
@@ -43,7 +44,7 @@ def direct_scan(prompt: str, scan, encoder, config: DirectorConfig, top_k: int =
         for cs in retriever.retrieve(texts, k=top_k):
             cands = cs.frames
             out.append([
-                Candidate(f.index, f.similarity, f.X_WC.translation().copy(), yaw_of(f.X_WC),
+                Candidate(f.index, f.similarity, f.X_WC.translation().copy(), pose_from_transform(f.X_WC)[3],
                           frames[f.index] if config.backend == "chat" else None)
                 for f in cands
             ])
