@@ -632,8 +632,8 @@ def probe_landscape(target, views, embedder, tmap) -> dict:
     yaw, 0..355 deg in 5 deg steps, and (b) at T*'s height and yaw on a
     horizontal grid of positions within 1 m of T* (0.25 m steps, free cells
     only), for the study's embedding and the baselines, all from the same
-    renders: is the global maximum at T*, is the similarity smooth within a
-    30 deg trust region, and where does a search facing away get stuck?"""
+    renders: is the global maximum at T*, is the similarity smooth within the
+    paper's 30 deg trust region, and where does a search facing away get stuck?"""
     embeddings = {"study": (embedder.stages, embedder.grids), **LANDSCAPE_BASELINES}
 
     def embed_all(poses):
@@ -685,8 +685,10 @@ def _suffix(args) -> str:
         ("ls", args.trans_lengthscale, args.trans_lengthscale and args.trans_lengthscale != c.kernel.trans_lengthscale_m),
         ("rls", args.rot_lengthscale_deg, bool(args.rot_lengthscale_deg)),
         ("os", args.outputscale, args.outputscale and args.outputscale != c.kernel.outputscale),
-        ("rot", args.trust_rot_deg, args.trust_rot_deg != c.trust_rot_deg),
+        ("rot", args.trust_rot_deg, args.trust_rot_deg and args.trust_rot_deg != c.trust_rot_deg),
+        ("tr", args.trust_radius, args.trust_radius and args.trust_radius != c.trust_radius_m),
         ("fit", args.fit_every, bool(args.fit_every)),
+        ("seed", args.seed, bool(args.seed)),
     ]
     return room + emb + "".join(f"_{name}{value:g}" for name, value, on in changed if on)
 
@@ -765,7 +767,10 @@ def part1(args) -> dict:
     scene = load_scene(args.scene)
     tmap = load_or_compute_traversability(scene)
     config = RefinementConfig(iterations=args.iterations, progress=False, seed=args.seed)
-    config.trust_rot_deg = args.trust_rot_deg
+    if args.trust_rot_deg:
+        config.trust_rot_deg = args.trust_rot_deg
+    if args.trust_radius:
+        config.trust_radius_m = args.trust_radius
     config.evidence_fit.every = args.fit_every
     if args.trans_lengthscale:
         config.kernel.trans_lengthscale_m = args.trans_lengthscale
@@ -924,8 +929,7 @@ def _plot_robustness(runs, target_img, args) -> None:
                 a.set_ylabel(f"{r['initial_cos']:.2f}", fontsize=8)
             if col == 1:
                 a.set_ylabel(f"{r['final_cos']:.2f}", fontsize=8)
-    suffix = ("" if args.trust_rot_deg == 30.0 else f"_rot{args.trust_rot_deg:g}") + (f"_fit{args.fit_every}" if args.fit_every else "")
-    suffix += "" if args.target == "open" else f"_{args.target}"
+    suffix = "" if args.target == "open" else f"_{args.target}"
     suffix += _suffix(args)
     fig.savefig(FIGURES / f"robustness_reference_view{suffix}.png", dpi=110, bbox_inches="tight")
     plt.close(fig)
@@ -953,7 +957,8 @@ def main(argv=None) -> int:
     ap.add_argument("--max-offset", type=float, default=-1.0,
                     help="part 1: refinement.max_offset_m, candidates' bound around the start (0: unbounded; "
                     "negative: config default)")
-    ap.add_argument("--trust-rot-deg", type=float, default=30.0, help="part 1: yaw half-width of the trust region")
+    ap.add_argument("--trust-rot-deg", type=float, default=0.0, help="part 1: yaw half-width of the trust region (deg; 0: config default)")
+    ap.add_argument("--trust-radius", type=float, default=0.0, help="part 1: translation radius of the trust region (m; 0: config default)")
     ap.add_argument("--seed", type=int, default=0, help="part 1: initial poses and refinement seed")
     ap.add_argument("--torch-threads", type=int, default=1, help="part 1: threads for the image embedding")
     ap.add_argument("--embedding-grids", default=",".join(map(str, OracleConfig().reference_embedding_grids)),

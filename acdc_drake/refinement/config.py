@@ -12,16 +12,16 @@ class KernelConfig:
     like exp(-angle^2 / (2 rot_lengthscale^2)).
     """
 
-    # Lengthscales as wide as the trust region (1 m, 45 deg against its
-    # 30 deg) and a large prior variance: each won duel then tilts the
-    # posterior over most of the region, so the Thompson draw keeps moving
-    # along the direction that has been winning, and the GP can be sure of
-    # a deterministic oracle's answers.  In the reference-view robustness
-    # study (bench_refinement part 1, 7 starts x 3 seeds) 1.0 m / 45 deg /
-    # 16 reached cos 0.95 in 8/21 runs against 6/21 for the earlier 0.6 m /
-    # 30 deg / 4 with T* at the room's far side, and in 12/21 against 8/21
-    # with T* at the room's overview pose.  Shorter lengthscales (0.3 m, 15
-    # deg) and longer ones (1.5-2 m, 60-90 deg) were worse.
+    # Long lengthscales (1 m, the trust region's radius; 45 deg, half its
+    # yaw half-width) and a large prior variance: each won duel then tilts
+    # the posterior over much of the region, so the Thompson draw keeps
+    # moving along the direction that has been winning, and the GP can be
+    # sure of a deterministic oracle's answers.  In the reference-view
+    # robustness study (bench_refinement part 1, 7 starts x 3 seeds) 1.0 m /
+    # 45 deg / 16 reached cos 0.95 in 8/21 runs against 6/21 for the earlier
+    # 0.6 m / 30 deg / 4 (with the paper's +-30 deg trust region); with the
+    # +-90 deg region, yaw lengthscales of 30 and 60 deg reached 17/21 and
+    # 16/21 against 20/21 for 45 deg (analysis/bench_refinement_variants/).
     trans_lengthscale_m: float = 1.0
     rot_lengthscale_rad: float = 0.7854  # 45 deg
     # Prior variance of the latent utility; with the unit-scale Bradley-Terry
@@ -107,8 +107,16 @@ class RefinementConfig:
     # Candidates sampled in the trust region per iteration.
     candidates: int = 64
     # Trust region around the incumbent: translation radius and yaw offset.
+    # The paper's defaults are 1 m and 30 deg.  With a deterministic oracle
+    # the incumbent only moves uphill, and a +-30 deg window cannot carry a
+    # search that starts facing away from what it looks for past the views
+    # in between, which score lower.  In bench_refinement part 1 (reference-
+    # view robustness study, 7 starts x 3 seeds, two sets of starts) +-90
+    # deg reached cos 0.95 in 20/21 and 19/21 runs against 16/21 for +-30
+    # deg (analysis/bench_refinement_variants/); +-180 deg and smaller
+    # translation radii (0.5-0.7 m) were less robust.
     trust_radius_m: float = 1.0
-    trust_rot_deg: float = 30.0
+    trust_rot_deg: float = 90.0
     # Candidate heights are clamped to [z_min_m, z_max_m].
     z_min_m: float = 0.4
     z_max_m: float = 2.3
