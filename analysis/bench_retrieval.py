@@ -56,15 +56,19 @@ def random_recall(n: int, m: int, k: int = K) -> float:
 
 def load_or_render_scan(scene, tmap, n_frames: int, seed: int):
     """(frames, labels, poses, instance classes); renders are cached on disk
-    (keyed by scene content and scan settings) so that re-running the bench
-    after retraining the heads does not re-render."""
+    (keyed by scene content, scan settings and the renderer's appearance
+    version) so that re-running the bench after retraining the heads does
+    not re-render."""
     import dataclasses
     import hashlib
 
     from acdc_drake.perception.views import ViewPose, render_scan
+    from acdc_drake.scene.renderer import RENDER_APPEARANCE_VERSION
     from acdc_drake.scene.traversability import cache_dir
 
-    key = hashlib.sha256(repr((scene.content_hash(), n_frames, seed, 640, 480, 1)).encode()).hexdigest()[:16]
+    # A renderer whose images change re-renders, as the reconstruction's scan cache does.
+    settings = (scene.content_hash(), n_frames, seed, 640, 480, 1, RENDER_APPEARANCE_VERSION)
+    key = hashlib.sha256(repr(settings).encode()).hexdigest()[:16]
     path = cache_dir() / "bench_scans" / f"{scene.kind}_{scene.seed}_{key}.npz"
     if path.exists():
         with np.load(path, allow_pickle=False) as d:
