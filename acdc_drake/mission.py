@@ -180,7 +180,7 @@ def run_mission(scenario, setup, out_dir: Path, meshcat=None) -> MissionResult:
     from acdc_drake.perception.encoder import make_encoder, set_torch_threads
     from acdc_drake.planning.system import TrajectoryPlanner
     from acdc_drake.reconstruction.system import ReconstructionFrontEnd
-    from acdc_drake.refinement.refiner import RendererViews, make_oracle, make_space, view_intrinsics
+    from acdc_drake.refinement.refiner import make_oracle, make_space, make_views
     from acdc_drake.refinement.system import PoseRefiner
 
     timings: dict[str, float] = {}
@@ -207,20 +207,13 @@ def run_mission(scenario, setup, out_dir: Path, meshcat=None) -> MissionResult:
     # Refinement compares views at its own (smaller) size; the footage uses
     # the scenario's camera.
     rc = scenario.refinement
-    view_renderer = frontend.scene_handle.make_renderer(
-        view_intrinsics(
-            rc, rc.render_width or setup.intrinsics.width, rc.render_height or setup.intrinsics.height,
-            setup.intrinsics.fov_x_deg,
-        )
+    space = make_space(rc)
+    views = make_views(
+        rc, frontend.scene_handle.make_renderer, rc.render_width or setup.intrinsics.width,
+        rc.render_height or setup.intrinsics.height, setup.intrinsics.fov_x_deg, space,
     )
     renderer = frontend.scene_handle.make_renderer(setup.intrinsics)
-    space = make_space(rc)
-    refiner = builder.AddNamedSystem(
-        "pose_refiner",
-        PoseRefiner(
-            rc, RendererViews(view_renderer, space, supersample=rc.render_supersample), make_oracle(rc, encoder=encoder), tmap
-        ),
-    )
+    refiner = builder.AddNamedSystem("pose_refiner", PoseRefiner(rc, views, make_oracle(rc, encoder=encoder), tmap))
     builder.Connect(director.GetOutputPort("initial_waypoints"), refiner.GetInputPort("initial_waypoints"))
     # The planner's A* graph keeps safety_margin_m plus a whole voxel
     # diagonal from occupied voxel centres (planning/tour.py).
@@ -348,7 +341,7 @@ def run_mission(scenario, setup, out_dir: Path, meshcat=None) -> MissionResult:
         environment_text=director.environment.text() if director.environment else "",
         footage_frames=camera.frames,
         dropped_waypoints=list(to_planner.dropped),
-        view_renderer=view_renderer,
+        view_renderer=views.renderer,
         files=files,
         timings_s=timings,
     )

@@ -758,7 +758,7 @@ def part1(args) -> dict:
     from acdc_drake.refinement.config import RefinementConfig
     from acdc_drake.refinement.embedding import EfficientNetImageEmbedder
     from acdc_drake.refinement.oracles import ReferenceViewOracle
-    from acdc_drake.refinement.refiner import RendererViews, refine_pose, view_intrinsics
+    from acdc_drake.refinement.refiner import make_views, refine_pose
     from acdc_drake.scene import load_scene
     from acdc_drake.scene.renderer import SceneRenderer
     from acdc_drake.scene.traversability import load_or_compute_traversability
@@ -783,8 +783,8 @@ def part1(args) -> dict:
         config.render_supersample = args.supersample
     if args.max_offset >= 0:
         config.max_offset_m = args.max_offset
-    renderer = SceneRenderer(scene, view_intrinsics(config, args.width, args.height, 90.0))
-    views = RendererViews(renderer, space, with_depth=False, supersample=config.render_supersample)
+    views = make_views(config, lambda intrinsics: SceneRenderer(scene, intrinsics), args.width, args.height, 90.0, space,
+                       with_depth=False)
     grids = tuple(int(g) for g in args.embedding_grids.split(","))
     stages = tuple(args.embedding_stages.split(","))
     embedder = EfficientNetImageEmbedder(grids=grids, stages=stages)

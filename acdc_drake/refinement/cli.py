@@ -37,7 +37,7 @@ def cmd_refine(args) -> int:
     import numpy as np
 
     from acdc_drake.cli import _parse_pose
-    from acdc_drake.refinement.refiner import RendererViews, make_oracle, make_space, refine_pose, view_intrinsics
+    from acdc_drake.refinement.refiner import make_oracle, make_space, make_views, refine_pose
     from acdc_drake.scenario import scenario_from_args
     from acdc_drake.scene.renderer import SceneRenderer
     from acdc_drake.scene_setup import build_scene
@@ -61,10 +61,10 @@ def cmd_refine(args) -> int:
     setup = build_scene(scenario)
     w = config.render_width or scenario.render.width
     h = config.render_height or scenario.render.height
-    renderer = SceneRenderer(setup.scene, view_intrinsics(config, w, h, scenario.render.fov_x_deg))
     space = make_space(config)
-    views = RendererViews(
-        renderer, space, with_depth=config.oracle.kind == "description", supersample=config.render_supersample
+    views = make_views(
+        config, lambda intrinsics: SceneRenderer(setup.scene, intrinsics), w, h, scenario.render.fov_x_deg, space,
+        with_depth=config.oracle.kind == "description",
     )
 
     encoder = embedder = reference = None

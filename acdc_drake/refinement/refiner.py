@@ -119,13 +119,16 @@ class ViewSource(Protocol):
     def render(self, pose: np.ndarray) -> View: ...
 
 
-def view_intrinsics(config: RefinementConfig, width: int, height: int, fov_x_deg: float):
-    """The intrinsics to build the views' renderer with: the oracle's image
-    size times `config.render_supersample` (RendererViews averages it down)."""
+def make_views(config: RefinementConfig, make_renderer, width: int, height: int, fov_x_deg: float, space,
+               with_depth: bool = True) -> "RendererViews":
+    """The views the oracle compares, `width` x `height`: `make_renderer`
+    (intrinsics -> SceneRenderer) is given `config.render_supersample`
+    times that size, and RendererViews averages it down."""
     from acdc_drake.scene.camera import CameraIntrinsics
 
     k = int(config.render_supersample)
-    return CameraIntrinsics(int(width) * k, int(height) * k, float(fov_x_deg))
+    renderer = make_renderer(CameraIntrinsics(int(width) * k, int(height) * k, float(fov_x_deg)))
+    return RendererViews(renderer, space, with_depth=with_depth, supersample=k)
 
 
 def box_downsample(image: np.ndarray, k: int) -> np.ndarray:

@@ -240,3 +240,32 @@ def test_supersampled_views_average_blocks_and_keep_the_view_camera():
     assert np.array_equal(box_downsample(v.color, 1), v.color)
     with pytest.raises(AcdcInputError, match="render_supersample"):
         RendererViews(CheckerRenderer(), YawPoseSpace(), supersample=0)
+
+
+def test_make_views_renders_at_the_supersampled_size_and_reports_the_view_size():
+    from acdc_drake.refinement.config import RefinementConfig
+    from acdc_drake.refinement.refiner import make_views
+    from acdc_drake.refinement.spaces import YawPoseSpace
+    from acdc_drake.scene.camera import CameraIntrinsics
+
+    asked = []
+
+    class SizedRenderer:
+        def __init__(self, intrinsics):
+            asked.append(intrinsics)
+            self.intrinsics = intrinsics
+
+        def render_color(self, X_WC):
+            return np.full((self.intrinsics.height, self.intrinsics.width, 3), 90, np.uint8)
+
+        def render_depth(self, X_WC):
+            return np.ones((self.intrinsics.height, self.intrinsics.width), np.float32)
+
+    config = RefinementConfig(render_supersample=3)
+    views = make_views(config, SizedRenderer, 40, 30, 90.0, YawPoseSpace())
+    assert (asked[0].width, asked[0].height) == (120, 90)
+    v = views.render(np.array([0, 0, 1.0, 0.0]))
+    assert v.color.shape == (30, 40, 3) and v.depth.shape == (30, 40)
+    assert np.allclose(v.K, CameraIntrinsics(40, 30, 90.0).K())
+    assert make_views(config, SizedRenderer, 40, 30, 90.0, YawPoseSpace(), with_depth=False).render(
+        np.array([0, 0, 1.0, 0.0])).depth is None
