@@ -687,6 +687,9 @@ def _suffix(args) -> str:
         ("os", args.outputscale, args.outputscale and args.outputscale != c.kernel.outputscale),
         ("rot", args.trust_rot_deg, args.trust_rot_deg and args.trust_rot_deg != c.trust_rot_deg),
         ("tr", args.trust_radius, args.trust_radius and args.trust_radius != c.trust_radius_m),
+        ("shrink", args.trust_shrink, args.trust_shrink and args.trust_shrink != c.trust_shrink_per_win),
+        ("trmin", args.trust_radius_min, args.trust_radius_min and args.trust_radius_min != c.trust_radius_min_m),
+        ("rotmin", args.trust_rot_min_deg, args.trust_rot_min_deg and args.trust_rot_min_deg != c.trust_rot_min_deg),
         ("fit", args.fit_every, bool(args.fit_every)),
         ("seed", args.seed, bool(args.seed)),
     ]
@@ -730,6 +733,60 @@ def _plot_landscape(land, args) -> None:
     plt.close(fig)
 
 
+ENDGAME_COS = (0.85, 0.95)
+
+
+def probe_endgame(trace, curve, views, oracle) -> dict:
+    """How well the Thompson draw chose in the end game: for every iteration
+    whose incumbent scored in ENDGAME_COS, score all its candidates (extra
+    renders, after the run, so the refinement itself is unchanged) and count
+    the iterations that had a candidate better than the incumbent, and those
+    whose challenger was one.  A uniformly random pick would have chosen a
+    better candidate at `random_pick_better_rate`."""
+    lo, hi = ENDGAME_COS
+    rows = []
+    for i, cands in enumerate(trace.candidates):
+        if not lo <= curve[i] < hi:
+            continue
+        cos = np.array([oracle.similarity(views.render(c)) for c in cands])
+        better = cos > curve[i]
+        m = trace.challenger_index[i]
+        rows.append({
+            "better": int(better.sum()),
+            "any_ge_0_95": bool((cos >= 0.95).any()),
+            "chosen_better": bool(better[m]),
+            "share_better": float(better.mean()),
+            "chosen_yaw_offset_deg": float(np.degrees(abs(wrap_angle(cands[m, 3] - trace.incumbents[i][3])))),
+            "chosen_step_m": float(np.linalg.norm(cands[m, :3] - trace.incumbents[i][:3])),
+        })
+    n = len(rows)
+    return {
+        "cos_range": list(ENDGAME_COS),
+        "iterations": n,
+        "with_better_candidate": sum(r["better"] > 0 for r in rows),
+        "with_candidate_ge_0_95": sum(r["any_ge_0_95"] for r in rows),
+        "challenger_better": sum(r["chosen_better"] for r in rows),
+        "better_candidates_mean": float(np.mean([r["better"] for r in rows])) if n else None,
+        "random_pick_better_rate": float(np.mean([r["share_better"] for r in rows])) if n else None,
+        "chosen_yaw_offset_deg_median": float(np.median([r["chosen_yaw_offset_deg"] for r in rows])) if n else None,
+        "chosen_step_m_median": float(np.median([r["chosen_step_m"] for r in rows])) if n else None,
+    }
+
+
+def summarize_endgame(runs) -> dict:
+    """The end-game probe summed over the study's runs."""
+    probes = [r["endgame"] for r in runs]
+    total = sum(p["iterations"] for p in probes)
+    keys = ("iterations", "with_better_candidate", "with_candidate_ge_0_95", "challenger_better")
+    out = {k: int(sum(p[k] for p in probes)) for k in keys}
+    if total:
+        w = [p["iterations"] / total for p in probes]
+        out["challenger_better_rate"] = out["challenger_better"] / total
+        out["random_pick_better_rate"] = float(sum(wi * (p["random_pick_better_rate"] or 0) for wi, p in zip(w, probes)))
+        out["better_candidates_mean"] = float(sum(wi * (p["better_candidates_mean"] or 0) for wi, p in zip(w, probes)))
+    return out
+
+
 def summarize_study(runs) -> dict:
     """The study's metrics and targets for one set of runs."""
     iters = [r["iters_to_0_95"] for r in runs]
@@ -771,6 +828,12 @@ def part1(args) -> dict:
         config.trust_rot_deg = args.trust_rot_deg
     if args.trust_radius:
         config.trust_radius_m = args.trust_radius
+    if args.trust_shrink:
+        config.trust_shrink_per_win = args.trust_shrink
+    if args.trust_radius_min:
+        config.trust_radius_min_m = args.trust_radius_min
+    if args.trust_rot_min_deg:
+        config.trust_rot_min_deg = args.trust_rot_min_deg
     config.evidence_fit.every = args.fit_every
     if args.trans_lengthscale:
         config.kernel.trans_lengthscale_m = args.trans_lengthscale
@@ -833,6 +896,12 @@ def part1(args) -> dict:
                 "wall_s": time.perf_counter() - t0,
                 "overhead_ms_median": float(np.median(res.trace.overhead_ms)),
             }
+            if with_images and args.endgame_probe:
+                entry["endgame"] = probe_endgame(res.trace, curve, views, base)
+                e = entry["endgame"]
+                print(f"    end game: {e['iterations']} iterations at cos {ENDGAME_COS[0]}-{ENDGAME_COS[1]}, "
+                      f"{e['with_better_candidate']} had a better candidate, the challenger was one in "
+                      f"{e['challenger_better']}", flush=True)
             if with_images:
                 entry["_images"] = (views.render(init).color, views.render(final).color)
             out.append(entry)
@@ -857,7 +926,9 @@ def part1(args) -> dict:
         "embedding_grids": list(embedder.grids),
         "embedding_stages": list(embedder.stages),
         "render_size": [args.width, args.height],
-        "trust_region": {"radius_m": config.trust_radius_m, "rot_deg": config.trust_rot_deg},
+        "trust_region": {"radius_m": config.trust_radius_m, "rot_deg": config.trust_rot_deg,
+                         "shrink_per_win": config.trust_shrink_per_win, "radius_min_m": config.trust_radius_min_m,
+                         "rot_min_deg": config.trust_rot_min_deg},
         "max_offset_m": config.max_offset_m,
         "render_supersample": config.render_supersample,
         "evidence_fit_every": config.evidence_fit.every,
@@ -883,6 +954,8 @@ def part1(args) -> dict:
         # The same 7 starts with other refinement seeds (candidate and
         # Thompson draws): how much of the headline is the draw.
         result["other_refinement_seeds"] = repeats
+    if args.endgame_probe:
+        result["endgame_probe"] = summarize_endgame(runs)
     if landscape is not None:
         result["landscape"] = landscape
         _plot_landscape(landscape, args)
@@ -959,6 +1032,13 @@ def main(argv=None) -> int:
                     "negative: config default)")
     ap.add_argument("--trust-rot-deg", type=float, default=0.0, help="part 1: yaw half-width of the trust region (deg; 0: config default)")
     ap.add_argument("--trust-radius", type=float, default=0.0, help="part 1: translation radius of the trust region (m; 0: config default)")
+    ap.add_argument("--trust-shrink", type=float, default=0.0,
+                    help="part 1: refinement.trust_shrink_per_win, the trust region's contraction after each won "
+                    "duel (1: fixed; 0: config default)")
+    ap.add_argument("--trust-radius-min", type=float, default=0.0,
+                    help="part 1: smallest translation radius under contraction (m; 0: config default)")
+    ap.add_argument("--trust-rot-min-deg", type=float, default=0.0,
+                    help="part 1: smallest yaw half-width under contraction (deg; 0: config default)")
     ap.add_argument("--seed", type=int, default=0, help="part 1: initial poses and refinement seed")
     ap.add_argument("--torch-threads", type=int, default=1, help="part 1: threads for the image embedding")
     ap.add_argument("--embedding-grids", default=",".join(map(str, OracleConfig().reference_embedding_grids)),
@@ -969,6 +1049,9 @@ def main(argv=None) -> int:
                     "(stage1..stage7, head; default %(default)s)")
     ap.add_argument("--no-landscape", dest="landscape", action="store_false",
                     help="part 1: skip the similarity landscape probe around T*")
+    ap.add_argument("--endgame-probe", action="store_true",
+                    help="part 1: after each refinement-seed-0 run, score every candidate of the iterations whose "
+                    "incumbent scored 0.85-0.95 (64 extra renders each): did the Thompson draw pick a better one?")
     ap.add_argument("--runs", type=int, default=7, help="initial poses in part 1")
     ap.add_argument("--refine-seeds", type=int, default=1,
                     help="part 1: also repeat the study with refinement seeds 1..N-1 (same starts) and report them")

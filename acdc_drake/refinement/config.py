@@ -117,6 +117,18 @@ class RefinementConfig:
     # translation radii (0.5-0.7 m) were less robust.
     trust_radius_m: float = 1.0
     trust_rot_deg: float = 90.0
+    # Our addition, off by default: after each won duel the radius and the
+    # yaw half-width are multiplied by trust_shrink_per_win (< 1), down to
+    # trust_radius_min_m and trust_rot_min_deg (the 6-DoF tilt stays), so
+    # the region narrows as the incumbent climbs.  In bench_refinement part 1
+    # 0.8 down to 0.5 m / 30 deg reached cos 0.95 sooner (median 39 and 42
+    # iterations over all runs on the two sets of starts, against 52 and 50)
+    # but in fewer runs (18/21 and 15/21 against 20/21 and 19/21): wins
+    # while a start still faces away narrow the window before the search
+    # has turned (analysis/bench_refinement_variants/, shrink08*.json).
+    trust_shrink_per_win: float = 1.0
+    trust_radius_min_m: float = 0.5
+    trust_rot_min_deg: float = 30.0
     # Candidate heights are clamped to [z_min_m, z_max_m].
     z_min_m: float = 0.4
     z_max_m: float = 2.3

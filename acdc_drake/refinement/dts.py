@@ -38,6 +38,10 @@ class RefinementTrace:
     overhead_cpu_ms: list[float] = field(default_factory=list)
     sampling_ms: list[float] = field(default_factory=list)  # candidate sampling per iteration
     fit_ms: list[float] = field(default_factory=list)  # evidence fits, when enabled
+    # Each iteration's candidate set and the challenger's row in it, so a
+    # benchmark can ask afterwards how good the choice was.
+    candidates: list[np.ndarray] = field(default_factory=list)
+    challenger_index: list[int] = field(default_factory=list)
 
     @property
     def final(self) -> np.ndarray:
@@ -86,6 +90,7 @@ def _refine_loop(initial, judge, gp, sampler, iterations, candidates, rng, fit_e
         challenger = cands[m]
         t2, c2 = time.perf_counter(), time.process_time()
         won = bool(judge(incumbent, challenger))
+        sampler.record_duel(won)
         t3, c3 = time.perf_counter(), time.process_time()
         if won:
             gp.add_comparison(challenger, incumbent)
@@ -101,6 +106,8 @@ def _refine_loop(initial, judge, gp, sampler, iterations, candidates, rng, fit_e
             gp.fit_hyperparameters(**(fit_kwargs or {}))
             trace.fit_ms.append(1e3 * (time.perf_counter() - tf))
         trace.duels.append(DuelRecord(incumbent.copy(), challenger.copy(), won))
+        trace.candidates.append(cands)
+        trace.challenger_index.append(m)
         if won:
             incumbent = challenger.copy()
         trace.incumbents.append(incumbent.copy())

@@ -38,6 +38,11 @@ def validate_config(config: RefinementConfig) -> None:
         (config.candidates >= 1, "candidates", "at least 1"),
         (config.trust_radius_m > 0, "trust_radius_m", "positive"),
         (0 < config.trust_rot_deg <= 180, "trust_rot_deg", "in (0, 180]"),
+        (0 < config.trust_shrink_per_win <= 1, "trust_shrink_per_win", "in (0, 1] (1: a fixed trust region)"),
+        (config.trust_shrink_per_win == 1 or 0 < config.trust_radius_min_m <= config.trust_radius_m,
+         "trust_radius_min_m", "positive and at most trust_radius_m"),
+        (config.trust_shrink_per_win == 1 or 0 < config.trust_rot_min_deg <= config.trust_rot_deg,
+         "trust_rot_min_deg", "positive and at most trust_rot_deg"),
         (config.z_min_m < config.z_max_m, "z_min_m", "below z_max_m"),
         (config.safety_margin_m >= 0, "safety_margin_m", "non-negative"),
         (config.max_resample_rounds >= 1, "max_resample_rounds", "at least 1"),
@@ -89,6 +94,9 @@ def make_sampler(config: RefinementConfig, space, tmap=None, anchor: np.ndarray 
         feasible=feasible,
         tilt_radius=math.radians(config.trust_tilt_deg),
         max_rounds=config.max_resample_rounds,
+        shrink_per_win=config.trust_shrink_per_win,
+        min_radius=config.trust_radius_min_m,
+        min_rot_radius=math.radians(config.trust_rot_min_deg),
     )
 
 

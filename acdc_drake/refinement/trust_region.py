@@ -50,6 +50,9 @@ class TrustRegionSampler:
         feasible: Callable[[np.ndarray], np.ndarray] | None = None,
         tilt_radius: float = 0.0,
         max_rounds: int = 50,
+        shrink_per_win: float = 1.0,
+        min_radius: float | None = None,
+        min_rot_radius: float | None = None,
     ):
         self.space = space
         self.radius = float(radius)
@@ -61,6 +64,17 @@ class TrustRegionSampler:
         self.feasible = feasible
         self.max_rounds = int(max_rounds)
         self.rejected = 0  # running count, for diagnostics
+        # Contraction after won duels (1.0: the fixed region of Algorithm 1).
+        self.shrink_per_win = float(shrink_per_win)
+        self.min_radius = self.radius if min_radius is None else min(float(min_radius), self.radius)
+        self.min_rot_radius = self.rot_radius if min_rot_radius is None else min(float(min_rot_radius), self.rot_radius)
+
+    def record_duel(self, challenger_won: bool) -> None:
+        """After a won duel, shrink the radius and the rotation half-width by
+        `shrink_per_win`, not below their minimums; a lost duel changes nothing."""
+        if challenger_won and self.shrink_per_win < 1.0:
+            self.radius = max(self.min_radius, self.radius * self.shrink_per_win)
+            self.rot_radius = max(self.min_rot_radius, self.rot_radius * self.shrink_per_win)
 
     def _draw(self, center: np.ndarray, count: int, rng: np.random.Generator) -> np.ndarray:
         d = self.space.trans_dims

@@ -137,3 +137,30 @@ def test_bad_offset_and_supersample_name_the_field():
         validate_config(config(max_offset_m=-1.0))
     with pytest.raises(AcdcInputError, match="render_supersample"):
         validate_config(config(render_supersample=0))
+
+
+def test_trust_region_contraction_narrows_the_challengers(box_map):
+    # With contraction, challengers after the first few wins lie within the
+    # floor sizes of the incumbent; the fixed region keeps drawing far ones.
+    res = run(0, box_map, iterations=40, trust_shrink_per_win=0.5, trust_radius_min_m=0.2, trust_rot_min_deg=10.0)
+    wins = np.cumsum([d.challenger_won for d in res.trace.duels])
+    late = [d for d, w in zip(res.trace.duels, np.concatenate([[0], wins[:-1]])) if w >= 4]
+    assert late, "the search won fewer than 4 duels"
+    steps = [np.linalg.norm(d.challenger[:3] - d.incumbent[:3]) for d in late]
+    turns = [abs(np.degrees(np.arctan2(np.sin(d.challenger[3] - d.incumbent[3]), np.cos(d.challenger[3] - d.incumbent[3]))))
+             for d in late]
+    assert max(steps) <= 0.2 + 1e-9 and max(turns) <= 10.0 + 1e-9
+    fixed = run(0, box_map, iterations=40)
+    assert max(np.linalg.norm(d.challenger[:3] - d.incumbent[:3]) for d in fixed.trace.duels[20:]) > 0.2
+
+
+@pytest.mark.parametrize(
+    "kw,match",
+    [(dict(trust_shrink_per_win=0.0), "trust_shrink_per_win"), (dict(trust_shrink_per_win=1.5), "trust_shrink_per_win"),
+     (dict(trust_shrink_per_win=0.8, trust_radius_min_m=2.0), "trust_radius_min_m"),
+     (dict(trust_shrink_per_win=0.8, trust_rot_min_deg=120.0), "trust_rot_min_deg")],
+)
+def test_bad_contraction_config_names_the_field(kw, match):
+    with pytest.raises(AcdcInputError, match=match):
+        validate_config(config(**kw))
+    validate_config(config(**{k: v for k, v in kw.items() if k != "trust_shrink_per_win"}))  # fixed region: mins unused

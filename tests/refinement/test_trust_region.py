@@ -59,3 +59,28 @@ def test_euclidean_box_bounds():
     s = TrustRegionSampler(EuclideanSpace(6), 0.3, 0.0, lower=np.zeros(6), upper=np.ones(6))
     X = s.sample(np.full(6, 0.05), 1000, np.random.default_rng(3))
     assert X.min() >= 0.0 and X.max() <= 1.0
+
+
+def test_contraction_after_wins_only_and_not_below_the_minimums():
+    rng = np.random.default_rng(2)
+    s = TrustRegionSampler(YawPoseSpace(), radius=1.0, rot_radius=np.radians(90), shrink_per_win=0.5,
+                           min_radius=0.3, min_rot_radius=np.radians(30))
+    center = np.array([0.0, 0.0, 1.2, 0.0])
+    s.record_duel(False)
+    assert (s.radius, s.rot_radius) == (1.0, np.radians(90))  # a lost duel changes nothing
+    s.record_duel(True)
+    assert s.radius == pytest.approx(0.5) and s.rot_radius == pytest.approx(np.radians(45))
+    X = s.sample(center, 5000, rng)
+    assert np.linalg.norm(X[:, :3] - center[:3], axis=1).max() <= 0.5 + 1e-12
+    assert np.abs(wrap_angle(X[:, 3])).max() <= np.radians(45) + 1e-12
+    assert np.abs(wrap_angle(X[:, 3])).max() > np.radians(40)  # the new window is used in full
+    for _ in range(5):
+        s.record_duel(True)
+    assert s.radius == pytest.approx(0.3) and s.rot_radius == pytest.approx(np.radians(30))
+
+
+def test_no_contraction_by_default():
+    s = TrustRegionSampler(YawPoseSpace(), radius=1.0, rot_radius=np.radians(30))
+    for _ in range(10):
+        s.record_duel(True)
+    assert (s.radius, s.rot_radius) == (1.0, np.radians(30))
