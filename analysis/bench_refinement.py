@@ -191,7 +191,6 @@ class BotorchDuel:
     """BoTorch PairwiseGP (logit likelihood) driven through the same loop."""
 
     def __init__(self, problem, params: KernelParams | None, seed: int):
-        import torch
         from botorch.models.likelihoods.pairwise import PairwiseLogitLikelihood
 
         self.problem = problem
