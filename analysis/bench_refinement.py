@@ -779,10 +779,11 @@ def summarize_endgame(runs) -> dict:
     keys = ("iterations", "with_better_candidate", "with_candidate_ge_0_95", "challenger_better")
     out = {k: int(sum(p[k] for p in probes)) for k in keys}
     if total:
-        w = [p["iterations"] / total for p in probes]
+        # Per-run means weighted by their iterations: the means over all probed iterations.
+        pooled = lambda key: float(sum(p["iterations"] * p[key] for p in probes if p["iterations"]) / total)  # noqa: E731
         out["challenger_better_rate"] = out["challenger_better"] / total
-        out["random_pick_better_rate"] = float(sum(wi * (p["random_pick_better_rate"] or 0) for wi, p in zip(w, probes)))
-        out["better_candidates_mean"] = float(sum(wi * (p["better_candidates_mean"] or 0) for wi, p in zip(w, probes)))
+        out["random_pick_better_rate"] = pooled("random_pick_better_rate")
+        out["better_candidates_mean"] = pooled("better_candidates_mean")
     return out
 
 

@@ -7,6 +7,7 @@ from acdc_drake.errors import AcdcInputError
 from acdc_drake.refinement.config import RefinementConfig
 from acdc_drake.refinement.oracles import View
 from acdc_drake.refinement.refiner import refine_pose, validate_config
+from acdc_drake.refinement.spaces import wrap_angle
 
 TARGET = np.array([2.5, 1.5, 1.3, 0.8])
 
@@ -147,8 +148,7 @@ def test_trust_region_contraction_narrows_the_challengers(box_map):
     late = [d for d, w in zip(res.trace.duels, np.concatenate([[0], wins[:-1]])) if w >= 4]
     assert late, "the search won fewer than 4 duels"
     steps = [np.linalg.norm(d.challenger[:3] - d.incumbent[:3]) for d in late]
-    turns = [abs(np.degrees(np.arctan2(np.sin(d.challenger[3] - d.incumbent[3]), np.cos(d.challenger[3] - d.incumbent[3]))))
-             for d in late]
+    turns = [abs(np.degrees(wrap_angle(d.challenger[3] - d.incumbent[3]))) for d in late]
     assert max(steps) <= 0.2 + 1e-9 and max(turns) <= 10.0 + 1e-9
     fixed = run(0, box_map, iterations=40)
     assert max(np.linalg.norm(d.challenger[:3] - d.incumbent[:3]) for d in fixed.trace.duels[20:]) > 0.2
