@@ -52,7 +52,7 @@ class ReconstructionResult:
     T_WC: np.ndarray  # fused metric trajectory (N, 4, 4)
     registered: np.ndarray  # bool (N,): SfM registered this frame
     sfm_frames: np.ndarray  # indices of the frames given to SfM
-    traversability: TraversabilityMap
+    traversability: TraversabilityMap | None  # None for a trajectory with no map yet
     mesh_path: Path | None = None  # coloured TSDF mesh (PLY), if built
     stats: dict = field(default_factory=dict)
 
@@ -85,13 +85,20 @@ def _validate(sequence: ScanSequence, config: ReconstructionConfig) -> None:
         raise AcdcInputError("reconstruction.sfm.frame_stride must be >= 1")
 
 
-def cache_key(sequence: ScanSequence, config: ReconstructionConfig, grid: GridSpec | None, build_mesh: bool) -> str:
+def poses_cache_key(sequence: ScanSequence, config: ReconstructionConfig) -> str:
+    """Key of the fused trajectory: the scan's content and every setting of
+    SfM, scan matching and the pose graph (not the map's)."""
     # How much pycolmap logs does not change the result.
     sfm = {k: v for k, v in dataclasses.asdict(config.sfm).items() if k != "colmap_info_log"}
     return f"{sequence.name}_{sequence.content_hash()}_" + config_hash(
-        sfm, config.scan_matching, config.pose_graph, config.map, config.odometry, config.min_registered_fraction,
-        grid, build_mesh,
+        sfm, config.scan_matching, config.pose_graph, config.odometry, config.min_registered_fraction,
     )
+
+
+def cache_key(sequence: ScanSequence, config: ReconstructionConfig, grid: GridSpec | None, build_mesh: bool) -> str:
+    """Key of the maps built on a fused trajectory: its key plus the map
+    settings, the grid and whether a mesh is built."""
+    return poses_cache_key(sequence, config) + "_map_" + config_hash(config.map, grid, build_mesh)
 
 
 def reconstruct(
@@ -101,19 +108,32 @@ def reconstruct(
     build_mesh: bool = False,
     use_cache: bool = True,
 ) -> ReconstructionResult:
-    """Fused trajectory and traversability map (and mesh) of a scan,
-    computed once and cached under cache_dir()/reconstruction/<key>/."""
+    """Fused trajectory and traversability map (and mesh) of a scan.
+
+    Two cache levels under cache_dir()/reconstruction/: the fused
+    trajectory (SfM + pose graph, the slow part) by `poses_cache_key`, and
+    the maps built on it by `cache_key`, so that a change of map settings
+    re-fuses the maps without rerunning SfM."""
     _validate(sequence, config)
-    entry = reconstruction_cache_root() / cache_key(sequence, config, grid, build_mesh)
+    root = reconstruction_cache_root()
+    entry = root / cache_key(sequence, config, grid, build_mesh)
     if use_cache and is_complete(entry):
         return _load(entry, sequence)
+    poses_entry = root / "poses" / poses_cache_key(sequence, config)
+    if not (use_cache and is_complete(poses_entry)):
+        with atomic_entry(poses_entry) as tmp:
+            poses = _compute_poses(sequence, config)
+            _save_poses(poses, tmp)
+    poses = _load_poses(poses_entry, sequence)
     with atomic_entry(entry) as tmp:
-        result = _compute(sequence, config, grid, build_mesh, tmp)
+        result = _compute_maps(poses, config, grid, build_mesh, tmp)
         _save(result, tmp)
     return _load(entry, sequence)
 
 
-def _compute(sequence, config, grid, build_mesh, out_dir: Path) -> ReconstructionResult:
+def _compute_poses(sequence: ScanSequence, config: ReconstructionConfig) -> ReconstructionResult:
+    """SfM, scan matching and the pose graph: the fused trajectory, with no
+    map yet (`traversability` is None)."""
     stats = {}
     t0 = time.perf_counter()
     n = sequence.num_frames
@@ -231,10 +251,27 @@ def _compute(sequence, config, grid, build_mesh, out_dir: Path) -> Reconstructio
         num_sfm_factors=fusion.num_sfm_factors,
         num_sfm_outliers=fusion.num_sfm_outliers,
     )
+    stats["poses_seconds"] = t2 - t0
+    return ReconstructionResult(
+        sequence=sequence,
+        T_WC=fusion.T_WC,
+        registered=fusion.registered,
+        sfm_frames=sfm_frames,
+        traversability=None,
+        stats=stats,
+    )
+
+
+def _compute_maps(poses: ReconstructionResult, config, grid, build_mesh, out_dir: Path) -> ReconstructionResult:
+    """Traversability map (and mesh) from the fused trajectory and depth."""
+    sequence = poses.sequence
+    n = sequence.num_frames
+    stats = dict(poses.stats)
+    t2 = time.perf_counter()
     _progress("fusing the traversability map from the fused poses and depth")
     tmap = fuse_traversability(
         sequence,
-        fusion.T_WC,
+        poses.T_WC,
         config.map,
         origin=None if grid is None else np.array(grid.origin),
         shape=None if grid is None else tuple(grid.shape),
@@ -249,17 +286,17 @@ def _compute(sequence, config, grid, build_mesh, out_dir: Path) -> Reconstructio
         lo = tmap.origin
         hi = tmap.origin + np.array(tmap.shape) * tmap.resolution
         _progress("TSDF mesh")
-        mesh = tsdf_mesh(sequence, fusion.T_WC, config.map, (lo, hi))
+        mesh = tsdf_mesh(sequence, poses.T_WC, config.map, (lo, hi))
         mesh_path = out_dir / "mesh.ply"
         o3d.io.write_triangle_mesh(str(mesh_path), mesh)
         stats["mesh_seconds"] = time.perf_counter() - t3
         stats["mesh_triangles"] = len(mesh.triangles)
-    stats["seconds"] = time.perf_counter() - t0
+    stats["seconds"] = stats.get("poses_seconds", 0.0) + time.perf_counter() - t2
     return ReconstructionResult(
         sequence=sequence,
-        T_WC=fusion.T_WC,
-        registered=fusion.registered,
-        sfm_frames=sfm_frames,
+        T_WC=poses.T_WC,
+        registered=poses.registered,
+        sfm_frames=poses.sfm_frames,
         traversability=tmap,
         mesh_path=mesh_path,
         stats=stats,
@@ -291,6 +328,22 @@ def _save(result: ReconstructionResult, out_dir: Path) -> None:
     )
     result.traversability.save(out_dir / "traversability.npz")
     (out_dir / "stats.json").write_text(json.dumps(result.stats, indent=1))
+
+
+def _save_poses(poses: ReconstructionResult, out_dir: Path) -> None:
+    np.savez_compressed(
+        out_dir / "trajectory.npz", T_WC=poses.T_WC, registered=poses.registered, sfm_frames=poses.sfm_frames
+    )
+    (out_dir / "stats.json").write_text(json.dumps(poses.stats, indent=1))
+
+
+def _load_poses(entry: Path, sequence: ScanSequence) -> ReconstructionResult:
+    with np.load(entry / "trajectory.npz") as data:
+        T_WC, registered, sfm_frames = data["T_WC"], data["registered"], data["sfm_frames"]
+    return ReconstructionResult(
+        sequence=sequence, T_WC=T_WC, registered=registered, sfm_frames=sfm_frames, traversability=None,
+        stats=json.loads((entry / "stats.json").read_text()),
+    )
 
 
 def _load(entry: Path, sequence: ScanSequence) -> ReconstructionResult:

@@ -86,7 +86,9 @@ def test_frames_that_cannot_register_fail_and_leave_no_cache_entry(tmp_path, cac
     with pytest.raises(AcdcInputError, match="registered only 0 of 12"):
         reconstruct(seq, ReconstructionConfig(sfm=every_frame, scan_matching=ScanMatchingConfig(enabled=False)))
     root = reconstruction_cache_root()
-    assert not root.exists() or os.listdir(root) == []
+    # No entry at either cache level (the poses level's empty folder aside).
+    left = [q for q in root.rglob("*")] if root.exists() else []
+    assert [q for q in left if not (q.is_dir() and q.name == "poses" and not any(q.iterdir()))] == []
 
 
 def test_reconstruct_validates_sequence_shape(tmp_path, cache):
