@@ -2,9 +2,11 @@
 
 Subcommands of the core (`run`, `render`, `show`) live here; each pipeline
 stage may add its own in `acdc_drake/<stage>/cli.py` through
-`register(subparsers)`.  Every handler returns an exit code.  User errors
-(`AcdcInputError`) become one line on stderr and exit code 2 (3 for solver
-failures); nothing is written as if it were a result.
+`register(subparsers)`.  Every handler returns an exit code.  Exit codes:
+2 for an input the user can change (one line on stderr naming it), 3 for a
+solver or planner that cannot meet its constraints, 130 for SIGINT or
+SIGTERM (after cleaning up), 1 only for a bug.  No traceback reaches the
+user unless `--debug` is given; secrets are redacted from every message.
 """
 
 from __future__ import annotations
@@ -13,10 +15,11 @@ import argparse
 import importlib
 import math
 import os
+import signal
 import sys
 from pathlib import Path
 
-from acdc_drake.errors import AcdcInputError
+from acdc_drake.errors import AcdcInputError, AcdcInterrupted, quote, redact, register_secret
 from acdc_drake.scenario import add_scenario_arguments, scenario_from_args
 
 STAGE_CLI_MODULES = (
@@ -29,15 +32,50 @@ STAGE_CLI_MODULES = (
 )
 
 
-def _parse_pose(text: str) -> tuple[float, float, float, float]:
+def _parse_pose(text: str, flag: str = "--pose") -> tuple[float, float, float, float]:
     parts = text.split(",")
     try:
         values = [float(v) for v in parts]
     except ValueError:
         values = []
     if len(values) != 4 or not all(math.isfinite(v) for v in values):
-        raise AcdcInputError(f"--pose: expected four numbers x,y,z,yaw_deg such as 1.0,2.0,1.5,90; got {text!r}")
+        raise AcdcInputError(f"{flag}: expected four finite numbers x,y,z,yaw_deg such as 1.0,2.0,1.5,90; "
+                             f"got {quote(text)}")
+    if any(abs(v) > 1000 for v in values[:3]) or abs(values[3]) > 3600:
+        raise AcdcInputError(f"{flag}: {quote(text)} is far outside any building (|x|, |y|, |z| <= 1000 m, "
+                             "|yaw| <= 3600 deg)")
     return values[0], values[1], values[2], values[3]
+
+
+def check_number(flag: str, value, lo=None, hi=None, lo_open=False, integer=False):
+    """A command-line number, finite and inside [lo, hi] (strict where asked)."""
+    if value is None:
+        return value
+    ok = math.isfinite(float(value))
+    if ok and lo is not None:
+        ok = value > lo if lo_open else value >= lo
+    if ok and hi is not None:
+        ok = value <= hi
+    if not ok:
+        bound = " and ".join(
+            b for b in ((f"{'>' if lo_open else '>='} {lo:g}" if lo is not None else ""),
+                        (f"<= {hi:g}" if hi is not None else "")) if b)
+        raise AcdcInputError(f"{flag}: {quote(value)}; give a {'whole ' if integer else ''}number {bound}".rstrip())
+    return value
+
+
+def check_port(port) -> None:
+    """A free TCP port in 1..65535 (Meshcat would otherwise serve elsewhere or fail late)."""
+    import socket
+
+    if port is None:
+        return
+    check_number("--port", port, 1, 65535, integer=True)
+    with socket.socket(socket.AF_INET, socket.SOCK_STREAM) as sock:
+        try:
+            sock.bind(("127.0.0.1", port))
+        except OSError:
+            raise AcdcInputError(f"--port: {port} is in use (or not allowed); choose another or leave it out") from None
 
 
 def _cmd_render(args) -> int:
@@ -47,11 +85,13 @@ def _cmd_render(args) -> int:
     from acdc_drake.scene.camera import camera_pose
     from acdc_drake.scene_setup import build_scene
 
+    from acdc_drake.outputs import check_output_file
+
     scenario = scenario_from_args(args)
     x, y, z, yaw_deg = _parse_pose(args.pose)
+    check_number("--pitch_deg", args.pitch_deg, -90, 90)
     out = Path(args.out)
-    if out.suffix.lower() not in (".png", ".jpg", ".jpeg"):
-        raise AcdcInputError(f"--out: {out} must end in .png or .jpg")
+    check_output_file(out, "--out", (".png", ".jpg", ".jpeg"))
     setup = build_scene(scenario)
     from acdc_drake.scene.views import check_free_position
 
@@ -72,8 +112,14 @@ def _cmd_render(args) -> int:
         image = colorize_labels(renderer.render_label(X_WC))
     out.parent.mkdir(parents=True, exist_ok=True)
     bgr = image[:, :, ::-1] if image.ndim == 3 else image
-    if not cv2.imwrite(str(out), bgr):
-        raise AcdcInputError(f"--out: could not write {out}")
+    # Written beside the target and renamed: an interrupt leaves no half image.
+    tmp = out.with_name(f".tmp_{out.stem}_{os.getpid()}{out.suffix}")
+    try:
+        if not cv2.imwrite(str(tmp), bgr):
+            raise AcdcInputError(f"--out: could not write {out}")
+        os.replace(tmp, out)
+    finally:
+        tmp.unlink(missing_ok=True)
     print(f"wrote {out}")
     return 0
 
@@ -84,14 +130,21 @@ def _cmd_show(args) -> int:
     from acdc_drake.scene.meshcat_view import publish_scene, publish_traversability, start_meshcat, write_static_html
     from acdc_drake.scene_setup import build_scene
 
+    from acdc_drake.outputs import check_output_file
+
     scenario = scenario_from_args(args)
+    check_port(args.port)
+    check_number("--seconds", args.seconds, 0, 86400)
+    out_dir = Path(scenario.output_dir)
+    html_path = Path(args.html) if args.html else None
+    if html_path is not None:
+        check_output_file(html_path, "--html", (".html", ".htm"))
     setup = build_scene(scenario)
     meshcat = start_meshcat(args.port)
     publish_scene(meshcat, setup.scene)
     if scenario.visualization.show_traversability:
         publish_traversability(meshcat, setup.tmap)
-    out_dir = Path(scenario.output_dir)
-    html = write_static_html(meshcat, Path(args.html) if args.html else out_dir / f"{setup.scene.name}_scene.html")
+    html = write_static_html(meshcat, html_path or out_dir / f"{setup.scene.name}_scene.html")
     print(f"Meshcat: {meshcat.web_url()}")
     print(f"static HTML copy: {html}")
     if args.seconds is None:
@@ -102,7 +155,7 @@ def _cmd_show(args) -> int:
         except KeyboardInterrupt:
             pass
     else:
-        time.sleep(max(0.0, args.seconds))
+        time.sleep(args.seconds)
     return 0
 
 
@@ -119,7 +172,17 @@ def _cmd_run(args) -> int:
 
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="acdc", description="Language-driven drone cinematography (ACDC) on Drake.")
+    debug = argparse.ArgumentParser(add_help=False)
+    debug.add_argument("--debug", action="store_true", help="print the traceback of an error")
+    parser.add_argument("--debug", dest="debug_top", action="store_true", help="print the traceback of an error")
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
+    add_parser = sub.add_parser
+
+    def add_with_debug(*a, **kw):
+        kw.setdefault("parents", []).append(debug)
+        return add_parser(*a, **kw)
+
+    sub.add_parser = add_with_debug
 
     p = sub.add_parser("run", help="run the pipeline on a scenario and write its outputs")
     add_scenario_arguments(p)
@@ -156,18 +219,68 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def _raise_interrupt(signum, frame):
+    raise AcdcInterrupted(signal.Signals(signum).name)
+
+
+def _register_env_secrets() -> None:
+    for name, value in os.environ.items():
+        if any(w in name.upper() for w in ("API_KEY", "TOKEN", "SECRET", "PASSWORD")) and len(value) >= 8:
+            register_secret(value)
+
+
+def _one_line(text: str, limit: int = 600) -> str:
+    text = " ".join(redact(str(text)).split())
+    return text if len(text) <= limit else text[:limit] + " ..."
+
+
 def main(argv: list[str] | None = None) -> int:
     os.environ.setdefault("HF_HUB_OFFLINE", "1")  # no model hub on our machines
+    _register_env_secrets()
+    # SIGTERM unwinds like Ctrl-C, so temporary outputs and cache entries
+    # are removed by the code that made them.
+    signal.signal(signal.SIGTERM, _raise_interrupt)
+    signal.signal(signal.SIGINT, _raise_interrupt)
     parser = build_parser()
     args = parser.parse_args(argv)
+    debug = getattr(args, "debug", False) or getattr(args, "debug_top", False)
     try:
+        from acdc_drake.outputs import sweep_stale_cache_entries
+        from acdc_drake.scene.traversability import cache_dir
+
+        sweep_stale_cache_entries(cache_dir())
         return int(args.handler(args) or 0)
     except AcdcInputError as e:
-        print(f"acdc {args.command}: error: {e}", file=sys.stderr)
+        if debug:
+            import traceback
+
+            traceback.print_exc()
+        print(f"acdc {args.command}: error: {_one_line(e)}", file=sys.stderr)
         return e.exit_code
-    except KeyboardInterrupt:
-        print(f"acdc {args.command}: interrupted", file=sys.stderr)
+    except KeyboardInterrupt as e:
+        name = getattr(e, "signal_name", "SIGINT")
+        print(f"\nacdc {args.command}: interrupted ({name}); nothing was kept of this run", file=sys.stderr)
         return 130
+    except (OSError, UnicodeError, MemoryError) as e:
+        # The file system or the machine refused (disk full, permissions, a
+        # path under a file): the user can act on it.
+        if debug:
+            import traceback
+
+            traceback.print_exc()
+        where = f" ({e.filename})" if getattr(e, "filename", None) else ""
+        kind = "out of memory" if isinstance(e, MemoryError) else type(e).__name__
+        print(f"acdc {args.command}: error: {kind}{where}: {_one_line(getattr(e, 'strerror', None) or e)}",
+              file=sys.stderr)
+        return 2
+    except Exception as e:  # a bug: one line, the traceback only with --debug
+        if debug:
+            import traceback
+
+            traceback.print_exc()
+        print(f"acdc {args.command}: internal error ({type(e).__name__}: {_one_line(e, 300)}); "
+              "this is a bug: rerun with --debug for the traceback and report it", file=sys.stderr)
+        return 1
 
 
 if __name__ == "__main__":

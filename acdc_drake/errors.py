@@ -1,10 +1,19 @@
-"""User-facing errors.
+"""User-facing errors, and keeping secrets out of what a run prints.
 
 Anything a user can fix (a bad scenario file, an unknown scene, a pose inside
-an obstacle, an infeasible request) is raised as an `AcdcInputError`.  The
-command line turns it into one line on stderr and exit code 2, never a
-traceback.  Internal bugs stay ordinary exceptions.
+an obstacle) is raised as an `AcdcInputError`: the command line turns it into
+one line on stderr and exit code 2, never a traceback.  A solver or planner
+that cannot meet its constraints raises `AcdcSolverError` (exit code 3).
+SIGINT and SIGTERM surface as `AcdcInterrupted` so that every `finally`
+cleans up (exit code 130).  Internal bugs stay ordinary exceptions (exit 1).
 """
+
+from __future__ import annotations
+
+import re
+
+# Longest piece of a user's input an error message quotes.
+MAX_QUOTED_CHARS = 200
 
 
 class AcdcInputError(Exception):
@@ -17,3 +26,55 @@ class AcdcSolverError(AcdcInputError):
     """A solver failed on a valid-looking input; the message says what to relax."""
 
     exit_code = 3
+
+
+class AcdcInterrupted(KeyboardInterrupt):
+    """SIGINT or SIGTERM arrived; raised so that cleanup code runs."""
+
+    exit_code = 130
+
+    def __init__(self, signal_name: str = "SIGINT"):
+        super().__init__(signal_name)
+        self.signal_name = signal_name
+
+
+def quote(value, limit: int = MAX_QUOTED_CHARS) -> str:
+    """repr(value), cut to `limit` characters with a note of the full length."""
+    text = repr(value)
+    if len(text) <= limit:
+        return text
+    return f"{text[:limit]}... ({len(text)} characters)"
+
+
+# ---- secrets -------------------------------------------------------------------
+_SECRETS: set[str] = set()
+# A key written inline (YAML, JSON, a header) whose value we were never told.
+_INLINE_KEY = re.compile(
+    r"""(?ix)
+    (["']?[\w.-]*(?:api[_-]?key|token|secret|password)["']?\s*[:=]\s*["']?)   # name and separator
+    ([^\s"',}\]]+)                                                            # the value
+    """
+)
+_BEARER = re.compile(r"(?i)(bearer\s+)([^\s\"',}]+)")
+REDACTED = "<redacted>"
+
+
+def register_secret(value) -> None:
+    """Remember a key's value so `redact` removes it from any text."""
+    if isinstance(value, str) and len(value.strip()) >= 4:
+        _SECRETS.add(value.strip())
+
+
+def redact(text: str) -> str:
+    """`text` without any registered secret, inline `...api_key: value` or
+    `Bearer value`."""
+    for secret in sorted(_SECRETS, key=len, reverse=True):
+        text = text.replace(secret, REDACTED)
+    text = _INLINE_KEY.sub(lambda m: m.group(1) + (REDACTED if m.group(2) != REDACTED else m.group(2)), text)
+    return _BEARER.sub(lambda m: m.group(1) + REDACTED, text)
+
+
+def is_secret_field(name: str) -> bool:
+    """Config fields whose values are keys (never written anywhere)."""
+    lowered = name.lower()
+    return any(w in lowered for w in ("api_key", "apikey", "token", "secret", "password"))

@@ -25,7 +25,7 @@ from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder, LeafSystem
 from pydrake.systems.primitives import DiscreteTimeDelay, LogVectorOutput
 
-from acdc_drake.errors import AcdcInputError
+from acdc_drake.errors import AcdcInputError, AcdcSolverError
 
 
 def _log(message: str) -> None:
@@ -275,16 +275,21 @@ def run_mission(scenario, setup, out_dir: Path, meshcat=None) -> MissionResult:
     context = simulator.get_mutable_context()
 
     try:
-        # Pull the plan through the agent: direction, refinement, planning.
+        # Pull the plan through the agent: direction (which refuses a prompt
+        # whose subjects the scan does not show, before any refinement),
+        # then refinement, then planning.
+        t1 = time.time()
+        director.GetOutputPort("initial_waypoints").Eval(director.GetMyContextFromRoot(context))
+        timings["direction"] = time.time() - t1
         t1 = time.time()
         refined = refiner.GetOutputPort("refined_waypoints").Eval(refiner.GetMyContextFromRoot(context))
-        timings["direction_and_refinement"] = time.time() - t1
+        timings["refinement"] = time.time() - t1
         t1 = time.time()
         plan = planner.GetOutputPort("plan").Eval(planner.GetMyContextFromRoot(context))
         timings["planning"] = time.time() - t1
         _log(f"plan: {plan.duration:.1f} s through {len(refined)} waypoints ({plan.status})")
         if not plan.optimal and "infeasible" in str(plan.status).lower():
-            raise AcdcInputError(f"planner: {plan.status}")
+            raise AcdcSolverError(f"planner: {plan.status}")
         duration = plan.duration + execution.settle_s
         if wind is not None:
             wind.gusts = seeded_gusts(hardware, duration)

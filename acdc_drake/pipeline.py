@@ -4,8 +4,10 @@ Stages run in paper order inside one Drake diagram (`mission.py`); this
 module sets up the scene, runs the mission and writes what a person wants to
 look at: the footage, the Meshcat replay, the map with numbered waypoints,
 the before/after views of the refinement, the plan and tracking figures and
-a summary.  A user error anywhere raises `AcdcInputError` before anything is
-reported as a result.
+a summary.  Everything is written into a temporary folder beside
+`output_dir` that replaces it only once complete (outputs.run_folder), so a
+failed or interrupted run leaves the previous run as it was.  Keys in the
+scenario are never written: the summary holds them redacted.
 """
 
 from __future__ import annotations
@@ -18,6 +20,7 @@ from pathlib import Path
 
 import numpy as np
 
+from acdc_drake.errors import REDACTED, is_secret_field, redact
 from acdc_drake.scenario import Scenario
 
 
@@ -28,16 +31,37 @@ class RunOutputs:
 
 
 def _log(message: str) -> None:
-    print(f"[acdc] {message}", file=sys.stderr, flush=True)
+    print(f"[acdc] {redact(message)}", file=sys.stderr, flush=True)
+
+
+def redacted_dict(data):
+    """A copy of asdict(...) data with every key's value replaced."""
+    if isinstance(data, dict):
+        return {k: (REDACTED if is_secret_field(str(k)) and v else redacted_dict(v)) for k, v in data.items()}
+    if isinstance(data, list):
+        return [redacted_dict(v) for v in data]
+    if isinstance(data, str):
+        return redact(data)
+    return data
 
 
 def run(scenario: Scenario, serve_meshcat: bool = True) -> RunOutputs:
+    """Run the mission; the outputs appear in `scenario.output_dir` all at
+    once when it succeeds, and nothing of it appears when it does not."""
+    from acdc_drake.outputs import final_path, run_folder
+
+    final = Path(scenario.output_dir)
+    with run_folder(final) as staged:
+        out = _run_into(scenario, staged, serve_meshcat)
+    return RunOutputs(final, {k: final_path(v, staged, final.absolute()) for k, v in out.files.items()})
+
+
+def _run_into(scenario: Scenario, staged: Path, serve_meshcat: bool) -> RunOutputs:
     from acdc_drake.mission import run_mission
     from acdc_drake.scene.figures import save_topdown_map
     from acdc_drake.scene_setup import build_scene
 
-    out = RunOutputs(Path(scenario.output_dir))
-    out.output_dir.mkdir(parents=True, exist_ok=True)
+    out = RunOutputs(staged)
     t0 = time.time()
     _log(f"scene {scenario.scene!r}: generating and computing the traversability map")
     setup = build_scene(scenario)
@@ -64,10 +88,12 @@ def run(scenario: Scenario, serve_meshcat: bool = True) -> RunOutputs:
         from acdc_drake.scene.meshcat_view import write_static_html
 
         out.files["meshcat_html"] = write_static_html(meshcat, out.output_dir / "meshcat.html")
-    summary = _summary(scenario, setup, result, samples, time.time() - t0, out.files)
-    path = out.output_dir / "summary.json"
+    from acdc_drake.outputs import final_path
+
+    out.files["summary"] = path = out.output_dir / "summary.json"
+    final_files = {k: final_path(v, staged, Path(scenario.output_dir).absolute()) for k, v in out.files.items()}
+    summary = _summary(scenario, setup, result, samples, time.time() - t0, final_files)
     path.write_text(json.dumps(summary, indent=2))
-    out.files["summary"] = path
     return out
 
 
@@ -113,9 +139,9 @@ def _summary(scenario, setup, result, samples: dict, seconds: float, files: dict
                 "yaw_deg": round(float(np.degrees(w.yaw)), 1)}
 
     return {
-        "scenario": asdict(scenario),
+        "scenario": redacted_dict(asdict(scenario)),
         "scene": {"name": setup.scene.name, "seed": setup.scene.seed},
-        "environment": result.environment_text,
+        "environment": redact(result.environment_text),
         "initial_waypoints": [wp(w) for w in result.initial_waypoints],
         "refined_waypoints": [wp(w) for w in result.refined_waypoints],
         "plan": {"duration_s": round(result.plan.duration, 3), "status": result.plan.status,

@@ -5,12 +5,13 @@ to partial `Scenario` data; `load_scenario` starts from the dataclass
 defaults, applies the named scenario from the file, then applies
 `--scenario_text` overrides, all through `yaml_load_typed`.  Before Drake
 parses anything we walk the YAML against the schema ourselves, so that an
-unknown key or a wrong type is reported with its full dotted path.
+unknown key or a wrong type is reported with its full dotted path; numbers
+are read as YAML 1.2 and Drake read them (`1e-3` is a float) and a key
+given twice is refused.  Then one pass checks every value (validation.py).
 """
 
-
-
 import dataclasses
+import re
 import typing
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -20,7 +21,7 @@ from pydrake.common.yaml import yaml_load_typed
 
 from acdc_drake.control.config import ControllerConfig, HardwareConfig
 from acdc_drake.director.config import DirectorConfig
-from acdc_drake.errors import AcdcInputError
+from acdc_drake.errors import AcdcInputError, is_secret_field, quote, register_secret
 from acdc_drake.perception.config import PerceptionConfig
 from acdc_drake.planning.config import PlannerConfig
 from acdc_drake.reconstruction.config import ReconstructionConfig
@@ -106,6 +107,90 @@ class Scenario:
     visualization: VisualizationConfig = field(default_factory=VisualizationConfig)
 
 
+# ---- YAML as Drake reads it ----------------------------------------------------
+class _ScenarioYamlLoader(yaml.SafeLoader):
+    """PyYAML's safe loader with YAML 1.2 floats (`1e-3` is a number, as in
+    Drake's loader; YAML 1.1 wants `1.0e-3`) and duplicate keys refused."""
+
+
+_FLOAT_12 = re.compile(
+    r"""^(?:[-+]?(?:\.[0-9]+|[0-9]+(?:\.[0-9]*)?)(?:[eE][-+]?[0-9]+)?
+    |[-+]?\.(?:inf|Inf|INF)
+    |\.(?:nan|NaN|NAN))$""",
+    re.X,
+)
+_INT_12 = re.compile(r"^[-+]?[0-9]+$")
+_ScenarioYamlLoader.yaml_implicit_resolvers = {
+    k: [(tag, rx) for tag, rx in v if tag != "tag:yaml.org,2002:float"]
+    for k, v in yaml.SafeLoader.yaml_implicit_resolvers.items()
+}
+_ScenarioYamlLoader.add_implicit_resolver("tag:yaml.org,2002:float", _FLOAT_12, list("-+0123456789."))
+
+
+def _construct_float(loader, node):
+    text = loader.construct_scalar(node)
+    if _INT_12.match(text):
+        return int(text)
+    return yaml.SafeLoader.construct_yaml_float(loader, node)
+
+
+def _construct_mapping(loader, node, deep=False):
+    loader.flatten_mapping(node)
+    seen = {}
+    for key_node, _ in node.value:
+        key = loader.construct_object(key_node, deep=deep)
+        try:
+            hash(key)
+        except TypeError:
+            raise yaml.constructor.ConstructorError(
+                None, None, "a mapping key must be a plain value", key_node.start_mark) from None
+        if key in seen:
+            raise yaml.constructor.ConstructorError(
+                None, None, f"duplicate key {quote(key)} (first at line {seen[key] + 1})", key_node.start_mark)
+        seen[key] = key_node.start_mark.line
+    return yaml.SafeLoader.construct_mapping(loader, node, deep=deep)
+
+
+_ScenarioYamlLoader.add_constructor("tag:yaml.org,2002:float", _construct_float)
+_ScenarioYamlLoader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG, _construct_mapping)
+
+
+def parse_yaml(text: str, where: str):
+    """YAML text -> plain data, or one AcdcInputError naming `where`, the
+    line and column.  Tags such as !!python/object are refused (safe
+    loader)."""
+    try:
+        return yaml.load(text, Loader=_ScenarioYamlLoader)
+    except yaml.YAMLError as e:
+        mark = getattr(e, "problem_mark", None)
+        at = f" at line {mark.line + 1}, column {mark.column + 1}" if mark else ""
+        problem = getattr(e, "problem", None) or str(e)
+        raise AcdcInputError(f"{where}: malformed YAML{at}: {quote(problem)[1:-1]}") from None
+    except RecursionError:
+        raise AcdcInputError(f"{where}: YAML nested too deeply") from None
+
+
+def read_text_file(path: Path, what: str) -> str:
+    """A UTF-8 text file's contents, or an AcdcInputError naming `what`."""
+    path = Path(path)
+    if not path.is_file():
+        raise AcdcInputError(f"{what}: {quote(str(path))} does not exist or is not a file")
+    try:
+        data = path.read_bytes()
+    except OSError as e:
+        raise AcdcInputError(f"{what}: cannot read {path}: {e.strerror}") from None
+    if len(data) > 10_000_000:
+        raise AcdcInputError(f"{what}: {path} is {len(data)} bytes; a text input this large is not one of ours")
+    try:
+        return data.decode("utf-8")
+    except UnicodeDecodeError as e:
+        raise AcdcInputError(f"{what}: {path} is not UTF-8 text (byte {e.start}); save it as UTF-8") from None
+
+
+def load_yaml_file(path: Path, what: str):
+    return parse_yaml(read_text_file(path, what), f"{what} {path}")
+
+
 # ---- schema check ------------------------------------------------------------
 def _type_name(tp) -> str:
     return getattr(tp, "__name__", None) or str(tp).replace("typing.", "")
@@ -117,37 +202,38 @@ def _check(value, tp, path: str) -> None:
     args = typing.get_args(tp)
     if dataclasses.is_dataclass(tp):
         if not isinstance(value, dict):
-            raise AcdcInputError(f"{path or 'scenario'}: expected a mapping of {tp.__name__} fields, got {value!r}")
+            raise AcdcInputError(f"{path or 'scenario'}: expected a mapping of {tp.__name__} fields, got {quote(value)}")
         hints = typing.get_type_hints(tp)
         known = [f.name for f in dataclasses.fields(tp)]
         for key, sub in value.items():
             sub_path = f"{path}.{key}" if path else str(key)
             if key not in known:
-                raise AcdcInputError(f"unknown key {sub_path!r}; known keys here: {', '.join(known)}")
+                raise AcdcInputError(f"unknown key {quote(sub_path)}; known keys here: {', '.join(known)}")
             _check(sub, hints[key], sub_path)
         return
     if origin is typing.Union:
         if value is None and type(None) in args:
             return
+        options = [a for a in args if a is not type(None)]
         errors = []
-        for option in args:
-            if option is type(None):
-                continue
+        for option in options:
             try:
                 _check(value, option, path)
                 return
             except AcdcInputError as e:
-                errors.append(str(e))
-        raise errors[0] if len(errors) == 1 else AcdcInputError(f"{path}: {value!r} fits none of {_type_name(tp)}")
+                errors.append(e)
+        if len(errors) == 1:
+            raise errors[0]
+        raise AcdcInputError(f"{path}: {quote(value)} fits none of {_type_name(tp)}")
     if origin in (list, typing.List):
         if not isinstance(value, list):
-            raise AcdcInputError(f"{path}: expected a list, got {value!r}")
+            raise AcdcInputError(f"{path}: expected a list, got {quote(value)}")
         for i, item in enumerate(value):
             _check(item, args[0] if args else typing.Any, f"{path}[{i}]")
         return
     if origin in (dict, typing.Dict):
         if not isinstance(value, dict):
-            raise AcdcInputError(f"{path}: expected a mapping, got {value!r}")
+            raise AcdcInputError(f"{path}: expected a mapping, got {quote(value)}")
         for k, item in value.items():
             _check(item, args[1] if args else typing.Any, f"{path}.{k}")
         return
@@ -164,16 +250,7 @@ def _check(value, tp, path: str) -> None:
     else:
         ok = True  # types Drake checks itself
     if not ok:
-        raise AcdcInputError(f"{path}: expected {_type_name(tp)}, got {value!r} ({type(value).__name__})")
-
-
-def _parse_yaml(text: str, where: str):
-    try:
-        return yaml.safe_load(text)
-    except yaml.YAMLError as e:
-        mark = getattr(e, "problem_mark", None)
-        at = f" at line {mark.line + 1}, column {mark.column + 1}" if mark else ""
-        raise AcdcInputError(f"{where}: malformed YAML{at}: {getattr(e, 'problem', e)}") from None
+        raise AcdcInputError(f"{path}: expected {_type_name(tp)}, got {quote(value)} ({type(value).__name__})")
 
 
 def _apply(data, defaults: Scenario, where: str) -> Scenario:
@@ -186,67 +263,71 @@ def _apply(data, defaults: Scenario, where: str) -> Scenario:
     try:
         return yaml_load_typed(schema=Scenario, data=yaml.safe_dump(data), defaults=defaults)
     except Exception as e:  # Drake's own checks, should our walk miss one
-        raise AcdcInputError(f"{where}: {e}") from None
+        raise AcdcInputError(f"{where}: {quote(str(e))[1:-1]}") from None
+
+
+def _register_secrets(scenario: Scenario) -> None:
+    """Every key the scenario holds is redacted from what the run prints."""
+
+    def walk(obj):
+        for f in dataclasses.fields(obj):
+            v = getattr(obj, f.name)
+            if dataclasses.is_dataclass(v):
+                walk(v)
+            elif is_secret_field(f.name):
+                register_secret(v)
+
+    walk(scenario)
 
 
 def validate_scenario(scenario: Scenario) -> Scenario:
-    """Value checks that the type system cannot express."""
-    from acdc_drake.scene import SCENE_KINDS
+    """Every field's range, finiteness and choices, and the rules between
+    fields (acdc_drake/validation.py), before any work."""
+    from acdc_drake.validation import validate_scenario_values
 
-    if scenario.scene not in SCENE_KINDS:
-        raise AcdcInputError(f"scene: unknown scene {scenario.scene!r}; choose one of {', '.join(SCENE_KINDS)}")
-    if not scenario.prompt.strip():
-        raise AcdcInputError("prompt: is empty; describe the video you want, e.g. 'a tour of the kitchen'")
+    _register_secrets(scenario)
+    validate_scenario_values(scenario)
     if scenario.director.backend == "offline":
         # Before hours of scanning and reconstruction, not after.
         from acdc_drake.director.director import check_prompt_is_understood
 
         check_prompt_is_understood(scenario.prompt)
-    if not (0.02 <= scenario.scene_config.voxel_size_m <= 0.5):
-        raise AcdcInputError(
-            f"scene_config.voxel_size_m: {scenario.scene_config.voxel_size_m} is outside [0.02, 0.5] m"
-        )
-    r = scenario.render
-    if not (16 <= r.width <= 4096 and 16 <= r.height <= 4096):
-        raise AcdcInputError(f"render: image size {r.width}x{r.height} is outside 16..4096 pixels")
-    if not (10.0 <= r.fov_x_deg <= 170.0):
-        raise AcdcInputError(f"render.fov_x_deg: {r.fov_x_deg} is outside [10, 170] degrees")
     return scenario
 
 
 def load_scenario(
     filename=None,
     scenario_name=None,
-    scenario_text: str = "{}",
+    scenario_text="{}",
 ) -> Scenario:
-    """Defaults, then `scenario_name` from `filename`, then `scenario_text`."""
+    """Defaults, then `scenario_name` from `filename`, then `scenario_text`
+    (a string, or a list of strings applied in the order given)."""
     result = Scenario()
     if filename is not None:
         path = Path(filename)
-        if not path.is_file():
-            raise AcdcInputError(f"--scenario_file: {path} does not exist or is not a file")
-        try:
-            text = path.read_text()
-        except OSError as e:
-            raise AcdcInputError(f"--scenario_file: cannot read {path}: {e.strerror}") from None
-        data = _parse_yaml(text, str(path))
+        data = load_yaml_file(path, "--scenario_file")
         if not isinstance(data, dict) or not data:
-            raise AcdcInputError(f"{path}: expected a mapping from scenario names to scenarios")
+            raise AcdcInputError(f"--scenario_file {path}: expected a mapping from scenario names to scenarios")
         if scenario_name is None:
             if len(data) != 1:
                 raise AcdcInputError(
-                    f"{path} holds several scenarios ({', '.join(map(str, data))}); choose one with --scenario_name"
+                    f"{path} holds several scenarios ({quote(', '.join(map(str, data)))[1:-1]}); "
+                    "choose one with --scenario_name"
                 )
             scenario_name = next(iter(data))
         if scenario_name not in data:
             raise AcdcInputError(
-                f"--scenario_name: {path} has no scenario {scenario_name!r}; it has {', '.join(map(str, data))}"
+                f"--scenario_name: {path} has no scenario {quote(scenario_name)}; "
+                f"it has {quote(', '.join(map(str, data)))[1:-1]}"
             )
         result = _apply(data[scenario_name], result, f"{path} [{scenario_name}]")
-    overrides = _parse_yaml(scenario_text or "{}", "--scenario_text")
-    if overrides is not None and not isinstance(overrides, dict):
-        raise AcdcInputError(f"--scenario_text: expected a YAML mapping such as '{{scene: restaurant}}', got {scenario_text!r}")
-    result = _apply(overrides, result, "--scenario_text")
+    texts = [scenario_text] if isinstance(scenario_text, str) or scenario_text is None else list(scenario_text)
+    for i, text in enumerate(texts):
+        where = "--scenario_text" if len(texts) == 1 else f"--scenario_text #{i + 1}"
+        overrides = parse_yaml(text or "{}", where)
+        if overrides is not None and not isinstance(overrides, dict):
+            raise AcdcInputError(f"{where}: expected a YAML mapping such as '{{scene: restaurant}}', got {quote(text)}")
+        result = _apply(overrides, result, where)
     return validate_scenario(result)
 
 
@@ -261,7 +342,9 @@ def add_scenario_arguments(parser) -> None:
         "--scenario_name", default=None, help="scenario to use from the file (default: 'default' or the only one)"
     )
     parser.add_argument(
-        "--scenario_text", default="{}", help="YAML overrides applied last, e.g. '{scene: restaurant}'"
+        "--scenario_text", action="append", default=None,
+        help="YAML overrides applied last, e.g. '{scene: restaurant}'; may be given more than once, "
+        "applied in order (a later value of the same field wins)",
     )
 
 
@@ -269,4 +352,4 @@ def scenario_from_args(args) -> Scenario:
     name = args.scenario_name
     if name is None and Path(args.scenario_file).resolve() == DEFAULT_SCENARIO_FILE.resolve():
         name = DEFAULT_SCENARIO_NAME
-    return load_scenario(args.scenario_file, name, args.scenario_text)
+    return load_scenario(args.scenario_file, name, args.scenario_text or ["{}"])

@@ -84,4 +84,4 @@ def test_console_entry_point_runs_as_module():
         capture_output=True, text=True, cwd=REPO, timeout=120,
     )
     assert proc.returncode == 2
-    assert "render: image size -5x480" in proc.stderr and "Traceback" not in proc.stderr
+    assert "render.width: -5" in proc.stderr and "Traceback" not in proc.stderr

@@ -38,7 +38,9 @@ def atomic_entry(final: Path):
     any exception it is deleted and `final` is left untouched."""
     final = Path(final)
     final.parent.mkdir(parents=True, exist_ok=True)
-    tmp = final.parent / f".tmp_{final.name}_{uuid.uuid4().hex[:8]}"
+    # The owner pid in the name lets a later run remove the entry of a
+    # process that was killed before it could (outputs.sweep_stale_cache_entries).
+    tmp = final.parent / f".tmp_{final.name}_{os.getpid()}_{uuid.uuid4().hex[:8]}"
     tmp.mkdir()
     try:
         yield tmp
