@@ -39,8 +39,9 @@ class AcdcInterrupted(KeyboardInterrupt):
 
 
 def quote(value, limit: int = MAX_QUOTED_CHARS) -> str:
-    """repr(value), cut to `limit` characters with a note of the full length."""
-    text = repr(value)
+    """repr(value), keys written inline redacted, cut to `limit` characters
+    with a note of the full length."""
+    text = redact(repr(value), inline=True)
     if len(text) <= limit:
         return text
     return f"{text[:limit]}... ({len(text)} characters)"
@@ -65,12 +66,14 @@ def register_secret(value) -> None:
         _SECRETS.add(value.strip())
 
 
-def redact(text: str) -> str:
-    """`text` without any registered secret, inline `...api_key: value` or
-    `Bearer value`."""
+def redact(text: str, inline: bool = False) -> str:
+    """`text` without any registered secret or `Bearer value`; with
+    `inline` (a user's own text) also without the value of any
+    `...api_key: value`."""
     for secret in sorted(_SECRETS, key=len, reverse=True):
         text = text.replace(secret, REDACTED)
-    text = _INLINE_KEY.sub(lambda m: m.group(1) + (REDACTED if m.group(2) != REDACTED else m.group(2)), text)
+    if inline:
+        text = _INLINE_KEY.sub(lambda m: m.group(1) + REDACTED, text)
     return _BEARER.sub(lambda m: m.group(1) + REDACTED, text)
 
 

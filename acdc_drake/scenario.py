@@ -208,7 +208,8 @@ def _check(value, tp, path: str) -> None:
         for key, sub in value.items():
             sub_path = f"{path}.{key}" if path else str(key)
             if key not in known:
-                raise AcdcInputError(f"unknown key {quote(sub_path)}; known keys here: {', '.join(known)}")
+                hint = " (YAML needs a space after the colon: 'key: value')" if ":" in str(key) else ""
+                raise AcdcInputError(f"unknown key {quote(sub_path)}{hint}; known keys here: {', '.join(known)}")
             _check(sub, hints[key], sub_path)
         return
     if origin is typing.Union:
@@ -250,7 +251,8 @@ def _check(value, tp, path: str) -> None:
     else:
         ok = True  # types Drake checks itself
     if not ok:
-        raise AcdcInputError(f"{path}: expected {_type_name(tp)}, got {quote(value)} ({type(value).__name__})")
+        shown = "a value (not shown: it is a key)" if is_secret_field(path) else quote(value)
+        raise AcdcInputError(f"{path}: expected {_type_name(tp)}, got {shown} ({type(value).__name__})")
 
 
 def _apply(data, defaults: Scenario, where: str) -> Scenario:

@@ -15,11 +15,10 @@ from __future__ import annotations
 
 import dataclasses
 import math
-import typing
 from dataclasses import dataclass
 from pathlib import Path
 
-from acdc_drake.errors import AcdcInputError, quote
+from acdc_drake.errors import AcdcInputError, is_secret_field, quote
 
 # The embedded scenes' narrowest doors are 1.0 m wide (scene/generator.py),
 # so a path through every room keeps at most 0.5 m from both jambs.
@@ -310,7 +309,8 @@ def generic_rule(name: str, default) -> Range:
 
 
 def _fail(path: str, value, what: str) -> None:
-    raise AcdcInputError(f"{path}: {quote(value)} {what}")
+    shown = "the value (not shown: it is a key)" if is_secret_field(path) else quote(value)
+    raise AcdcInputError(f"{path}: {shown} {what}")
 
 
 def _check_number(path: str, value, rule: Range) -> None:
@@ -326,7 +326,8 @@ def _check_number(path: str, value, rule: Range) -> None:
 def _check_string(path: str, value: str, rule) -> None:
     limit = MAX_PROMPT_CHARS if path == "prompt" else MAX_STRING_CHARS
     if len(value) > limit:
-        raise AcdcInputError(f"{path}: {len(value)} characters is too long (at most {limit}): {quote(value)}")
+        shown = "" if is_secret_field(path) else f": {quote(value)}"
+        raise AcdcInputError(f"{path}: {len(value)} characters is too long (at most {limit}){shown}")
     if any(ord(c) < 32 and c not in "\t\n\r" for c in value):
         _fail(path, value, "holds control characters; write plain text")
     if isinstance(rule, Choice) and value not in rule.options:
@@ -334,17 +335,23 @@ def _check_string(path: str, value: str, rule) -> None:
         raise AcdcInputError(f"{path}: unknown {name} {quote(value)}; choose one of {', '.join(rule.options)}")
 
 
-def _walk(obj, path: str) -> None:
-    hints = typing.get_type_hints(type(obj))
+def check_fields(obj, path: str = "", rules: dict | None = None) -> None:
+    """Check every field of dataclass `obj` (recursively) against `rules`
+    (dotted path -> Range or Choice; RULES by default) or the generic rule
+    of its name."""
+    _walk(obj, path, RULES if rules is None else rules)
+
+
+def _walk(obj, path: str, rules: dict) -> None:
     for f in dataclasses.fields(obj):
         value = getattr(obj, f.name)
         sub = f"{path}.{f.name}" if path else f.name
         if dataclasses.is_dataclass(value):
-            _walk(value, sub)
+            _walk(value, sub, rules)
             continue
         default = f.default if f.default is not dataclasses.MISSING else (
             f.default_factory() if f.default_factory is not dataclasses.MISSING else None)
-        rule = RULES.get(sub)
+        rule = rules.get(sub)
         if value is None:
             continue  # Optional fields; their type was checked when loading
         if isinstance(value, bool):
@@ -413,7 +420,7 @@ def validate_scenario_values(scenario) -> None:
     _check_string("scene", scenario.scene, scene_rule)
     if not scenario.prompt.strip():
         raise AcdcInputError("prompt: is empty; describe the video you want, e.g. 'a tour of the kitchen'")
-    _walk(scenario, "")
+    check_fields(scenario)
     _check_output_dir(scenario.output_dir)
 
     # Cross-field rules.

@@ -26,12 +26,14 @@ def _cmd_fly(args) -> int:
     from acdc_drake.control.flight import fly, tracking_metrics
     from acdc_drake.control.reference import ReferencePath
     from acdc_drake.control.vehicle import load_vehicle
+    from acdc_drake.outputs import check_output_folder, staged_files
     from acdc_drake.scenario import scenario_from_args
 
     scenario = scenario_from_args(args)
     config = scenario.control
     vehicle = load_vehicle(args.vehicle or config.vehicle.vehicle)
     out_dir = Path(args.out_dir or Path(scenario.output_dir) / "flight")
+    check_output_folder(out_dir, "--out_dir")
     scene = None
     if args.trajectory == "scene_orbit" or args.video or args.in_scene:
         from acdc_drake.scene import load_scene
@@ -50,30 +52,35 @@ def _cmd_fly(args) -> int:
         # The controller on the rig knows the rig's nominal latency.
         rig_config = dataclasses.replace(config, latency_compensation_s=hardware.latency_s)
         flights.append(fly(path, vehicle, rig_config, hardware, label="hardware"))
-    out_dir.mkdir(parents=True, exist_ok=True)
-    metrics = {f.label: tracking_metrics(f, scene) for f in flights}
-    metrics["trajectory"] = named.description
-    (out_dir / "flight_metrics.json").write_text(json.dumps(metrics, indent=2, default=float))
-    fig = plot_flights(flights, out_dir / "flight.png", named.description)
-    print(f"wrote {out_dir / 'flight_metrics.json'} and {fig}")
+    with staged_files(out_dir) as staged:
+        metrics = {f.label: tracking_metrics(f, scene) for f in flights}
+        metrics["trajectory"] = named.description
+        (staged / "flight_metrics.json").write_text(json.dumps(metrics, indent=2, default=float))
+        plot_flights(flights, staged / "flight.png", named.description)
+        flown = flights[-1]
+        notes = []
+        if args.video:
+            from acdc_drake.control.footage import write_onboard_video
+            from acdc_drake.scene.camera import CameraIntrinsics
+
+            r = scenario.render
+            info = write_onboard_video(flown, scene, staged / "onboard.mp4", 30.0,
+                                       CameraIntrinsics(r.width, r.height, r.fov_x_deg))
+            notes.append(f"wrote {out_dir / 'onboard.mp4'} ({info['frames']} frames)")
+        if args.html:
+            from acdc_drake.control.visual import record_flight_html
+
+            record_flight_html(flown, staged / "flight.html",
+                               scene if args.in_scene or args.trajectory == "scene_orbit" else None,
+                               extra_flights=flights[:-1])
+            notes.append(f"wrote {out_dir / 'flight.html'}")
+    print(f"wrote {out_dir / 'flight_metrics.json'} and {out_dir / 'flight.png'}")
     for label, m in metrics.items():
         if isinstance(m, dict):
             print(f"  {label}: rmse {100 * m['rmse_m']:.2f} cm, max {100 * m['max_err_m']:.2f} cm, "
                   f"collisions {m['collisions']}, fallback {m['fallback_engaged']}")
-    flown = flights[-1]
-    if args.video:
-        from acdc_drake.control.footage import write_onboard_video
-        from acdc_drake.scene.camera import CameraIntrinsics
-
-        r = scenario.render
-        info = write_onboard_video(flown, scene, out_dir / "onboard.mp4", 30.0, CameraIntrinsics(r.width, r.height, r.fov_x_deg))
-        print(f"wrote {info['path']} ({info['frames']} frames)")
-    if args.html:
-        from acdc_drake.control.visual import record_flight_html
-
-        html = record_flight_html(flown, out_dir / "flight.html", scene if args.in_scene or args.trajectory == "scene_orbit" else None,
-                                  extra_flights=flights[:-1])
-        print(f"wrote {html}")
+    for note in notes:
+        print(note)
     return 0
 
 

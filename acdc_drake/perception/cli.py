@@ -10,24 +10,80 @@ from acdc_drake.errors import AcdcInputError
 REPO_ROOT = Path(__file__).resolve().parents[2]
 
 
-def _cmd_train_encoder(args) -> int:
+def _load_training_config(args):
+    """Defaults, then --config, then --config_text, type-checked field by
+    field and range-checked before any rendering."""
+    import yaml
     from pydrake.common.yaml import yaml_load_typed
 
+    from acdc_drake.errors import quote
     from acdc_drake.perception.config import EncoderTrainingConfig
-    from acdc_drake.perception.train import train_heads
+    from acdc_drake.scenario import _check, load_yaml_file, parse_yaml
+    from acdc_drake.validation import check_fields
 
     cfg = EncoderTrainingConfig()
+    sources = []
     if args.config:
-        try:
-            cfg = yaml_load_typed(schema=EncoderTrainingConfig, filename=args.config, defaults=cfg)
-        except Exception as exc:  # noqa: BLE001 - yaml errors name the field
-            raise AcdcInputError(f"--config {args.config}: {exc}")
+        sources.append(("--config " + args.config, load_yaml_file(Path(args.config), "--config")))
     if args.config_text:
+        sources.append(("--config_text", parse_yaml(args.config_text, "--config_text")))
+    for where, data in sources:
+        if data is None:
+            continue
         try:
-            cfg = yaml_load_typed(schema=EncoderTrainingConfig, data=args.config_text, defaults=cfg)
-        except Exception as exc:  # noqa: BLE001
-            raise AcdcInputError(f"--config_text: {exc}")
-    metrics = train_heads(cfg, Path(args.out_dir), tower_dtype=args.tower_dtype, num_threads=args.threads)
+            _check(data, EncoderTrainingConfig, "")
+            cfg = yaml_load_typed(schema=EncoderTrainingConfig, data=yaml.safe_dump(data), defaults=cfg)
+        except AcdcInputError as e:
+            raise AcdcInputError(f"{where}: {e}") from None
+        except Exception as e:  # Drake's own checks, should ours miss one
+            raise AcdcInputError(f"{where}: {quote(str(e))[1:-1]}") from None
+    check_fields(cfg, "", _training_rules())
+    if cfg.height_min_m > cfg.height_max_m:
+        raise AcdcInputError(f"height_min_m ({cfg.height_min_m:g}) must be at most height_max_m ({cfg.height_max_m:g})")
+    from acdc_drake.scene import SCENE_KINDS
+
+    for i, kind in enumerate(cfg.scene_kinds):
+        if kind not in SCENE_KINDS:
+            raise AcdcInputError(f"scene_kinds[{i}]: unknown scene {quote(kind)}; choose from {', '.join(SCENE_KINDS)}")
+    return cfg
+
+
+def _training_rules():
+    from acdc_drake.validation import COUNT, PIXELS, SEED, Range, between, gt
+
+    return {
+        "scene_kinds": Range(nonempty=True),
+        "scene_seeds": Range(0, 999, nonempty=True, why="seeds >= 1000 are held-out scenes"),
+        "views_per_scene": between(1, 100000),
+        "render_width": PIXELS,
+        "render_height": PIXELS,
+        "height_min_m": between(0.1, 5, unit="m"),
+        "height_max_m": between(0.1, 5, unit="m"),
+        "min_clearance_m": between(0, 2, unit="m"),
+        "pitch_std_deg": between(0, 45, unit="deg"),
+        "embed_dim": between(1, 8192),
+        "hidden_dim": between(1, 8192),
+        "epochs": between(1, 10000),
+        "batch_size": COUNT,
+        "learning_rate": gt(0, 10),
+        "weight_decay": between(0, 10),
+        "initial_temperature": gt(0, 10),
+        "validation_fraction": Range(0, 1, hi_open=True),
+        "seed": SEED,
+    }
+
+
+def _cmd_train_encoder(args) -> int:
+    from acdc_drake.cli import check_number
+    from acdc_drake.outputs import check_output_folder, staged_files
+    from acdc_drake.perception.train import train_heads
+
+    cfg = _load_training_config(args)
+    check_number("--threads", args.threads, 1, 256, integer=True)
+    out_dir = Path(args.out_dir)
+    check_output_folder(out_dir, "--out_dir")
+    with staged_files(out_dir) as staged:
+        metrics = train_heads(cfg, staged, tower_dtype=args.tower_dtype, num_threads=args.threads)
     for key in sorted(k for k in metrics if k.startswith("validation_recall")):
         print(f"{key}: {metrics[key]:.3f}")
     return 0
@@ -43,13 +99,17 @@ def _cmd_heatmap(args) -> int:
     from acdc_drake.scenario import scenario_from_args
     from acdc_drake.scene_setup import build_scene
 
+    from acdc_drake.errors import quote
+    from acdc_drake.outputs import check_output_file
+
     if not args.description.strip():
         raise AcdcInputError("--description: give a non-empty description such as 'a television on the wall'")
-    if args.frames < 1:
-        raise AcdcInputError(f"--frames: {args.frames}; render at least one frame")
+    if len(args.description) > 500:
+        raise AcdcInputError(f"--description: {len(args.description)} characters; at most 500: {quote(args.description)}")
+    if not 1 <= args.frames <= 5000:
+        raise AcdcInputError(f"--frames: {args.frames}; render 1 to 5000 frames")
     out = Path(args.out)
-    if out.suffix.lower() != ".png":
-        raise AcdcInputError(f"--out: {out} must end in .png")
+    check_output_file(out, "--out", (".png",))
     scenario = scenario_from_args(args)
     setup = build_scene(scenario)
     r = scenario.render

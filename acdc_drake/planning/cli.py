@@ -13,41 +13,71 @@ REPO_ROOT = Path(__file__).resolve().parents[2]
 TOGT_DIR = REPO_ROOT / ".." / "shared" / "benchmarks" / "togt"
 
 
+def _finite(value, what: str) -> float:
+    if isinstance(value, bool):
+        raise TypeError(f"{what} must be a number, got {value!r}")
+    v = float(value)
+    if not math.isfinite(v):
+        raise ValueError(f"{what} must be finite, got {value!r}")
+    return v
+
+
 def _read_waypoints(path: Path):
-    import yaml
-
+    from acdc_drake.errors import quote
     from acdc_drake.planning.waypoint import Waypoint
+    from acdc_drake.scenario import load_yaml_file
 
-    if not path.is_file():
-        raise AcdcInputError(f"--waypoints: no file {path}")
-    data = yaml.safe_load(path.read_text())
+    data = load_yaml_file(path, "--waypoints")
     items = data.get("waypoints") if isinstance(data, dict) else data
     if not isinstance(items, list) or not items:
         raise AcdcInputError(f"--waypoints {path}: expected a list of {{position: [x, y, z], yaw_deg: ...}}")
+    if len(items) > 200:
+        raise AcdcInputError(f"--waypoints {path}: {len(items)} waypoints; at most 200")
     out = []
     for k, item in enumerate(items):
         try:
-            pos = [float(v) for v in item["position"]]
-            if len(pos) != 3:
-                raise ValueError("position needs three numbers")
-            out.append(Waypoint(np.array(pos), math.radians(float(item.get("yaw_deg", 0.0))),
-                                str(item.get("description", "")), item.get("tolerance_m")))
+            if not isinstance(item, dict):
+                raise TypeError(f"expected a mapping, got {quote(item)}")
+            unknown = set(item) - {"position", "yaw_deg", "description", "tolerance_m"}
+            if unknown:
+                raise KeyError(f"unknown key {quote(sorted(map(str, unknown))[0])}")
+            if not isinstance(item["position"], list) or len(item["position"]) != 3:
+                raise ValueError("position needs a list of three numbers")
+            pos = [_finite(v, "position") for v in item["position"]]
+            if any(abs(v) > 1000 for v in pos):
+                raise ValueError(f"position {pos} is far outside any building")
+            yaw_deg = _finite(item.get("yaw_deg", 0.0), "yaw_deg")
+            tol = item.get("tolerance_m")
+            if tol is not None:
+                tol = _finite(tol, "tolerance_m")
+                if not 0 <= tol <= 2:
+                    raise ValueError(f"tolerance_m must be in [0, 2] m, got {tol:g}")
+            description = item.get("description", "")
+            if not isinstance(description, str) or len(description) > 500:
+                raise ValueError("description must be text of at most 500 characters")
+            out.append(Waypoint(np.array(pos), math.radians(yaw_deg), description, tol))
         except (KeyError, TypeError, ValueError) as exc:
-            raise AcdcInputError(f"--waypoints {path}: entry {k} is malformed ({exc}); "
+            raise AcdcInputError(f"--waypoints {path}: entry {k} is malformed ({quote(str(exc))[1:-1]}); "
                                  "write {position: [x, y, z], yaw_deg: 90, description: '...'}") from None
     return out
 
 
 def _write_outputs(plan, out_dir: Path, name: str, scene=None) -> None:
+    from acdc_drake.errors import AcdcSolverError
+    from acdc_drake.outputs import staged_files
     from acdc_drake.planning.export import write_csv, write_json
     from acdc_drake.planning.figures import plot_plan
 
     samples = plan.samples(1000.0)
-    out_dir.mkdir(parents=True, exist_ok=True)
-    csv = write_csv(out_dir / f"{name}.csv", samples)
-    js = write_json(out_dir / f"{name}.json", plan.position, plan.yaw, plan.model, plan.chart,
-                    extra={"pass_times": plan.pass_times.tolist()})
-    png = plot_plan(plan, samples, out_dir / f"{name}.png", title=name, scene=scene)
+    if samples["violation_ratio"] > 0:
+        raise AcdcSolverError(f"planner: the trajectory breaks a dynamic limit (violation ratio "
+                              f"{samples['violation_ratio']:.3g}, {plan.status}); relax the limits")
+    with staged_files(out_dir) as staged:
+        csv = write_csv(staged / f"{name}.csv", samples)
+        js = write_json(staged / f"{name}.json", plan.position, plan.yaw, plan.model, plan.chart,
+                        extra={"pass_times": plan.pass_times.tolist()})
+        png = plot_plan(plan, samples, staged / f"{name}.png", title=name, scene=scene)
+    csv, js, png = (out_dir / p.name for p in (Path(csv), Path(js), Path(png)))
     w = samples["body_rates"]
     print(f"lap {plan.duration:.3f} s, solve {plan.solve_s:.2f} s, violation ratio {samples['violation_ratio']:.3g}, "
           f"rotor thrust [{samples['rotor_thrusts'].min():.3f}, {samples['rotor_thrusts'].max():.3f}] N, "
@@ -62,14 +92,16 @@ def _cmd_plan_tour(args) -> int:
     from acdc_drake.scenario import scenario_from_args
     from acdc_drake.scene_setup import build_scene
 
+    from acdc_drake.outputs import check_output_folder
+
     scenario = scenario_from_args(args)
+    check_output_folder(Path(args.out_dir), "--out_dir")
+    waypoints = _read_waypoints(Path(args.waypoints)) if args.waypoints else None
+    if waypoints is None and not 2 <= args.auto <= 30:
+        raise AcdcInputError(f"--auto: {args.auto}; ask for 2 to 30 waypoints")
     setup = build_scene(scenario)
     cfg = scenario.planning
-    if args.waypoints:
-        waypoints = _read_waypoints(Path(args.waypoints))
-    else:
-        if args.auto < 2:
-            raise AcdcInputError(f"--auto: {args.auto}; ask for at least 2 waypoints")
+    if waypoints is None:
         radius = cfg.safety_margin_m + math.sqrt(3.0) * setup.tmap.resolution + 0.05
         waypoints = tour_waypoints(setup.scene, setup.tmap, args.auto, radius)
     plan = plan_tour(waypoints, setup.tmap, cfg)
@@ -83,11 +115,42 @@ def _cmd_plan_race(args) -> int:
     from acdc_drake.planning.racetrack import load_race_track
     from acdc_drake.planning.time_optimal import DynamicLimits
 
-    track = load_race_track(Path(args.track))
-    model, lim = load_cpc_quadrotor(Path(args.quad))
-    limits = DynamicLimits(lim["thrust_min_N"], lim["thrust_max_N"], lim["omega_max"][0], lim["omega_max"][2])
+    from acdc_drake.outputs import check_output_folder
+    from acdc_drake.scenario import load_yaml_file
+
+    check_output_folder(Path(args.out_dir), "--out_dir")
     if args.solver not in ("ipopt", "snopt"):
         raise AcdcInputError(f"--solver {args.solver!r}: choose ipopt or snopt")
+    # Malformed or non-UTF-8 files get one line here, before the loaders.
+    for flag, path in (("--track", args.track), ("--quad", args.quad)):
+        if not isinstance(load_yaml_file(Path(path), flag), dict):
+            raise AcdcInputError(f"{flag} {path}: expected a YAML mapping")
+    from acdc_drake.errors import quote
+
+    try:
+        track = load_race_track(Path(args.track))
+    except (AttributeError, TypeError, ValueError, KeyError, IndexError) as exc:
+        raise AcdcInputError(f"--track {args.track}: malformed race track ({quote(str(exc))[1:-1]})") from None
+    for gate in track.gates:
+        for s in gate.crossings:
+            values = np.concatenate([np.ravel(np.asarray(v, float)) for v in vars(s).values()
+                                     if isinstance(v, (np.ndarray, float, int))] or [np.zeros(1)])
+            if not np.all(np.isfinite(values)):
+                raise AcdcInputError(f"--track {args.track}: gate {gate.name!r} has a non-finite number")
+    if not np.all(np.isfinite(track.start)) or not np.all(np.isfinite(track.end)):
+        raise AcdcInputError(f"--track {args.track}: initState/endState positions must be finite")
+    try:
+        model, lim = load_cpc_quadrotor(Path(args.quad))
+        omega = lim["omega_max"]
+        limits = DynamicLimits(lim["thrust_min_N"], lim["thrust_max_N"], omega[0], omega[2])
+    except (AttributeError, TypeError, ValueError, KeyError, IndexError) as exc:
+        raise AcdcInputError(f"--quad {args.quad}: malformed quadrotor file ({quote(str(exc))[1:-1]})") from None
+    numbers = [model.mass_kg, model.gravity, model.arm_length_m, model.torque_coefficient, *model.inertia,
+               lim["thrust_max_N"], *omega]
+    if not all(math.isfinite(v) and v > 0 for v in numbers) or not (math.isfinite(lim["thrust_min_N"])
+                                                                   and lim["thrust_min_N"] >= 0):
+        raise AcdcInputError(f"--quad {args.quad}: mass, gravity, inertia, armLength, torCoeff, thrust_max and "
+                             "omega_max must be finite and positive, thrust_min finite and >= 0")
     plan = plan_race(track, model, limits, racing_solver_config(solver=args.solver))
     _write_outputs(plan, Path(args.out_dir), track.name)
     return 0

@@ -32,19 +32,35 @@ def _cmd_reconstruct(args) -> int:
     from acdc_drake.reconstruction.system import check_render_source, reconstruct_scene_scan
     from acdc_drake.scenario import scenario_from_args
 
+    from acdc_drake.cli import check_number
+    from acdc_drake.outputs import check_output_folder, staged_files
+    from acdc_drake.scenario import read_text_file
+
     scenario = scenario_from_args(args)
     rc = scenario.reconstruction
     check_render_source(rc)
     out_dir = Path(args.out_dir)
+    check_output_folder(out_dir, "--out_dir")
+    check_number("--focal_px", args.focal_px, 0, 100000, lo_open=True)
+    check_number("--rate_hz", args.rate_hz, 0, 1000, lo_open=True)
     summary = {}
     if args.images:
         if not args.trajectory:
             raise AcdcInputError("--images needs --trajectory (an Open3D .log with one pose per frame)")
-        if args.focal_px <= 0:
-            raise AcdcInputError(f"--focal_px must be positive, got {args.focal_px}")
+        if not Path(args.images).is_dir():
+            raise AcdcInputError(f"--images: {args.images} is not a folder")
+        if args.depth and not Path(args.depth).is_dir():
+            raise AcdcInputError(f"--depth: {args.depth} is not a folder")
+        read_text_file(Path(args.trajectory), "--trajectory")  # exists, readable, UTF-8
+        try:
+            poses = read_open3d_log(Path(args.trajectory))
+        except (ValueError, IndexError, TypeError) as exc:
+            raise AcdcInputError(f"--trajectory {args.trajectory}: not an Open3D .log ({exc})") from None
+        if not np.all(np.isfinite(poses)):
+            raise AcdcInputError(f"--trajectory {args.trajectory}: a pose holds a non-finite number")
         seq = load_image_sequence(
             Path(args.images),
-            read_open3d_log(Path(args.trajectory)),
+            poses,
             focal_px=args.focal_px,
             rate_hz=args.rate_hz,
             odometry_config=rc.odometry,
@@ -65,8 +81,20 @@ def _cmd_reconstruct(args) -> int:
     summary["registered_fraction"] = result.registered_fraction
     summary["ate_rmse_m"] = ate_rmse(result.T_WC[:, :3, 3], seq.reference_T_WC[:, :3, 3])
     summary["seconds_when_computed"] = result.stats.get("seconds")
-    out_dir.mkdir(parents=True, exist_ok=True)
-    png = save_topdown_comparison(
+    with staged_files(out_dir) as staged:
+        _write_reconstruction(staged, seq, result, ref_map, up_axis, band, label, summary)
+    for k, v in summary.items():
+        print(f"{k}: {v:.4f}" if isinstance(v, float) else f"{k}: {v}")
+    print(f"wrote {out_dir / f'{seq.name}_topdown.png'}")
+    return 0
+
+
+def _write_reconstruction(out_dir: Path, seq, result, ref_map, up_axis, band, label, summary) -> None:
+    import numpy as np
+
+    from acdc_drake.reconstruction.figures import save_topdown_comparison
+
+    save_topdown_comparison(
         out_dir / f"{seq.name}_topdown.png",
         seq.name,
         result.T_WC[:, :3, 3],
@@ -79,10 +107,6 @@ def _cmd_reconstruct(args) -> int:
     )
     np.savez_compressed(out_dir / f"{seq.name}_fused_trajectory.npz", T_WC=result.T_WC, registered=result.registered)
     (out_dir / f"{seq.name}_summary.json").write_text(json.dumps(summary, indent=1))
-    for k, v in summary.items():
-        print(f"{k}: {v:.4f}" if isinstance(v, float) else f"{k}: {v}")
-    print(f"wrote {png}")
-    return 0
 
 
 def register(subparsers) -> None:

@@ -42,13 +42,25 @@ def cmd_refine(args) -> int:
     from acdc_drake.scene.renderer import SceneRenderer
     from acdc_drake.scene_setup import build_scene
 
+    import re
+
+    from acdc_drake.cli import check_number
+    from acdc_drake.errors import quote
+    from acdc_drake.outputs import check_output_folder
+
     scenario = scenario_from_args(args)
     config = scenario.refinement
     if args.oracle:
         config.oracle.kind = args.oracle
     if args.iterations is not None:
+        check_number("--iterations", args.iterations, 1, 10000, integer=True)
         config.iterations = args.iterations
     config.seed = scenario.random_seed
+    if not re.fullmatch(r"[A-Za-z0-9][A-Za-z0-9_.-]{0,63}", args.name):
+        raise AcdcInputError(f"--name: {quote(args.name)}; use 1-64 letters, digits, '_', '.' or '-' "
+                             "(it becomes part of file names)")
+    if len(args.description) > 500:
+        raise AcdcInputError(f"--description: {len(args.description)} characters; at most 500: {quote(args.description)}")
     if config.six_dof:
         raise AcdcInputError("acdc refine takes a 4-DoF --pose; set refinement.six_dof: false")
     x, y, z, yaw_deg = _parse_pose(args.pose)
@@ -57,8 +69,14 @@ def cmd_refine(args) -> int:
         raise AcdcInputError("--oracle reference_view needs --target_pose x,y,z,yaw_deg")
     if config.oracle.kind in ("description", "vlm") and not args.description.strip():
         raise AcdcInputError(f"--oracle {config.oracle.kind} needs --description \"what the view should show\"")
-    target = _parse_pose(args.target_pose) if args.target_pose else None
+    target = _parse_pose(args.target_pose, "--target_pose") if args.target_pose else None
+    out_dir = Path(scenario.output_dir) / "refinement"
+    check_output_folder(out_dir, "output_dir")
     setup = build_scene(scenario)
+    if target is not None:
+        from acdc_drake.scene.views import check_free_position
+
+        check_free_position(setup.scene, setup.tmap, target[:3], what="--target_pose")
     w = config.render_width or scenario.render.width
     h = config.render_height or scenario.render.height
     space = make_space(config)
@@ -81,8 +99,6 @@ def cmd_refine(args) -> int:
     oracle = make_oracle(config, encoder=encoder, reference_image=reference, embedder=embedder)
     result = refine_pose(initial, args.description, views, oracle, config, setup.tmap, label=args.name)
 
-    out_dir = Path(scenario.output_dir) / "refinement"
-    out_dir.mkdir(parents=True, exist_ok=True)
     r = result.refined
     summary = {
         "scene": scenario.scene,
@@ -94,8 +110,12 @@ def cmd_refine(args) -> int:
         "challenger_wins": int(sum(d.challenger_won for d in result.trace.duels)),
         "incumbents": [p.tolist() for p in result.trace.incumbents],
     }
-    (out_dir / f"refine_{args.name}.json").write_text(json.dumps(summary, indent=1))
-    _write_before_after(out_dir / f"refine_{args.name}.png", views.render(initial).color, views.render(r).color, args.description)
+    from acdc_drake.outputs import staged_files
+
+    with staged_files(out_dir) as staged:
+        (staged / f"refine_{args.name}.json").write_text(json.dumps(summary, indent=1))
+        _write_before_after(staged / f"refine_{args.name}.png", views.render(initial).color, views.render(r).color,
+                            args.description)
     print(
         f"refined {args.name}: ({x:.2f}, {y:.2f}, {z:.2f}, {yaw_deg:.0f} deg) -> "
         f"({r[0]:.2f}, {r[1]:.2f}, {r[2]:.2f}, {math.degrees(r[3]):.0f} deg); outputs in {out_dir}"
