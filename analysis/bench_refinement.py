@@ -689,13 +689,24 @@ def _suffix(args) -> str:
         ("shrink", args.trust_shrink, args.trust_shrink and args.trust_shrink != c.trust_shrink_per_win),
         ("trmin", args.trust_radius_min, args.trust_radius_min and args.trust_radius_min != c.trust_radius_min_m),
         ("rotmin", args.trust_rot_min_deg, args.trust_rot_min_deg and args.trust_rot_min_deg != c.trust_rot_min_deg),
+        ("cands", args.candidates, args.candidates and args.candidates != c.candidates),
+        ("stop", args.stop_after, args.stop_after >= 0 and args.stop_after != c.stop_after_unchanged),
+        ("local", args.local_every, args.local_every >= 0 and args.local_every != c.local.every),
+        ("lr", args.local_radius, args.local_radius and args.local_radius != c.local.radius_m),
+        ("lrot", args.local_rot_deg, args.local_rot_deg and args.local_rot_deg != c.local.rot_deg),
+        ("lc", args.local_candidates, args.local_candidates and args.local_candidates != c.local.candidates),
+        ("lmin", args.local_min_radius, args.local_min_radius and args.local_min_radius != c.local.min_radius_m),
+        ("lrotmin", args.local_min_rot_deg, args.local_min_rot_deg and args.local_min_rot_deg != c.local.min_rot_deg),
+        ("w", args.width, args.width and args.width != c.render_width),
         ("fit", args.fit_every, bool(args.fit_every)),
         ("seed", args.seed, bool(args.seed)),
     ]
+    if args.local_scales:
+        changed.append(("lscales", float(len(args.local_scales.split(","))), True))
     return room + emb + "".join(f"_{name}{value:g}" for name, value, on in changed if on)
 
 
-def _plot_landscape(land, args) -> None:
+def _plot_landscape(land, args, target_rule: str) -> None:
     import matplotlib
 
     matplotlib.use("Agg")
@@ -727,7 +738,7 @@ def _plot_landscape(land, args) -> None:
     axs[1].set_ylabel("y offset (m)")
     fig.colorbar(sc, ax=axs[1:], shrink=0.8, label="cosine to target")
     fig.suptitle(f"similarity landscape around T*, {args.scene}/{args.room}", fontsize=10)
-    suffix = ("" if args.target == "open" else f"_{args.target}") + _suffix(args)
+    suffix = ("" if target_rule == "open" else f"_{target_rule}") + _suffix(args)
     fig.savefig(FIGURES / f"landscape_reference_view{suffix}.png", dpi=110, bbox_inches="tight")
     plt.close(fig)
 
@@ -787,32 +798,107 @@ def summarize_endgame(runs) -> dict:
     return out
 
 
+STUDY_TARGETS = {
+    "all_reach_cos_0_95": "every run reaches cos 0.95",
+    "median_iters_to_0_95_le_35": "median iterations to cos 0.95 <= 35",
+    "median_final_pos_err_le_0_2m": "median final position error <= 0.2 m",
+    "median_final_yaw_err_le_10deg": "median final yaw error <= 10 deg",
+}
+
+
 def summarize_study(runs) -> dict:
-    """The study's metrics and targets for one set of runs."""
+    """The study's metrics and targets for one set of runs (a run that never
+    reaches 0.95 counts as infinitely many iterations in the median)."""
     iters = [r["iters_to_0_95"] for r in runs]
     med_iters = float(np.median([np.inf if i is None else i for i in iters]))
     out = {
-        "final_cos": [r["final_cos"] for r in runs],
+        "runs": len(runs),
+        "reach_cos_0_95": int(sum(i is not None for i in iters)),
+        "final_cos_ge_0_95": int(sum(r["final_cos"] >= 0.95 for r in runs)),
         "iters_to_0_95": iters,
-        "final_pos_err_m": [r["final_pos_err_m"] for r in runs],
-        "final_yaw_err_deg": [r["final_yaw_err_deg"] for r in runs],
+        "final_cos": [r["final_cos"] for r in runs],
         "median_iters_to_0_95": med_iters,
         "median_final_pos_err_m": float(np.median([r["final_pos_err_m"] for r in runs])),
         "median_final_yaw_err_deg": float(np.median([r["final_yaw_err_deg"] for r in runs])),
+        "median_comparisons": float(np.median([r["comparisons"] for r in runs])),
+        "median_wall_s": float(np.median([r["wall_s"] for r in runs])),
+        "stop_reasons": {k: sum(r["stop_reason"] == k for r in runs) for k in sorted({r["stop_reason"] for r in runs})},
     }
     out["targets"] = {
-        "all_final_cos_ge_0_95": all(c >= 0.95 for c in out["final_cos"]),
-        "median_iters_to_0_95_le_40": med_iters <= 40,
+        "all_reach_cos_0_95": out["reach_cos_0_95"] == len(runs),
+        "median_iters_to_0_95_le_35": med_iters <= 35,
         "median_final_pos_err_le_0_2m": out["median_final_pos_err_m"] <= 0.2,
         "median_final_yaw_err_le_10deg": out["median_final_yaw_err_deg"] <= 10.0,
     }
     return out
 
 
+def study_config(args, algorithm: str):
+    """The refinement config of one arm of the study: "ours" is the
+    defaults (with the flags' overrides); "algorithm1" is the paper's loop
+    (uniform candidates in a fixed +-30 deg / 1 m trust region, 64
+    candidates, all iterations) on the same views, bound and kernel."""
+    from acdc_drake.refinement.config import RefinementConfig
+
+    config = RefinementConfig(iterations=args.iterations, progress=False, seed=args.seed)
+    if args.supersample:
+        config.render_supersample = args.supersample
+    if args.max_offset >= 0:
+        config.max_offset_m = args.max_offset
+    config.evidence_fit.every = args.fit_every
+    if args.trans_lengthscale:
+        config.kernel.trans_lengthscale_m = args.trans_lengthscale
+    if args.rot_lengthscale_deg:
+        config.kernel.rot_lengthscale_rad = float(np.radians(args.rot_lengthscale_deg))
+    if args.outputscale:
+        config.kernel.outputscale = args.outputscale
+    if algorithm == "algorithm1":
+        config.algorithm = "algorithm1"
+        config.trust_rot_deg = 30.0
+        config.trust_radius_m = 1.0
+        config.candidates = 64
+        config.trust_shrink_per_win = 1.0
+        return config
+    for flag, name in (("trust_rot_deg", "trust_rot_deg"), ("trust_radius", "trust_radius_m"),
+                       ("trust_shrink", "trust_shrink_per_win"), ("trust_radius_min", "trust_radius_min_m"),
+                       ("trust_rot_min_deg", "trust_rot_min_deg"), ("candidates", "candidates")):
+        if getattr(args, flag):
+            setattr(config, name, getattr(args, flag))
+    if args.stop_after >= 0:
+        config.stop_after_unchanged = args.stop_after
+    loc = config.local
+    if args.local_every >= 0:
+        loc.every = args.local_every
+    for flag, name in (("local_radius", "radius_m"), ("local_rot_deg", "rot_deg"), ("local_candidates", "candidates"),
+                       ("local_min_radius", "min_radius_m"), ("local_min_rot_deg", "min_rot_deg")):
+        if getattr(args, flag):
+            setattr(loc, name, getattr(args, flag))
+    if args.local_scales:
+        loc.scales = [float(v) for v in args.local_scales.split(",")]
+    return config
+
+
+def describe_config(config) -> dict:
+    return {
+        "algorithm": config.algorithm,
+        "iterations": config.iterations,
+        "candidates": config.candidates,
+        "trust_region": {"radius_m": config.trust_radius_m, "rot_deg": config.trust_rot_deg,
+                         "shrink_per_win": config.trust_shrink_per_win},
+        "local": None if config.algorithm == "algorithm1" or not config.local.every else dict(vars(config.local)),
+        "stop_after_unchanged": None if config.algorithm == "algorithm1" else config.stop_after_unchanged,
+        "max_offset_m": config.max_offset_m,
+        "render_supersample": config.render_supersample,
+        "evidence_fit_every": config.evidence_fit.every,
+        "kernel": {"trans_lengthscale_m": config.kernel.trans_lengthscale_m,
+                   "rot_lengthscale_deg": float(np.degrees(config.kernel.rot_lengthscale_rad)),
+                   "outputscale": config.kernel.outputscale},
+    }
+
+
 def part1(args) -> dict:
     import torch
 
-    from acdc_drake.refinement.config import RefinementConfig
     from acdc_drake.refinement.embedding import EfficientNetImageEmbedder
     from acdc_drake.refinement.oracles import ReferenceViewOracle
     from acdc_drake.refinement.refiner import make_views, refine_pose
@@ -823,152 +909,120 @@ def part1(args) -> dict:
     torch.set_num_threads(args.torch_threads)
     scene = load_scene(args.scene)
     tmap = load_or_compute_traversability(scene)
-    config = RefinementConfig(iterations=args.iterations, progress=False, seed=args.seed)
-    if args.trust_rot_deg:
-        config.trust_rot_deg = args.trust_rot_deg
-    if args.trust_radius:
-        config.trust_radius_m = args.trust_radius
-    if args.trust_shrink:
-        config.trust_shrink_per_win = args.trust_shrink
-    if args.trust_radius_min:
-        config.trust_radius_min_m = args.trust_radius_min
-    if args.trust_rot_min_deg:
-        config.trust_rot_min_deg = args.trust_rot_min_deg
-    config.evidence_fit.every = args.fit_every
-    if args.trans_lengthscale:
-        config.kernel.trans_lengthscale_m = args.trans_lengthscale
-    if args.rot_lengthscale_deg:
-        config.kernel.rot_lengthscale_rad = float(np.radians(args.rot_lengthscale_deg))
-    if args.outputscale:
-        config.kernel.outputscale = args.outputscale
+    arms = ["ours"] + ([] if args.no_algorithm1 else ["algorithm1"])
+    configs = {a: study_config(args, a) for a in arms}
     space = YawPoseSpace()
-    if args.supersample:
-        config.render_supersample = args.supersample
-    if args.max_offset >= 0:
-        config.max_offset_m = args.max_offset
-    views = make_views(config, lambda intrinsics: SceneRenderer(scene, intrinsics), args.width, args.height, 90.0, space,
-                       with_depth=False)
+    # Both arms compare the same views (the defaults' render size and supersampling).
+    width = args.width or configs["ours"].render_width
+    height = args.height or configs["ours"].render_height
+    views = make_views(configs["ours"], lambda intrinsics: SceneRenderer(scene, intrinsics), width, height, 90.0,
+                       space, with_depth=False)
     grids = tuple(int(g) for g in args.embedding_grids.split(","))
     stages = tuple(args.embedding_stages.split(","))
     embedder = EfficientNetImageEmbedder(grids=grids, stages=stages)
-    if args.target == "overview":
-        # The room's overview pose (corner, looking at the centre), levelled.
-        from acdc_drake.scene.camera import pose_from_transform
-        from acdc_drake.scene.views import room_overview_pose
-
-        room = next(r for r in scene.rooms if r.name == args.room)
-        x, y, z, yaw, _, _ = pose_from_transform(room_overview_pose(room, tmap, height_m=1.3))
-        target = np.array([x, y, z, yaw])
-    else:
-        target = pick_target_pose(scene, tmap, args.room)
-    target_img = views.render(target).color
-    base = ReferenceViewOracle(embedder, target_img)
-    landscape = probe_landscape(target, views, embedder, tmap) if args.landscape else None
-    rng = np.random.default_rng(args.seed)
-    initials = sample_initial_poses(target, tmap, args.runs, rng, config)
-    print(f"[part 1] {args.scene}/{args.room}: T* = {np.round(target, 3).tolist()}, "
-          f"{args.runs} runs x {args.iterations} iterations at {args.width}x{args.height}", flush=True)
-    def study(refine_seed: int, with_images: bool) -> list[dict]:
-        """The 7 refinements from `initials`; refine_seed 0 is the study's
-        own stream, others repeat it with other candidate / Thompson draws."""
-        out = []
-        for k, init in enumerate(initials):
-            t0 = time.perf_counter()
-            oracle = RecordingOracle(base)
-            stream = [args.seed, k] if refine_seed == 0 else [args.seed, k, refine_seed]
-            res = refine_pose(init, "", views, oracle, config, tmap, np.random.default_rng(stream), label=f"run {k}")
-            curve = [oracle.similarity[p.tobytes()] for p in res.trace.incumbents]
-            hit = next((i for i, c in enumerate(curve) if c >= 0.95), None)
-            final = res.refined
-            entry = {
-                "initial_pose": init.tolist(),
-                "final_pose": final.tolist(),
-                "cos_curve": curve,
-                "initial_cos": curve[0],
-                "final_cos": curve[-1],
-                "iters_to_0_95": hit,
-                "initial_pos_err_m": float(np.linalg.norm(init[:3] - target[:3])),
-                "initial_yaw_err_deg": float(np.degrees(abs(wrap_angle(init[3] - target[3])))),
-                "final_pos_err_m": float(np.linalg.norm(final[:3] - target[:3])),
-                "final_yaw_err_deg": float(np.degrees(abs(wrap_angle(final[3] - target[3])))),
-                "challenger_wins": int(sum(d.challenger_won for d in res.trace.duels)),
-                "renders": res.renders,
-                "wall_s": time.perf_counter() - t0,
-                "overhead_ms_median": float(np.median(res.trace.overhead_ms)),
-            }
-            if with_images and args.endgame_probe:
-                entry["endgame"] = probe_endgame(res.trace, curve, views, base)
-                e = entry["endgame"]
-                print(f"    end game: {e['iterations']} iterations at cos {ENDGAME_COS[0]}-{ENDGAME_COS[1]}, "
-                      f"{e['with_better_candidate']} had a better candidate, the challenger was one in "
-                      f"{e['challenger_better']}", flush=True)
-            if with_images:
-                entry["_images"] = (views.render(init).color, views.render(final).color)
-            out.append(entry)
-            print(f"  {'' if refine_seed == 0 else f'[seed {refine_seed}] '}run {k}: cos {entry['initial_cos']:.3f} -> "
-                  f"{entry['final_cos']:.3f}, iters to 0.95 {hit}, "
-                  f"pos err {entry['initial_pos_err_m']:.2f} -> {entry['final_pos_err_m']:.3f} m, yaw err "
-                  f"{entry['initial_yaw_err_deg']:.0f} -> {entry['final_yaw_err_deg']:.1f} deg, "
-                  f"{entry['wall_s']:.0f} s", flush=True)
-        return out
-
-    runs = study(0, with_images=True)
-    repeats = {str(s): summarize_study(study(s, with_images=False)) for s in range(1, args.refine_seeds)}
-    _plot_robustness(runs, target_img, args)
-    iters = [r["iters_to_0_95"] for r in runs]
-    iters_for_median = [np.inf if i is None else i for i in iters]
     result = {
         "scene": args.scene,
         "scene_content_hash": scene.content_hash(),
         "room": args.room,
-        "target_rule": args.target,
         "embedding": embedder.describe(),
         "embedding_grids": list(embedder.grids),
         "embedding_stages": list(embedder.stages),
-        "render_size": [args.width, args.height],
-        "trust_region": {"radius_m": config.trust_radius_m, "rot_deg": config.trust_rot_deg,
-                         "shrink_per_win": config.trust_shrink_per_win, "radius_min_m": config.trust_radius_min_m,
-                         "rot_min_deg": config.trust_rot_min_deg},
-        "max_offset_m": config.max_offset_m,
-        "render_supersample": config.render_supersample,
-        "evidence_fit_every": config.evidence_fit.every,
-        "kernel": {"trans_lengthscale_m": config.kernel.trans_lengthscale_m,
-                   "rot_lengthscale_deg": float(np.degrees(config.kernel.rot_lengthscale_rad)),
-                   "outputscale": config.kernel.outputscale},
-        "target_pose": target.tolist(),
-        "final_cos": [r["final_cos"] for r in runs],
-        "initial_cos": [r["initial_cos"] for r in runs],
-        "initial_yaw_err_deg": [r["initial_yaw_err_deg"] for r in runs],
-        # With a 90 deg field of view nothing of the target view is in sight
-        # beyond about 90 deg of yaw error.
-        "starts_with_yaw_err_over_90deg": int(sum(r["initial_yaw_err_deg"] > 90 for r in runs)),
-        "iters_to_0_95": iters,
-        "final_pos_err_m": [r["final_pos_err_m"] for r in runs],
-        "final_yaw_err_deg": [r["final_yaw_err_deg"] for r in runs],
-        "median_iters_to_0_95": float(np.median(iters_for_median)),
-        "median_final_pos_err_m": float(np.median([r["final_pos_err_m"] for r in runs])),
-        "median_final_yaw_err_deg": float(np.median([r["final_yaw_err_deg"] for r in runs])),
-        "runs": [{k: v for k, v in r.items() if not k.startswith("_")} for r in runs],
+        "render_size": [width, height],
+        "starts_per_target": args.runs,
+        "refinement_seeds": args.refine_seeds,
+        "configs": {a: describe_config(c) for a, c in configs.items()},
+        "study": {},
+        "runs": [],
     }
-    if repeats:
-        # The same 7 starts with other refinement seeds (candidate and
-        # Thompson draws): how much of the headline is the draw.
-        result["other_refinement_seeds"] = repeats
-    if args.endgame_probe:
-        result["endgame_probe"] = summarize_endgame(runs)
-    if landscape is not None:
-        result["landscape"] = landscape
-        _plot_landscape(landscape, args)
+    for target_rule in args.targets.split(","):
+        if target_rule == "overview":
+            # The room's overview pose (corner, looking at the centre), levelled.
+            from acdc_drake.scene.camera import pose_from_transform
+            from acdc_drake.scene.views import room_overview_pose
+
+            room = next(r for r in scene.rooms if r.name == args.room)
+            x, y, z, yaw, _, _ = pose_from_transform(room_overview_pose(room, tmap, height_m=1.3))
+            target = np.array([x, y, z, yaw])
+        elif target_rule == "open":
+            target = pick_target_pose(scene, tmap, args.room)
+        else:
+            raise SystemExit(f"--targets: unknown target {target_rule!r}; choose open, overview")
+        target_img = views.render(target).color
+        base = ReferenceViewOracle(embedder, target_img)
+        rng = np.random.default_rng(args.seed)
+        initials = sample_initial_poses(target, tmap, args.runs, rng, configs["ours"])
+        print(f"[part 1] {args.scene}/{args.room} {target_rule} T* = {np.round(target, 3).tolist()}, "
+              f"{args.runs} starts x {args.refine_seeds} seeds, at most {args.iterations} iterations at "
+              f"{width}x{height}", flush=True)
+        entry = {"target_pose": target.tolist(),
+                 "initial_yaw_err_deg": [float(np.degrees(abs(wrap_angle(p[3] - target[3])))) for p in initials]}
+        if args.landscape:
+            entry["landscape"] = probe_landscape(target, views, embedder, tmap)
+            _plot_landscape(entry["landscape"], args, target_rule)
+        for arm in arms:
+            config = configs[arm]
+            runs = []
+            for refine_seed in range(args.refine_seeds):
+                for k, init in enumerate(initials):
+                    oracle = RecordingOracle(base)
+                    # refine_seed 0 is the earlier studies' stream
+                    stream = [args.seed, k] if refine_seed == 0 else [args.seed, k, refine_seed]
+                    res = refine_pose(init, "", views, oracle, config, tmap, np.random.default_rng(stream),
+                                      label=f"run {k}")
+                    curve = [oracle.similarity[p.tobytes()] for p in res.trace.incumbents]
+                    hit = next((i for i, c in enumerate(curve) if c >= 0.95), None)
+                    final = res.refined
+                    run = {
+                        "target": target_rule, "algorithm": arm, "refine_seed": refine_seed, "start": k,
+                        "initial_pose": init.tolist(), "final_pose": final.tolist(),
+                        "initial_cos": curve[0], "final_cos": curve[-1], "iters_to_0_95": hit,
+                        "initial_pos_err_m": float(np.linalg.norm(init[:3] - target[:3])),
+                        "initial_yaw_err_deg": float(np.degrees(abs(wrap_angle(init[3] - target[3])))),
+                        "final_pos_err_m": float(np.linalg.norm(final[:3] - target[:3])),
+                        "final_yaw_err_deg": float(np.degrees(abs(wrap_angle(final[3] - target[3])))),
+                        "comparisons": len(res.trace.duels),
+                        "stop_reason": res.trace.stop_reason,
+                        "challenger_wins": int(sum(d.challenger_won for d in res.trace.duels)),
+                        "wins_by_mode": {m: int(sum(d.challenger_won for d, mm in zip(res.trace.duels, res.trace.modes)
+                                                    if mm == m)) for m in sorted(set(res.trace.modes))},
+                        "renders": res.renders,
+                        "wall_s": res.wall_s,
+                        "overhead_ms_median": float(np.median(res.trace.overhead_ms)),
+                        "cos_curve": curve,
+                    }
+                    if refine_seed == 0 and args.endgame_probe:
+                        run["endgame"] = probe_endgame(res.trace, curve, views, base)
+                    if refine_seed == 0 and arm == "ours":
+                        run["_images"] = (views.render(init).color, views.render(final).color)
+                    runs.append(run)
+                    print(f"  {target_rule} {arm} seed {refine_seed} run {k}: cos {run['initial_cos']:.3f} -> "
+                          f"{run['final_cos']:.3f}, iters to 0.95 {hit}, {run['comparisons']} comparisons "
+                          f"({run['stop_reason']}), pos err {run['initial_pos_err_m']:.2f} -> "
+                          f"{run['final_pos_err_m']:.3f} m, yaw err {run['initial_yaw_err_deg']:.0f} -> "
+                          f"{run['final_yaw_err_deg']:.1f} deg, {run['wall_s']:.1f} s", flush=True)
+            entry[arm] = summarize_study(runs)
+            entry[arm]["per_refinement_seed"] = {
+                str(s): summarize_study([r for r in runs if r["refine_seed"] == s]) for s in range(args.refine_seeds)
+            }
+            if args.endgame_probe:
+                entry[arm]["endgame_probe"] = summarize_endgame([r for r in runs if "endgame" in r])
+            e = entry[arm]
+            print(f"[part 1] {target_rule} {arm}: {e['reach_cos_0_95']}/{e['runs']} reach 0.95, median iters "
+                  f"{e['median_iters_to_0_95']}, pos {e['median_final_pos_err_m']:.3f} m, yaw "
+                  f"{e['median_final_yaw_err_deg']:.2f} deg, median {e['median_comparisons']:.0f} comparisons, "
+                  f"{e['median_wall_s']:.1f} s per run", flush=True)
+            if arm == "ours":
+                _plot_robustness([r for r in runs if "_images" in r], target_img, args, target_rule)
+            result["runs"] += [{k: v for k, v in r.items() if not k.startswith("_")} for r in runs]
+        result["study"][target_rule] = entry
     result["targets"] = {
-        "all_final_cos_ge_0_95": all(c >= 0.95 for c in result["final_cos"]),
-        "median_iters_to_0_95_le_40": result["median_iters_to_0_95"] <= 40,
-        "median_final_pos_err_le_0_2m": result["median_final_pos_err_m"] <= 0.2,
-        "median_final_yaw_err_le_10deg": result["median_final_yaw_err_deg"] <= 10.0,
+        t: {arm: result["study"][t][arm]["targets"] for arm in arms} for t in result["study"]
     }
+    result["target_meaning"] = STUDY_TARGETS
     return result
 
 
-def _plot_robustness(runs, target_img, args) -> None:
+def _plot_robustness(runs, target_img, args, target_rule: str) -> None:
     import matplotlib
 
     matplotlib.use("Agg")
@@ -986,7 +1040,7 @@ def _plot_robustness(runs, target_img, args) -> None:
     ax.axhline(0.95, color="k", ls=":", lw=1)
     ax.set_xlabel("iteration (comparisons)")
     ax.set_ylabel("cosine similarity to the target view")
-    ax.set_title(f"reference-view refinement, {args.scene}/{args.room} ({args.target} target)")
+    ax.set_title(f"reference-view refinement, {args.scene}/{args.room} ({target_rule} target)")
     ax.legend(loc="lower right", fontsize=8)
     for k, r in enumerate(runs):
         before, after = r["_images"]
@@ -1002,7 +1056,7 @@ def _plot_robustness(runs, target_img, args) -> None:
                 a.set_ylabel(f"{r['initial_cos']:.2f}", fontsize=8)
             if col == 1:
                 a.set_ylabel(f"{r['final_cos']:.2f}", fontsize=8)
-    suffix = "" if args.target == "open" else f"_{args.target}"
+    suffix = "" if target_rule == "open" else f"_{target_rule}"
     suffix += _suffix(args)
     fig.savefig(FIGURES / f"robustness_reference_view{suffix}.png", dpi=110, bbox_inches="tight")
     plt.close(fig)
@@ -1010,7 +1064,7 @@ def _plot_robustness(runs, target_img, args) -> None:
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--out", required=True, help="JSON file for the results")
+    ap.add_argument("--out", default=str(REPO / "analysis" / "bench_refinement.json"), help="JSON file for the results")
     ap.add_argument("--parts", default="1,2", help="comma-separated parts to run (1, 2)")
     ap.add_argument("--threads", type=int, default=1, help="BLAS/torch threads for both GPs")
     ap.add_argument("--seeds", type=int, default=10)
@@ -1019,9 +1073,10 @@ def main(argv=None) -> int:
     ap.add_argument("--by-comparisons", type=int, nargs="+", default=[25, 50, 100, 200, 400])
     ap.add_argument("--scene", default="cottage")
     ap.add_argument("--room", default="living_room")
-    ap.add_argument("--target", choices=("open", "overview"), default="open",
-                    help="part 1: T* far from the room centre with 1 m clearance, looking at the centre (open), "
-                    "or the room's levelled overview pose from a corner (overview)")
+    ap.add_argument("--targets", default="open,overview",
+                    help="part 1: comma-separated T* rules: far from the room centre with 1 m clearance, looking "
+                    "at the centre (open), and the room's levelled overview pose from a corner (overview)")
+    ap.add_argument("--no-algorithm1", action="store_true", help="part 1: skip the paper's Algorithm 1 arm")
     ap.add_argument("--fit-every", type=int, default=0, help="part 1: refit kernel hyperparameters every N comparisons (0: fixed)")
     ap.add_argument("--trans-lengthscale", type=float, default=0.0, help="part 1: kernel translation lengthscale (m; 0: config default)")
     ap.add_argument("--rot-lengthscale-deg", type=float, default=0.0, help="part 1: kernel yaw lengthscale (deg; 0: config default)")
@@ -1039,6 +1094,17 @@ def main(argv=None) -> int:
                     help="part 1: smallest translation radius under contraction (m; 0: config default)")
     ap.add_argument("--trust-rot-min-deg", type=float, default=0.0,
                     help="part 1: smallest yaw half-width under contraction (deg; 0: config default)")
+    ap.add_argument("--candidates", type=int, default=0, help="part 1: global candidates per iteration (0: config default)")
+    ap.add_argument("--stop-after", type=int, default=-1,
+                    help="part 1: refinement.stop_after_unchanged (0: never stop early; negative: config default)")
+    ap.add_argument("--local-every", type=int, default=-1,
+                    help="part 1: refinement.local.every (0: no local iterations; negative: config default)")
+    ap.add_argument("--local-radius", type=float, default=0.0, help="part 1: refinement.local.radius_m (0: default)")
+    ap.add_argument("--local-rot-deg", type=float, default=0.0, help="part 1: refinement.local.rot_deg (0: default)")
+    ap.add_argument("--local-candidates", type=int, default=0, help="part 1: refinement.local.candidates (0: default)")
+    ap.add_argument("--local-min-radius", type=float, default=0.0, help="part 1: refinement.local.min_radius_m (0: default)")
+    ap.add_argument("--local-min-rot-deg", type=float, default=0.0, help="part 1: refinement.local.min_rot_deg (0: default)")
+    ap.add_argument("--local-scales", default="", help="part 1: refinement.local.scales, comma-separated (empty: default)")
     ap.add_argument("--seed", type=int, default=0, help="part 1: initial poses and refinement seed")
     ap.add_argument("--torch-threads", type=int, default=1, help="part 1: threads for the image embedding")
     ap.add_argument("--embedding-grids", default=",".join(map(str, OracleConfig().reference_embedding_grids)),
@@ -1047,16 +1113,15 @@ def main(argv=None) -> int:
     ap.add_argument("--embedding-stages", default=",".join(OracleConfig().reference_embedding_stages),
                     help="part 1: EfficientNet-Lite0 feature maps pooled for the reference-view embedding "
                     "(stage1..stage7, head; default %(default)s)")
-    ap.add_argument("--no-landscape", dest="landscape", action="store_false",
-                    help="part 1: skip the similarity landscape probe around T*")
+    ap.add_argument("--landscape", action="store_true", help="part 1: probe the similarity landscape around each T*")
     ap.add_argument("--endgame-probe", action="store_true",
                     help="part 1: after each refinement-seed-0 run, score every candidate of the iterations whose "
-                    "incumbent scored 0.85-0.95 (64 extra renders each): did the Thompson draw pick a better one?")
-    ap.add_argument("--runs", type=int, default=7, help="initial poses in part 1")
-    ap.add_argument("--refine-seeds", type=int, default=1,
-                    help="part 1: also repeat the study with refinement seeds 1..N-1 (same starts) and report them")
-    ap.add_argument("--width", type=int, default=320)
-    ap.add_argument("--height", type=int, default=240)
+                    "incumbent scored 0.85-0.95 (extra renders): did the draw pick a better one?")
+    ap.add_argument("--runs", type=int, default=7, help="part 1: initial poses per T*")
+    ap.add_argument("--refine-seeds", type=int, default=3,
+                    help="part 1: repeat each study with refinement seeds 0..N-1 (same starts)")
+    ap.add_argument("--width", type=int, default=0, help="part 1: view width (0: refinement.render_width)")
+    ap.add_argument("--height", type=int, default=0, help="part 1: view height (0: refinement.render_height)")
     args = ap.parse_args(argv)
     parts = {p.strip() for p in args.parts.split(",")}
     out = {}
@@ -1073,9 +1138,9 @@ def main(argv=None) -> int:
     Path(args.out).write_text(json.dumps(out, indent=1))
     summary = {}
     if "part1" in out:
-        summary["part1"] = {k: v for k, v in out["part1"].items() if k not in ("runs", "landscape")}
-        if "landscape" in out["part1"]:
-            summary["part1"]["landscape_summary"] = out["part1"]["landscape"]["summary"]
+        summary["part1"] = {t: {arm: {k: v for k, v in e.items() if k not in ("per_refinement_seed", "final_cos")}
+                                for arm, e in entry.items() if isinstance(e, dict) and "runs" in e}
+                            for t, entry in out["part1"]["study"].items()}
     if "part2" in out:
         p2 = out["part2"]
         summary["part2"] = {

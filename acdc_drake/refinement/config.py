@@ -52,7 +52,8 @@ class OracleConfig:
     # (cosine similarity to a target view) or "vlm" (OpenAI-compatible API).
     kind: str = "description"
     # Description oracle weights: score = text * cos(view, text)
-    #   + center * cos(centre crop, text) - near * near_fraction - flat * flatness.
+    #   + center * cos(centre crop, text) - near * near_fraction - flat * flatness
+    #   (the centre term for close shots only, see below).
     text_weight: float = 1.0
     center_weight: float = 0.5
     near_weight: float = 1.0
@@ -70,6 +71,40 @@ class OracleConfig:
     height_weight: float = 0.5
     eye_level_min_m: float = 1.0
     eye_level_max_m: float = 1.7
+    # Cinematic priors by shot type, computed from the rendered view and
+    # its depth only (never the scene's labels).  A waypoint's shot type
+    # comes from the director's shot list; a waypoint without one is an
+    # establishing shot.  Types listed in wide_shot_types are scored as
+    # wide views of the room, those in close_shot_types as close shots;
+    # others count as establishing.
+    default_shot_type: str = "establishing"
+    wide_shot_types: list[str] = field(default_factory=lambda: ["establishing", "reveal", "pan", "orbit", "rise"])
+    close_shot_types: list[str] = field(default_factory=lambda: ["close", "dolly_in"])
+    # Height bands [low, high] (m above the visible floor) that replace the
+    # eye-level band for a shot type: a top-down view is taken from under
+    # the ceiling, a low-angle one from near the floor.
+    shot_height_bands_m: dict[str, list[float]] = field(
+        default_factory=lambda: {"top_down": [1.8, 2.3], "low_angle": [0.4, 0.9]}
+    )
+    # Wide shots show much of their room: score += floor_weight *
+    # min(floor area in view / floor_area_ref_m2, 1) + depth_weight *
+    # min(median depth / depth_ref_m, 1).  The floor area counts the 0.25 m
+    # cells that pixels at the floor's height (from the depth and the
+    # camera's attitude) fall in; 12 m^2 is about half a living room's floor
+    # and 4 m a view across it, so the terms saturate once a view takes in
+    # the room.  Their weights match the text score's spread between views
+    # of one room (a few tenths), so they decide between views that show
+    # the described room equally well.  Wide shots skip the centre crop.
+    floor_weight: float = 0.3
+    floor_area_ref_m2: float = 12.0
+    depth_weight: float = 0.2
+    depth_ref_m: float = 4.0
+    # Close shots keep the centre-crop term (center_weight,
+    # center_crop_fraction above), so the subject sits in the middle of the
+    # frame; wide shots drop it.
+    # A level horizon: score -= level_weight * |roll| (rad).  The 4-DoF
+    # search keeps pitch and roll at 0, so this matters in the 6-DoF mode.
+    level_weight: float = 1.0
     # Reference-view oracle embedding: the frozen EfficientNet-Lite0 feature
     # map average-pooled to each g x g grid listed, every cell unit-normalised
     # (refinement/embedding.py).  [1] is the globally pooled 1280-d vector,
@@ -99,11 +134,53 @@ class OracleConfig:
 
 
 @dataclass
+class LocalSearchConfig:
+    """The local end game (our addition to Algorithm 1; refinement/dts.py).
+
+    Every `every`-th iteration the challenger is drawn near the incumbent
+    instead of over the whole trust region, at `scales` times a step that
+    adapts like TuRBO's trust region: doubled after `wins_to_grow` local wins
+    in a row, halved after `losses_to_shrink` local losses in a row, within
+    [min, max].  The global trust region itself stays fixed, so a start that
+    still faces away keeps its wide draw."""
+
+    # 0 turns the local iterations off (Algorithm 1's candidate rule).
+    every: int = 2
+    candidates: int = 64
+    # Initial step: the size of the basin where the reference-view
+    # similarity stays above 0.95 (about 0.25 m and 5 deg around T* in
+    # bench_refinement part 1's landscape probe) is the scale to end at.
+    radius_m: float = 0.25
+    rot_deg: float = 10.0
+    min_radius_m: float = 0.05
+    min_rot_deg: float = 2.0
+    max_radius_m: float = 0.5
+    max_rot_deg: float = 45.0
+    scales: list[float] = field(default_factory=lambda: [1.0, 0.5, 0.25])
+    wins_to_grow: int = 2
+    losses_to_shrink: int = 3
+
+
+@dataclass
 class RefinementConfig:
     """Preference-based Bayesian optimisation of each waypoint (Sec. III-B)."""
 
-    # Comparisons (iterations) per waypoint.
+    # "local_global" (ours: Algorithm 1's global draw alternating with the
+    # local end game of `local`, extra starts, early stop) or "algorithm1"
+    # (the paper's loop: every challenger drawn uniformly in the trust
+    # region, a fixed number of iterations; `local`, `use_alternatives` and
+    # `stop_after_unchanged` are ignored; the paper's yaw half-width is
+    # trust_rot_deg: 30).
+    algorithm: str = "local_global"
+    # Comparisons (iterations) per waypoint, at most.
     iterations: int = 100
+    # Stop once the incumbent has survived this many duels in a row
+    # (0: always run all iterations).  The trace records why it stopped.
+    stop_after_unchanged: int = 15
+    # Duel the retrieval's other candidates for the waypoint (when the
+    # director passes them) against the retrieved pose first, one
+    # comparison each, and refine the winner.
+    use_alternatives: bool = True
     # Candidates sampled in the trust region per iteration.
     candidates: int = 64
     # Trust region around the incumbent: translation radius and yaw offset.
@@ -148,6 +225,7 @@ class RefinementConfig:
     six_dof: bool = False
     # Trust-region tilt (pitch/roll) offset in the 6-DoF mode.
     trust_tilt_deg: float = 15.0
+    local: LocalSearchConfig = field(default_factory=LocalSearchConfig)
     kernel: KernelConfig = field(default_factory=KernelConfig)
     evidence_fit: EvidenceFitConfig = field(default_factory=EvidenceFitConfig)
     oracle: OracleConfig = field(default_factory=OracleConfig)

@@ -1,10 +1,23 @@
-"""Dueling Thompson Sampling in a trust region (the paper's Algorithm 1).
+"""Dueling Thompson Sampling in a trust region (the paper's Algorithm 1),
+with our local end game, extra starts and early stop.
 
 Each iteration: sample M feasible candidates around the incumbent, draw one
 joint posterior sample over [incumbent, candidates], take the challenger
 with the largest a_m = f(x_m) - f(incumbent), ask `judge(incumbent,
 challenger)` (render + oracle live behind it), add the comparison to the GP,
-and keep the challenger if it won.
+and keep the challenger if it won.  Exactly one comparison per iteration.
+
+Our additions (all off in Algorithm 1):
+* `starts`: the first iterations duel the incumbent against each extra
+  start (the retrieval's other candidates) instead of a sampled challenger.
+* `local` / `local_every`: every `local_every`-th iteration draws its
+  candidates near the incumbent at the adaptive step of `LocalStep`
+  instead of over the whole trust region.  A Thompson draw over the whole
+  region prefers far candidates (their utility is the most uncertain), so
+  near the top it rarely proposes the small step that would still improve;
+  the local iterations do, while the global ones keep the wide search.
+* `stop_after_unchanged`: stop once the incumbent has survived that many
+  duels in a row; the trace records why the loop ended.
 """
 
 from __future__ import annotations
@@ -16,7 +29,10 @@ from typing import Callable
 import numpy as np
 
 from acdc_drake.refinement.gp import PreferenceGP, single_threaded_blas
-from acdc_drake.refinement.trust_region import TrustRegionSampler
+from acdc_drake.refinement.trust_region import LocalStep, TrustRegionSampler
+
+STOP_ITERATIONS = "iterations"
+STOP_UNCHANGED = "unchanged"
 
 
 @dataclass
@@ -42,6 +58,11 @@ class RefinementTrace:
     # benchmark can ask afterwards how good the choice was.
     candidates: list[np.ndarray] = field(default_factory=list)
     challenger_index: list[int] = field(default_factory=list)
+    # Where each iteration's challenger came from: "start", "global", "local".
+    modes: list[str] = field(default_factory=list)
+    # Why the loop ended: "iterations" (the budget) or "unchanged" (the
+    # incumbent survived `stop_after_unchanged` duels in a row).
+    stop_reason: str = ""
 
     @property
     def final(self) -> np.ndarray:
@@ -66,31 +87,59 @@ def dueling_thompson_refine(
     fit_kwargs: dict | None = None,
     on_iteration: Callable[[int, RefinementTrace], None] | None = None,
     draw_rng: np.random.Generator | None = None,
+    local: LocalStep | None = None,
+    local_every: int = 0,
+    local_candidates: int = 0,
+    starts: list[np.ndarray] | None = None,
+    stop_after_unchanged: int = 0,
 ) -> RefinementTrace:
     """Refine `initial`; `judge(a, b)` returns True when b is preferred to a.
     `rng` samples candidates and, unless `draw_rng` is given, the Thompson
-    draws (a separate stream lets benchmarks share draws across models)."""
+    draws (a separate stream lets benchmarks share draws across models).
+    See the module docstring for `local`, `starts` and `stop_after_unchanged`
+    (defaults: Algorithm 1)."""
     # The GP's matrices are a few hundred wide: multithreaded BLAS only adds
     # contention (10x slower on a shared 2-core machine).
     with single_threaded_blas():
         return _refine_loop(
             initial, judge, gp, sampler, iterations, candidates, rng, fit_every, fit_kwargs, on_iteration,
-            rng if draw_rng is None else draw_rng,
+            rng if draw_rng is None else draw_rng, local if local_every > 0 else None, local_every,
+            local_candidates or candidates, list(starts or []), stop_after_unchanged,
         )
 
 
-def _refine_loop(initial, judge, gp, sampler, iterations, candidates, rng, fit_every, fit_kwargs, on_iteration, draw_rng):
+def iteration_mode(it: int, n_starts: int, local_every: int) -> str:
+    """"start" for the first `n_starts` iterations, then "local" on every
+    `local_every`-th iteration after them (0: never) and "global" otherwise."""
+    if it < n_starts:
+        return "start"
+    k = it - n_starts
+    return "local" if local_every > 0 and k % local_every == local_every - 1 else "global"
+
+
+def _refine_loop(initial, judge, gp, sampler, iterations, candidates, rng, fit_every, fit_kwargs, on_iteration,
+                 draw_rng, local, local_every, local_candidates, starts, stop_after_unchanged):
     incumbent = np.asarray(initial, dtype=float).copy()
-    trace = RefinementTrace(incumbents=[incumbent.copy()])
+    trace = RefinementTrace(incumbents=[incumbent.copy()], stop_reason=STOP_ITERATIONS)
+    unchanged = 0
     for it in range(iterations):
+        mode = iteration_mode(it, len(starts), local_every if local is not None else 0)
         t0 = time.perf_counter()
-        cands = sampler.sample(incumbent, candidates, rng)
+        if mode == "start":
+            cands = np.asarray(starts[it], dtype=float)[None, :]
+        elif mode == "local":
+            cands = local.sample(sampler, incumbent, local_candidates, rng)
+        else:
+            cands = sampler.sample(incumbent, candidates, rng)
         t1, c1 = time.perf_counter(), time.process_time()
-        m = choose_challenger(gp, incumbent, cands, draw_rng)
+        m = 0 if mode == "start" else choose_challenger(gp, incumbent, cands, draw_rng)
         challenger = cands[m]
         t2, c2 = time.perf_counter(), time.process_time()
         won = bool(judge(incumbent, challenger))
-        sampler.record_duel(won)
+        if mode == "global":
+            sampler.record_duel(won)
+        elif mode == "local":
+            local.record(won)
         t3, c3 = time.perf_counter(), time.process_time()
         if won:
             gp.add_comparison(challenger, incumbent)
@@ -108,9 +157,14 @@ def _refine_loop(initial, judge, gp, sampler, iterations, candidates, rng, fit_e
         trace.duels.append(DuelRecord(incumbent.copy(), challenger.copy(), won))
         trace.candidates.append(cands)
         trace.challenger_index.append(m)
+        trace.modes.append(mode)
         if won:
             incumbent = challenger.copy()
+        unchanged = 0 if won else unchanged + 1
         trace.incumbents.append(incumbent.copy())
         if on_iteration is not None:
             on_iteration(it, trace)
+        if stop_after_unchanged and unchanged >= stop_after_unchanged and it + 1 < iterations:
+            trace.stop_reason = STOP_UNCHANGED
+            break
     return trace

@@ -22,6 +22,7 @@ index (0 or 1) of the preferred view.  Scored oracles also expose
 from __future__ import annotations
 
 import base64
+import copy
 import json
 import os
 import re
@@ -112,6 +113,60 @@ def height_outside_band(height_m: float | None, low_m: float, high_m: float) -> 
     return float(max(0.0, low_m - height_m) + max(0.0, height_m - high_m))
 
 
+def floor_points(view: View, tolerance_m: float = 0.1, stride: int = 2) -> np.ndarray | None:
+    """Horizontal offsets (x, y, in metres from the camera) of the pixels
+    that see the floor: those whose drop below the camera lies within
+    `tolerance_m` of the camera's height above the floor
+    (`height_above_floor`).  From the depth image and the camera's attitude
+    only; None without them."""
+    if view.depth is None or view.K is None or view.R_WC is None:
+        return None
+    d = np.asarray(view.depth, dtype=float)[::stride, ::stride]
+    v, u = np.mgrid[0 : view.depth.shape[0] : stride, 0 : view.depth.shape[1] : stride]
+    ok = np.isfinite(d) & (d > 0)
+    if not ok.any():
+        return np.zeros((0, 2))
+    K = np.asarray(view.K, dtype=float)
+    z = d[ok]
+    p_W = np.asarray(view.R_WC, dtype=float) @ np.stack(
+        [(u[ok] - K[0, 2]) * z / K[0, 0], (v[ok] - K[1, 2]) * z / K[1, 1], z]
+    )
+    drop = -p_W[2]
+    h = float(np.percentile(drop, 99.0))
+    return p_W[:2, drop >= h - tolerance_m].T
+
+
+def visible_floor_area(view: View, cell_m: float = 0.25, tolerance_m: float = 0.1) -> float | None:
+    """Floor area in view (m^2): the `cell_m` grid cells that floor pixels
+    fall in.  Counting cells rather than pixels weighs far floor (few
+    pixels per square metre) like near floor."""
+    pts = floor_points(view, tolerance_m)
+    if pts is None:
+        return None
+    if len(pts) == 0:
+        return 0.0
+    cells = np.unique(np.floor(pts / cell_m).astype(np.int64), axis=0)
+    return float(len(cells) * cell_m * cell_m)
+
+
+def median_depth(view: View) -> float | None:
+    """Median distance along the optical axis of the pixels with a depth."""
+    if view.depth is None:
+        return None
+    d = np.asarray(view.depth, dtype=float)
+    d = d[np.isfinite(d) & (d > 0)]
+    return float(np.median(d)) if d.size else 0.0
+
+
+def horizon_tilt(view: View) -> float:
+    """|roll| of the camera (rad): the angle between the image's horizontal
+    axis and the world's horizontal plane (0 without an attitude)."""
+    if view.R_WC is None:
+        return 0.0
+    x_axis_z = float(np.asarray(view.R_WC, dtype=float)[2, 0])  # camera x (right) in world z
+    return float(abs(np.arcsin(np.clip(x_axis_z, -1.0, 1.0))))
+
+
 def flat_fraction(color: np.ndarray, block: int = 16, min_std: float = 3.0) -> float:
     """Share of block x block tiles whose grey-level standard deviation is
     below `min_std`: high when the camera faces a blank surface."""
@@ -130,8 +185,30 @@ def center_crop(color: np.ndarray, fraction: float) -> np.ndarray:
     return np.ascontiguousarray(color[y0 : y0 + ch, x0 : x0 + cw])
 
 
+@dataclass
+class ShotPriors:
+    """Cinematic priors of one kind of shot (OracleConfig documents them).
+
+    `kind` "wide": the score gains floor_weight * min(floor area in view /
+    floor_area_ref_m2, 1) + depth_weight * min(median depth / depth_ref_m,
+    1) (a wide view shows much of its room); "close": no such terms, and the
+    centre crop's text score counts with `center_weight` (the subject in
+    the middle of the frame).  `eye_level_band_m` is the camera-height band
+    the height term keeps the camera in."""
+
+    kind: str = "wide"
+    eye_level_band_m: tuple[float, float] = (1.0, 1.7)
+    center_weight: float = 0.0
+    center_crop_fraction: float = 0.6
+    floor_weight: float = 0.0
+    floor_area_ref_m2: float = 12.0
+    depth_weight: float = 0.0
+    depth_ref_m: float = 4.0
+
+
 class DescriptionOracle:
-    """Encoder score against the description plus composition terms."""
+    """Encoder score against the description plus composition terms and,
+    per shot type (`for_shot`), cinematic priors."""
 
     def __init__(
         self,
@@ -144,6 +221,9 @@ class DescriptionOracle:
         center_crop_fraction: float = 0.6,
         height_weight: float = 0.0,
         eye_level_band_m: tuple[float, float] = (1.0, 1.7),
+        level_weight: float = 0.0,
+        shot_priors: dict[str, ShotPriors] | None = None,
+        default_shot: str = "",
     ):
         if not 0.0 < center_crop_fraction <= 1.0:
             raise AcdcInputError(
@@ -155,13 +235,32 @@ class DescriptionOracle:
                 f"got {height_weight} and [{eye_level_band_m[0]}, {eye_level_band_m[1]}]"
             )
         self.height_weight = float(height_weight)
-        self.eye_level_band_m = (float(eye_level_band_m[0]), float(eye_level_band_m[1]))
+        self.level_weight = float(level_weight)
         self.encoder = encoder
-        self.text_weight, self.center_weight = text_weight, center_weight
+        self.text_weight = text_weight
         self.near_weight, self.flat_weight = near_weight, flat_weight
         self.near_distance_m = near_distance_m
-        self.center_crop_fraction = center_crop_fraction
+        self.shot_priors = dict(shot_priors or {})
+        self.default_shot = default_shot
+        # Without shot priors: one "close"-like set, the oracle as it was
+        # before them (centre crop on every view, the one height band).
+        self.priors = self.shot_priors.get(default_shot) or ShotPriors(
+            "close", (float(eye_level_band_m[0]), float(eye_level_band_m[1])), center_weight, center_crop_fraction
+        )
         self._texts: dict[str, np.ndarray] = {}
+
+    def for_shot(self, shot_type: str) -> "DescriptionOracle":
+        """The same oracle (sharing its encoder and text memo) with the
+        priors of `shot_type`; unknown or empty types get the default shot's."""
+        if not self.shot_priors:
+            return self
+        other = copy.copy(self)
+        other.priors = self.shot_priors.get(shot_type) or self.shot_priors[self.default_shot]
+        return other
+
+    @property
+    def eye_level_band_m(self) -> tuple[float, float]:
+        return self.priors.eye_level_band_m
 
     def _text(self, description: str) -> np.ndarray:
         if not description or not description.strip():
@@ -172,25 +271,38 @@ class DescriptionOracle:
 
     def terms(self, view: View, description: str) -> dict[str, float]:
         t = self._text(description)
+        pr = self.priors
         full = _embed(self.encoder, view, "full")
         out = {"text": float(full @ t)}
-        if self.center_weight:
-            crop = center_crop(view.color, self.center_crop_fraction)
-            out["center"] = float(_embed(self.encoder, view, "center", crop) @ t)
+        if pr.center_weight:
+            crop = center_crop(view.color, pr.center_crop_fraction)
+            out["center"] = float(_embed(self.encoder, view, f"center{pr.center_crop_fraction:g}", crop) @ t)
         out["near"] = near_fraction(view.depth, self.near_distance_m)
         out["flat"] = flat_fraction(view.color)
         if self.height_weight:
-            out["height_off"] = height_outside_band(height_above_floor(view), *self.eye_level_band_m)
+            out["height_off"] = height_outside_band(height_above_floor(view), *pr.eye_level_band_m)
+        if pr.floor_weight:
+            area = visible_floor_area(view)
+            out["floor_area_m2"] = 0.0 if area is None else area
+        if pr.depth_weight:
+            md = median_depth(view)
+            out["median_depth_m"] = 0.0 if md is None else md
+        if self.level_weight:
+            out["tilt"] = horizon_tilt(view)
         return out
 
     def score(self, view: View, description: str) -> float:
         k = self.terms(view, description)
+        pr = self.priors
         return (
             self.text_weight * k["text"]
-            + self.center_weight * k.get("center", 0.0)
+            + pr.center_weight * k.get("center", 0.0)
             - self.near_weight * k["near"]
             - self.flat_weight * k["flat"]
             - self.height_weight * k.get("height_off", 0.0)
+            + pr.floor_weight * min(k.get("floor_area_m2", 0.0) / pr.floor_area_ref_m2, 1.0)
+            + pr.depth_weight * min(k.get("median_depth_m", 0.0) / pr.depth_ref_m, 1.0)
+            - self.level_weight * k.get("tilt", 0.0)
         )
 
     def prefer(self, a: View, b: View, description: str) -> int:

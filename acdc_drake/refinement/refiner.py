@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import math
 import sys
+import time
 from dataclasses import dataclass
 from typing import Protocol
 
@@ -22,19 +23,33 @@ from acdc_drake.refinement.oracles import (
     DescriptionOracle,
     NoisyOracle,
     ReferenceViewOracle,
+    ShotPriors,
     View,
     VlmOracle,
 )
 from acdc_drake.refinement.spaces import SixDofPoseSpace, YawPoseSpace
-from acdc_drake.refinement.trust_region import TrustRegionSampler, clearance_feasibility, within_offset
+from acdc_drake.refinement.trust_region import LocalStep, TrustRegionSampler, clearance_feasibility, within_offset
 
 ORACLE_KINDS = ("description", "reference_view", "vlm")
+ALGORITHMS = ("local_global", "algorithm1")
 
 
 def validate_config(config: RefinementConfig) -> None:
     """Raise AcdcInputError naming the first bad refinement field."""
     checks = [
+        (config.algorithm in ALGORITHMS, "algorithm", f"one of {', '.join(ALGORITHMS)}"),
         (config.iterations >= 1, "iterations", "at least 1"),
+        (config.stop_after_unchanged >= 0, "stop_after_unchanged", "0 (never stop early) or a positive count"),
+        (config.local.every >= 0, "local.every", "0 (no local iterations) or a positive period"),
+        (config.local.candidates >= 1, "local.candidates", "at least 1"),
+        (0 < config.local.min_radius_m <= config.local.radius_m <= config.local.max_radius_m, "local.radius_m",
+         "positive, between local.min_radius_m and local.max_radius_m"),
+        (0 < config.local.min_rot_deg <= config.local.rot_deg <= config.local.max_rot_deg <= 180, "local.rot_deg",
+         "positive, between local.min_rot_deg and local.max_rot_deg (at most 180)"),
+        (len(config.local.scales) >= 1 and all(0 < v <= 1 for v in config.local.scales), "local.scales",
+         "a non-empty list of factors in (0, 1]"),
+        (config.local.wins_to_grow >= 1, "local.wins_to_grow", "at least 1"),
+        (config.local.losses_to_shrink >= 1, "local.losses_to_shrink", "at least 1"),
         (config.candidates >= 1, "candidates", "at least 1"),
         (config.trust_radius_m > 0, "trust_radius_m", "positive"),
         (0 < config.trust_rot_deg <= 180, "trust_rot_deg", "in (0, 180]"),
@@ -58,7 +73,20 @@ def validate_config(config: RefinementConfig) -> None:
         (config.oracle.height_weight >= 0, "oracle.height_weight", "non-negative"),
         (0 <= config.oracle.eye_level_min_m < config.oracle.eye_level_max_m, "oracle.eye_level_min_m",
          "non-negative and below oracle.eye_level_max_m"),
+        (config.oracle.floor_weight >= 0, "oracle.floor_weight", "non-negative"),
+        (config.oracle.floor_area_ref_m2 > 0, "oracle.floor_area_ref_m2", "positive"),
+        (config.oracle.depth_weight >= 0, "oracle.depth_weight", "non-negative"),
+        (config.oracle.depth_ref_m > 0, "oracle.depth_ref_m", "positive"),
+        (config.oracle.level_weight >= 0, "oracle.level_weight", "non-negative"),
+        (bool(str(config.oracle.default_shot_type).strip()), "oracle.default_shot_type",
+         "a shot type name, e.g. establishing"),
+        (not set(config.oracle.wide_shot_types) & set(config.oracle.close_shot_types), "oracle.close_shot_types",
+         "disjoint from oracle.wide_shot_types (a shot is either wide or close)"),
     ]
+    for t, band in dict(config.oracle.shot_height_bands_m).items():
+        ok = isinstance(band, (list, tuple)) and len(band) == 2 and all(
+            isinstance(v, (int, float)) and not isinstance(v, bool) for v in band) and 0 <= band[0] < band[1]
+        checks.append((ok, f"oracle.shot_height_bands_m.{t}", "[low, high] metres with 0 <= low < high"))
     for b in ("trans_lengthscale_bounds_m", "rot_lengthscale_bounds_rad", "outputscale_bounds"):
         v = getattr(config.evidence_fit, b)
         checks.append((len(v) == 2 and 0 < v[0] < v[1], f"evidence_fit.{b}", "[low, high] with 0 < low < high"))
@@ -80,11 +108,12 @@ def make_gp(config: RefinementConfig, space) -> PreferenceGP:
 
 def make_sampler(config: RefinementConfig, space, tmap=None, anchor: np.ndarray | None = None) -> TrustRegionSampler:
     """The trust-region sampler; with `anchor` (the waypoint's initial
-    position) and `config.max_offset_m` > 0, candidates farther than that
-    from the anchor are rejected like those in collision."""
+    position, or the rows of several starts) and `config.max_offset_m` > 0,
+    candidates farther than that from every anchor are rejected like those
+    in collision."""
     feasible = None if tmap is None else clearance_feasibility(tmap, config.safety_margin_m)
     if anchor is not None and config.max_offset_m > 0:
-        feasible = within_offset(feasible, np.asarray(anchor, dtype=float)[:3], config.max_offset_m)
+        feasible = within_offset(feasible, np.atleast_2d(np.asarray(anchor, dtype=float))[:, :3], config.max_offset_m)
     return TrustRegionSampler(
         space,
         radius=config.trust_radius_m,
@@ -100,6 +129,35 @@ def make_sampler(config: RefinementConfig, space, tmap=None, anchor: np.ndarray 
     )
 
 
+def make_local_step(config: RefinementConfig) -> LocalStep | None:
+    """The local end game's adaptive step (None for Algorithm 1 or local.every 0)."""
+    c = config.local
+    if config.algorithm == "algorithm1" or c.every == 0:
+        return None
+    tilt_ratio = config.trust_tilt_deg / config.trust_rot_deg if config.six_dof else 0.0
+    return LocalStep(
+        c.radius_m, math.radians(c.rot_deg), c.min_radius_m, math.radians(c.min_rot_deg), c.max_radius_m,
+        math.radians(c.max_rot_deg), c.scales, c.wins_to_grow, c.losses_to_shrink, tilt_ratio,
+    )
+
+
+def make_shot_priors(o) -> dict[str, ShotPriors]:
+    """Shot type -> priors from `OracleConfig`: close types keep the centre
+    crop, all others (wide types, those with only a height band, and the
+    default) score the room in view; a height band overrides eye level."""
+    eye = (o.eye_level_min_m, o.eye_level_max_m)
+    types = set(o.wide_shot_types) | set(o.close_shot_types) | set(o.shot_height_bands_m) | {o.default_shot_type}
+    out = {}
+    for t in sorted(types):
+        band = tuple(float(v) for v in o.shot_height_bands_m.get(t, eye))
+        if t in o.close_shot_types:
+            out[t] = ShotPriors("close", band, o.center_weight, o.center_crop_fraction)
+        else:
+            out[t] = ShotPriors("wide", band, 0.0, o.center_crop_fraction, o.floor_weight, o.floor_area_ref_m2,
+                                o.depth_weight, o.depth_ref_m)
+    return out
+
+
 def make_oracle(config: RefinementConfig, encoder=None, reference_image=None, embedder=None):
     """The oracle named by `config.oracle.kind`, noise-wrapped if asked."""
     o = config.oracle
@@ -109,6 +167,7 @@ def make_oracle(config: RefinementConfig, encoder=None, reference_image=None, em
         oracle = DescriptionOracle(
             encoder, o.text_weight, o.center_weight, o.near_weight, o.flat_weight, o.near_distance_m,
             o.center_crop_fraction, o.height_weight, (o.eye_level_min_m, o.eye_level_max_m),
+            level_weight=o.level_weight, shot_priors=make_shot_priors(o), default_shot=o.default_shot_type,
         )
     elif o.kind == "reference_view":
         if reference_image is None:
@@ -204,6 +263,7 @@ class RefinementResult:
     refined: np.ndarray
     trace: RefinementTrace
     renders: int
+    wall_s: float = 0.0  # refinement of this waypoint, renders and oracle included
 
 
 def refine_pose(
@@ -216,15 +276,34 @@ def refine_pose(
     rng: np.random.Generator | None = None,
     label: str = "waypoint",
     on_iteration=None,
+    alternatives: list[np.ndarray] | None = None,
+    shot_type: str = "",
 ) -> RefinementResult:
-    """Algorithm 1 for one waypoint; returns the final incumbent."""
+    """Refine one waypoint (`config.algorithm`); returns the final incumbent.
+    `alternatives`: other start poses (the retrieval's other candidates),
+    dueled against `initial` first when `config.use_alternatives`; those in
+    collision or outside the map are skipped.  `shot_type` selects the
+    oracle's shot-specific priors (oracles without them ignore it)."""
+    t_start = time.perf_counter()
     validate_config(config)
     space = make_space(config)
     initial = np.asarray(initial, dtype=float)
     check_initial_pose(initial, space, tmap, f"{label} initial pose")
     rng = np.random.default_rng(config.seed) if rng is None else rng
     gp = make_gp(config, space)
-    sampler = make_sampler(config, space, tmap, anchor=space.trans(initial[None])[0, :3])
+    ours = config.algorithm != "algorithm1"
+    starts = []
+    if ours and config.use_alternatives:
+        for alt in alternatives or []:
+            alt = np.asarray(alt, dtype=float)
+            if alt.shape == initial.shape and np.all(np.isfinite(alt)) and not np.allclose(alt, initial) and (
+                tmap is None or bool(tmap.is_free(alt[None, :3])[0])
+            ):
+                starts.append(alt)
+    anchors = np.vstack([space.trans(initial[None])] + [space.trans(a[None]) for a in starts])[:, :3]
+    sampler = make_sampler(config, space, tmap, anchor=anchors)
+    if hasattr(oracle, "for_shot"):
+        oracle = oracle.for_shot(shot_type)
     held: dict[bytes, View] = {}  # the incumbent's view is rendered once
     renders = [0]
 
@@ -273,8 +352,13 @@ def refine_pose(
                 max_iterations=fit.max_iterations,
             ),
             on_iteration=step,
+            local=make_local_step(config),
+            local_candidates=config.local.candidates,
+            local_every=config.local.every if ours else 0,
+            starts=starts,
+            stop_after_unchanged=config.stop_after_unchanged if ours else 0,
         )
     finally:
         if bar is not None:
             bar.close()
-    return RefinementResult(initial.copy(), trace.final.copy(), trace, renders[0])
+    return RefinementResult(initial.copy(), trace.final.copy(), trace, renders[0], time.perf_counter() - t_start)

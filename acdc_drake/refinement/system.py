@@ -37,6 +37,12 @@ class InitialWaypoint:
     pitch: float = 0.0
     roll: float = 0.0
     name: str = ""
+    # The shot list's type for this waypoint ("establishing", "close",
+    # "top_down", ...); empty: the oracle's default shot type.
+    shot_type: str = ""
+    # The retrieval's other candidate poses for this waypoint, as
+    # (x, y, z, yaw) tuples: refinement duels them against this pose first.
+    alternatives: list = field(default_factory=list, repr=False)
 
     def X_WC(self) -> RigidTransform:
         return camera_pose(self.x, self.y, self.z, self.yaw, self.pitch, self.roll)
@@ -51,6 +57,8 @@ class RefinedWaypoint(InitialWaypoint):
     challenger_wins: int = 0
     renders: int = 0
     incumbents: list = field(default_factory=list, repr=False)  # pose rows per iteration
+    stop_reason: str = ""  # why refinement stopped (RefinementTrace.stop_reason)
+    wall_s: float = 0.0  # refinement time of this waypoint
 
 
 def waypoint_to_row(wp: InitialWaypoint, six_dof: bool) -> np.ndarray:
@@ -66,11 +74,13 @@ def row_to_waypoint(row: np.ndarray, source: InitialWaypoint, six_dof: bool, res
         (x, y, z, yaw), pitch, roll = row, 0.0, 0.0  # the 4-DoF pose is level
     return RefinedWaypoint(
         description=source.description, x=float(x), y=float(y), z=float(z), yaw=float(yaw),
-        pitch=float(pitch), roll=float(roll), name=source.name, initial=source,
+        pitch=float(pitch), roll=float(roll), name=source.name, shot_type=source.shot_type, initial=source,
         comparisons=len(result.trace.duels),
         challenger_wins=int(sum(d.challenger_won for d in result.trace.duels)),
         renders=result.renders,
         incumbents=[r.tolist() for r in result.trace.incumbents],
+        stop_reason=result.trace.stop_reason,
+        wall_s=result.wall_s,
     )
 
 
@@ -86,10 +96,14 @@ def refine_waypoints(
         label = wp.name or f"waypoint {k + 1}/{len(waypoints)}"
         row = waypoint_to_row(wp, config.six_dof)
         rng = np.random.default_rng([config.seed, k])
-        result = refine_pose(row, wp.description, views, oracle, config, tmap, rng, label=label)
+        alternatives = [waypoint_to_row(InitialWaypoint(wp.description, *a[:4]), config.six_dof)
+                        for a in (wp.alternatives or [])]
+        result = refine_pose(row, wp.description, views, oracle, config, tmap, rng, label=label,
+                             alternatives=alternatives, shot_type=wp.shot_type)
         out.append(row_to_waypoint(result.refined, wp, config.six_dof, result))
         if config.progress:
-            print(f"[refinement] {label}: {out[-1].challenger_wins}/{out[-1].comparisons} challengers kept", file=sys.stderr)
+            print(f"[refinement] {label}: {out[-1].challenger_wins}/{out[-1].comparisons} challengers kept, stopped: "
+                  f"{out[-1].stop_reason}, {out[-1].wall_s:.1f} s", file=sys.stderr)
     return out
 
 

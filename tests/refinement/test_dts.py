@@ -143,14 +143,15 @@ def test_bad_offset_and_supersample_name_the_field():
 def test_trust_region_contraction_narrows_the_challengers(box_map):
     # With contraction, challengers after the first few wins lie within the
     # floor sizes of the incumbent; the fixed region keeps drawing far ones.
-    res = run(0, box_map, iterations=40, trust_shrink_per_win=0.5, trust_radius_min_m=0.2, trust_rot_min_deg=10.0)
+    res = run(0, box_map, iterations=40, trust_shrink_per_win=0.5, trust_radius_min_m=0.2, trust_rot_min_deg=10.0,
+              algorithm="algorithm1")
     wins = np.cumsum([d.challenger_won for d in res.trace.duels])
     late = [d for d, w in zip(res.trace.duels, np.concatenate([[0], wins[:-1]])) if w >= 4]
     assert late, "the search won fewer than 4 duels"
     steps = [np.linalg.norm(d.challenger[:3] - d.incumbent[:3]) for d in late]
     turns = [abs(np.degrees(wrap_angle(d.challenger[3] - d.incumbent[3]))) for d in late]
     assert max(steps) <= 0.2 + 1e-9 and max(turns) <= 10.0 + 1e-9
-    fixed = run(0, box_map, iterations=40)
+    fixed = run(0, box_map, iterations=40, algorithm="algorithm1")
     assert max(np.linalg.norm(d.challenger[:3] - d.incumbent[:3]) for d in fixed.trace.duels[20:]) > 0.2
 
 
