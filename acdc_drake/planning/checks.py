@@ -35,10 +35,32 @@ def sample_times(duration: float, rate_hz: float) -> np.ndarray:
     return t
 
 
+def _per_sample(t, traj, piece_caps, global_cap: float):
+    """The limit in force at each sample time: the piece's own (pace) limit
+    where it has one (> 0), the global one elsewhere; inf where neither."""
+    g = global_cap if global_cap > 0 else np.inf
+    if piece_caps is None:
+        return np.full(len(t), g)
+    caps = np.asarray(piece_caps, float)
+    caps = np.where(caps > 0, np.minimum(caps, g), g)
+    k = np.clip(np.searchsorted(traj.breaks, t, side="right") - 1, 0, len(caps) - 1)
+    return caps[k]
+
+
+def _ratio(value, cap) -> float:
+    limited = np.isfinite(cap)
+    if not np.any(limited):
+        return 0.0
+    return float(np.max((value[limited] - cap[limited]) / cap[limited]))
+
+
 def evaluate_limits(traj, model: QuadrotorModel, limits, rate_hz: float = 1000.0, yaw=None,
-                    yaw_rate_max: float = 0.0, chart: str = "zxy") -> dict:
+                    yaw_rate_max: float = 0.0, chart: str = "zxy", piece_speed_max=None, piece_acc_max=None,
+                    piece_yaw_rate_max=None) -> dict:
     """Sample `traj` (anything with .duration and .evaluate(t, order)) at
-    rate_hz and compute the flatness quantities and the violation ratios."""
+    rate_hz and compute the flatness quantities and the violation ratios.
+    piece_*_max (one value per piece of `traj`, <= 0 for none) add the
+    pace limits of each piece to the global ones."""
     t = sample_times(traj.duration, rate_hz)
     if hasattr(traj, "evaluate_orders"):
         d = traj.evaluate_orders(t, range(5))
@@ -46,7 +68,8 @@ def evaluate_limits(traj, model: QuadrotorModel, limits, rate_hz: float = 1000.0
         d = [traj.evaluate(t, m) for m in range(5)]
     psi, dpsi, ddpsi = _yaw_samples(yaw, t)
     if chart == "transport_bounds":
-        return _bound_ratios(model, limits, d)
+        return _bound_ratios(model, limits, d, _per_sample(t, traj, piece_speed_max, limits.speed_max),
+                             _per_sample(t, traj, piece_acc_max, limits.acc_max))
     if chart == "transport":
         r = transported_frame_inputs(model, d[2], d[3], d[4])
         psi = r["yaw"]
@@ -64,14 +87,17 @@ def evaluate_limits(traj, model: QuadrotorModel, limits, rate_hz: float = 1000.0
         "body_rate_xy": (np.abs(w[:, :2]).max() - limits.body_rate_xy) / limits.body_rate_xy,
         "body_rate_z": (np.abs(w[:, 2]).max() - limits.body_rate_z) / limits.body_rate_z,
     }
-    if limits.speed_max > 0:
-        ratios["speed"] = (speed.max() - limits.speed_max) / limits.speed_max
-    if limits.acc_max > 0:
-        ratios["acceleration"] = (acc.max() - limits.acc_max) / limits.acc_max
+    speed_cap = _per_sample(t, traj, piece_speed_max, limits.speed_max)
+    acc_cap = _per_sample(t, traj, piece_acc_max, limits.acc_max)
+    if np.any(np.isfinite(speed_cap)):
+        ratios["speed"] = _ratio(speed, speed_cap)
+    if np.any(np.isfinite(acc_cap)):
+        ratios["acceleration"] = _ratio(acc, acc_cap)
     if 0 < limits.tilt_max_deg < 180:
         ratios["tilt"] = (tilt.max() - limits.tilt_max_deg) / limits.tilt_max_deg
-    if yaw_rate_max > 0:
-        ratios["yaw_rate"] = (np.abs(dpsi).max() - yaw_rate_max) / yaw_rate_max
+    yaw_cap = _per_sample(t, traj, piece_yaw_rate_max, yaw_rate_max)
+    if np.any(np.isfinite(yaw_cap)):
+        ratios["yaw_rate"] = _ratio(np.abs(dpsi), yaw_cap)
     ratios = {k: max(0.0, float(v)) for k, v in ratios.items()}
     return {
         "t": t,
@@ -91,7 +117,7 @@ def evaluate_limits(traj, model: QuadrotorModel, limits, rate_hz: float = 1000.0
     }
 
 
-def _bound_ratios(model, limits, d) -> dict:
+def _bound_ratios(model, limits, d, speed_cap, acc_cap) -> dict:
     """Fast, vectorised and conservative: the sufficient conditions of
     `transport_bounds` (used while searching a time scale)."""
     b = transport_bounds(model, d[2], d[3], d[4])
@@ -100,9 +126,9 @@ def _bound_ratios(model, limits, d) -> dict:
         "rotor_thrust_min": (limits.thrust_min_N - b["rotor_lower"].min()) / limits.thrust_max_N,
         "body_rate_xy": (np.sqrt(b["rate_xy2"].max()) - limits.body_rate_xy) / limits.body_rate_xy,
     }
-    if limits.speed_max > 0:
-        ratios["speed"] = (np.linalg.norm(d[1], axis=1).max() - limits.speed_max) / limits.speed_max
-    if limits.acc_max > 0:
-        ratios["acceleration"] = (np.linalg.norm(d[2], axis=1).max() - limits.acc_max) / limits.acc_max
+    if np.any(np.isfinite(speed_cap)):
+        ratios["speed"] = _ratio(np.linalg.norm(d[1], axis=1), speed_cap)
+    if np.any(np.isfinite(acc_cap)):
+        ratios["acceleration"] = _ratio(np.linalg.norm(d[2], axis=1), acc_cap)
     ratios = {k: max(0.0, float(v)) for k, v in ratios.items()}
     return {"ratios": ratios, "violation_ratio": max(ratios.values())}

@@ -64,6 +64,71 @@ class SolverConfig:
 
 
 @dataclass
+class PaceLimits:
+    """Speed, acceleration and yaw-rate limits of one pace (each also
+    capped by MotionLimits)."""
+
+    speed_max_mps: float = 1.0
+    acc_max_mps2: float = 1.2
+    yaw_rate_max_deg_s: float = 45.0
+
+
+@dataclass
+class PaceConfig:
+    """What "slow", "normal" and "quick" mean for a shot and the flight
+    into it.  Slow is a calm dolly (<= 0.6 m/s, <= 30 deg/s, as slow
+    consumer cinematic modes fly indoors); quick is the filming limits."""
+
+    slow: PaceLimits = field(default_factory=lambda: PaceLimits(0.6, 0.8, 30.0))
+    normal: PaceLimits = field(default_factory=lambda: PaceLimits(1.0, 1.2, 45.0))
+    quick: PaceLimits = field(default_factory=lambda: PaceLimits(1.5, 2.0, 60.0))
+
+
+@dataclass
+class ShotEntry:
+    """One hand-written shot for the waypoint at the same place in the
+    order: its type, pace and hold (see planning/shots.py)."""
+
+    # establishing, close, orbit, reveal, dolly_in, pan, rise or top_down.
+    shot_type: str = "establishing"
+    # slow, normal or quick.
+    pace: str = "normal"
+    # Seconds the shot holds still; < 0 takes the pace's hold (3 / 1.5 / 0.5 s).
+    hold_s: float = -1.0
+
+
+@dataclass
+class ShotGeometryConfig:
+    """How shot types become geometry around their subject."""
+
+    # Orbit arc (deg): at least 120 so that an orbit reads as one; tried
+    # first, then 120 when the room has no space for it.
+    orbit_arc_deg: float = 150.0
+    # Orbit radius range (m): close enough to fill the frame, far enough
+    # that a 90 deg lens keeps a piece of furniture whole.
+    orbit_radius_min_m: float = 0.9
+    orbit_radius_max_m: float = 2.2
+    # Largest arc between two orbit knots on the circle (deg).
+    orbit_step_deg: float = 30.0
+    # Length of a reveal, dolly-in or rise move (m), and the shortest one
+    # worth flying; shorter when the room has no space for it.
+    move_length_m: float = 1.0
+    move_min_length_m: float = 0.3
+    # Yaw sweep of a pan (deg), centred on the refined heading.
+    pan_sweep_deg: float = 90.0
+    # Half-width (m) of the tube a shot's moving pieces stay in: straight
+    # moves stay straight and orbits keep their radius.
+    shot_half_width_m: float = 0.15
+    # Closest the camera comes to the subject point (m).
+    subject_min_distance_m: float = 0.7
+    # Gimbal pitch rate (deg/s) for tilting between shots.
+    gimbal_rate_deg_s: float = 60.0
+    # Height of a top-down view above the subject point (m), capped by
+    # the free space under the ceiling.
+    top_down_height_m: float = 1.2
+
+
+@dataclass
 class PlannerConfig:
     """A*, corridor and time-optimal gate traversal (Sec. III-C)."""
 
@@ -91,3 +156,12 @@ class PlannerConfig:
     default_waypoint_tolerance_m: float = 0.0
     limits: MotionLimits = field(default_factory=MotionLimits)
     solver: SolverConfig = field(default_factory=SolverConfig)
+    # A hand-written shot list, one entry per waypoint in order; empty: the
+    # shots the waypoints carry (from the director), if any.
+    shots: list[ShotEntry] = field(default_factory=list)
+    # Length of the whole flight (s) the person asked for ("in 30 seconds");
+    # 0 = as short as the pace limits allow.  Shorter than feasible is an
+    # input error naming the shortest feasible length.
+    total_duration_s: float = 0.0
+    paces: PaceConfig = field(default_factory=PaceConfig)
+    shot_geometry: ShotGeometryConfig = field(default_factory=ShotGeometryConfig)

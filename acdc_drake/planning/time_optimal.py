@@ -98,10 +98,37 @@ class TraversalProblem:
     # (piece indices, seconds): the pieces together last at least that long
     # (used to keep the yaw rate within its limit between waypoints).
     leg_min_durations: list = field(default_factory=list)
+    # Interior knots where the flight is at rest (velocity, acceleration and
+    # jerk zero): the ends of holds and of shots.
+    rest_knots: list = field(default_factory=list)
+    # Per-piece speed and acceleration limits (pace), on top of the global
+    # ones; None or values <= 0 leave a piece at the global limit.
+    piece_speed_max: np.ndarray | None = None
+    piece_acc_max: np.ndarray | None = None
 
     @property
     def num_pieces(self) -> int:
         return len(self.piece_regions)
+
+    def caps(self, global_speed: float, global_acc: float) -> tuple[np.ndarray, np.ndarray]:
+        """Effective per-piece (speed, acceleration) limits, 0 = none."""
+        return (_combine_caps(global_speed, self.piece_speed_max, self.num_pieces),
+                _combine_caps(global_acc, self.piece_acc_max, self.num_pieces))
+
+
+def _combine_caps(global_cap: float, piece_caps, K: int) -> np.ndarray:
+    out = np.full(K, global_cap if global_cap > 0 else np.inf)
+    if piece_caps is not None:
+        pc = np.asarray(piece_caps, float)
+        out = np.where(pc > 0, np.minimum(out, pc), out)
+    return np.where(np.isfinite(out), out, 0.0)
+
+
+def knot_caps(piece_caps: np.ndarray) -> np.ndarray:
+    """Per knot, the tighter limit of the pieces on either side (0 = none)."""
+    c = np.where(piece_caps > 0, piece_caps, np.inf)
+    k = np.minimum(np.r_[c, np.inf], np.r_[np.inf, c])
+    return np.where(np.isfinite(k), k, 0.0)
 
 
 @dataclass
@@ -139,8 +166,10 @@ class DynamicsEvaluator:
 
     def __init__(self, model: QuadrotorModel, limits: DynamicLimits, num_pieces: int,
                  samples_per_piece: int, yaw: float, margin: float, chart: str = "zxy",
-                 flatness: bool = True, x_ref: np.ndarray | None = None):
+                 flatness: bool = True, x_ref: np.ndarray | None = None, speed_caps=None, acc_caps=None):
         self.model, self.limits, self.K, self.S = model, limits, num_pieces, samples_per_piece
+        speed_caps = _combine_caps(limits.speed_max, speed_caps, num_pieces)
+        acc_caps = _combine_caps(limits.acc_max, acc_caps, num_pieces)
         self.yaw, self.chart, self.flatness = yaw, chart, flatness
         self.x_ref = x_ref  # (K, S, 3) body x per sample, non-spinning chart only
         self.sigma = piece_sample_points(samples_per_piece)
@@ -175,21 +204,28 @@ class DynamicsEvaluator:
             lo += [-limits.body_rate_xy * shrink] * 2 + [-limits.body_rate_z * shrink]
             hi += [limits.body_rate_xy * shrink] * 2 + [limits.body_rate_z * shrink]
             self.outputs = ["f1", "f2", "f3", "f4", "wx", "wy", "wz"]
-        if limits.speed_max > 0:
+        per_piece = {}  # output column -> per-piece upper bound
+        if np.any(speed_caps > 0):
+            per_piece[len(self.outputs)] = np.where(speed_caps > 0, (speed_caps * shrink) ** 2, np.inf)
             self.outputs.append("speed2")
             lo.append(-np.inf)
-            hi.append((limits.speed_max * shrink) ** 2)
-        if limits.acc_max > 0:
+            hi.append(np.inf)
+        if np.any(acc_caps > 0):
+            per_piece[len(self.outputs)] = np.where(acc_caps > 0, (acc_caps * shrink) ** 2, np.inf)
             self.outputs.append("acc2")
             lo.append(-np.inf)
-            hi.append((limits.acc_max * shrink) ** 2)
+            hi.append(np.inf)
         if 0 < limits.tilt_max_deg < 180:
             self.outputs.append("cos_tilt")
             lo.append(np.cos(np.deg2rad(limits.tilt_max_deg * shrink)))
             hi.append(np.inf)
         self.O = len(self.outputs)
-        self.lower = np.tile(np.array(lo), self.K * self.S)
-        self.upper = np.tile(np.array(hi), self.K * self.S)
+        lower = np.tile(np.array(lo, float), (self.K, self.S, 1))
+        upper = np.tile(np.array(hi, float), (self.K, self.S, 1))
+        for col, bound in per_piece.items():
+            upper[:, :, col] = bound[:, None]
+        self.lower = lower.reshape(-1)
+        self.upper = upper.reshape(-1)
 
     @property
     def num_rows(self) -> int:
@@ -359,7 +395,7 @@ class FeasibleIterateTracker:
         traj = PiecewiseHermite(knots.copy(), T.copy())
         if self.planner._set_residual(traj, self.problem) > SET_RESIDUAL_M:
             return
-        if not self.planner._boundary_holds(traj, self.problem) or not self.planner._knot_bounds_hold(traj):
+        if not self.planner._boundary_holds(traj, self.problem) or not self.planner._knot_bounds_hold(traj, self.problem):
             return
         self.best_objective, self.best = value, traj
 
@@ -477,8 +513,8 @@ class TimeOptimalPlanner:
         prog.AddBoundingBoxConstraint(problem.start, problem.start, X[0, 0])
         prog.AddBoundingBoxConstraint(problem.end, problem.end, X[K, 0])
         for d in (1, 2, 3):
-            prog.AddBoundingBoxConstraint(np.zeros(3), np.zeros(3), X[0, d])
-            prog.AddBoundingBoxConstraint(np.zeros(3), np.zeros(3), X[K, d])
+            for i in [0, K] + [i for i in problem.rest_knots if 0 < i < K]:
+                prog.AddBoundingBoxConstraint(np.zeros(3), np.zeros(3), X[i, d])
 
     def _boundary_holds(self, traj: PiecewiseHermite, problem: TraversalProblem) -> bool:
         rest = np.zeros((3, 3))
@@ -487,12 +523,16 @@ class TimeOptimalPlanner:
                     and np.allclose(traj.knots[0, 1:], rest, atol=SET_RESIDUAL_M, rtol=0)
                     and np.allclose(traj.knots[-1, 1:], rest, atol=SET_RESIDUAL_M, rtol=0))
 
-    def _knot_bounds_hold(self, traj: PiecewiseHermite) -> bool:
+    def _knot_bounds_hold(self, traj: PiecewiseHermite, problem: TraversalProblem) -> bool:
         ok = True
-        if self.limits.speed_max > 0:
-            ok &= bool(np.abs(traj.knots[:, 1]).max() <= self.limits.speed_max * (1 + 1e-9))
-        if self.limits.acc_max > 0:
-            ok &= bool(np.abs(traj.knots[:, 2]).max() <= self.limits.acc_max * (1 + 1e-9))
+        for order, caps in zip((1, 2), problem.caps(self.limits.speed_max, self.limits.acc_max)):
+            kc = knot_caps(caps)
+            limited = kc > 0
+            if np.any(limited):
+                ok &= bool(np.all(np.abs(traj.knots[limited, order]).max(axis=1) <= kc[limited] * (1 + 1e-9)))
+        rest = [i for i in problem.rest_knots if 0 < i < problem.num_pieces]
+        if rest:
+            ok &= bool(np.abs(traj.knots[rest, 1:]).max() <= SET_RESIDUAL_M)
         return ok
 
     def warm_start_qp(self, problem: TraversalProblem, durations: np.ndarray) -> np.ndarray:
@@ -544,13 +584,23 @@ class TimeOptimalPlanner:
         rate = rate_hz or self.options.check_rate_hz
         # The searches and the final report check the same trajectory more
         # than once (a 1 kHz check of a minute-long tour costs ~0.1 s).
-        key = (traj.knots.tobytes(), traj.durations.tobytes(), rate, chart, repr(problem.yaw))
+        speed_caps, acc_caps = self._pace_caps(problem)
+        key = (traj.knots.tobytes(), traj.durations.tobytes(), rate, chart, repr(problem.yaw),
+               None if speed_caps is None else (speed_caps.tobytes(), acc_caps.tobytes()))
         if key not in self._check_cache:
             if len(self._check_cache) > 64:
                 self._check_cache.clear()
             self._check_cache[key] = evaluate_limits(traj, self.model, self.limits, rate, yaw=problem.yaw,
-                                                     chart=chart)["violation_ratio"]
+                                                     chart=chart, piece_speed_max=speed_caps,
+                                                     piece_acc_max=acc_caps)["violation_ratio"]
         return self._check_cache[key]
+
+    def _pace_caps(self, problem: TraversalProblem):
+        """Per-piece limits for the dense check, or (None, None) when every
+        piece has the global ones."""
+        if problem.piece_speed_max is None and problem.piece_acc_max is None:
+            return None, None
+        return problem.caps(self.limits.speed_max, self.limits.acc_max)
 
     def _smallest_feasible_scale(self, base, problem, lo, hi, precision) -> float:
         """Bisection for the fastest feasible uniform scale in [lo, hi] (hi
@@ -575,13 +625,20 @@ class TimeOptimalPlanner:
         solution, so one QP suffices)."""
         dist = np.linalg.norm(np.diff(problem.knot_guess, axis=0), axis=1)
         # Time per piece: cruise, or accelerate-decelerate for short pieces.
-        v = self.options.warm_start_speed_mps
-        if self.limits.speed_max > 0:
-            v = min(v, self.limits.speed_max)
+        speed_caps, acc_caps = problem.caps(self.limits.speed_max, self.limits.acc_max)
+        v = np.full(problem.num_pieces, self.options.warm_start_speed_mps)
+        v = np.where(speed_caps > 0, np.minimum(v, speed_caps), v)
         T = dist / v
-        if self.limits.acc_max > 0:
-            T = np.maximum(T, 2.0 * np.sqrt(dist / self.limits.acc_max))
+        T = np.where(acc_caps > 0, np.maximum(T, 2.0 * np.sqrt(dist / np.where(acc_caps > 0, acc_caps, 1.0))), T)
         T = np.maximum(T, 0.05)
+        # Holds and turns on the spot have their own lower bounds; start there
+        # rather than slowing the whole flight down to meet them.
+        if problem.min_durations is not None:
+            T = np.maximum(T, problem.min_durations)
+        for pieces, seconds in problem.leg_min_durations:
+            total = T[list(pieces)].sum()
+            if 0 < total < seconds:
+                T[list(pieces)] *= seconds / total
         knots = self.warm_start_qp(problem, T)
         base = PiecewiseHermite(knots, T)
         # Slowest scale the time bounds require.
@@ -643,14 +700,14 @@ class TimeOptimalPlanner:
         prog.AddBoundingBoxConstraint(tmin, np.full(K, o.max_piece_s), Tv)
         for pieces, seconds in problem.leg_min_durations:
             prog.AddLinearConstraint(np.ones((1, len(pieces))), [seconds], [np.inf], Tv[list(pieces)])
-        if self.limits.speed_max > 0:
-            v = self.limits.speed_max / datum_scale[1]
-            prog.AddBoundingBoxConstraint(-v, v, X[:, 1].reshape(-1))
-        if self.limits.acc_max > 0:
-            a = self.limits.acc_max / datum_scale[2]
-            prog.AddBoundingBoxConstraint(-a, a, X[:, 2].reshape(-1))
+        speed_caps, acc_caps = problem.caps(self.limits.speed_max, self.limits.acc_max)
+        for order, caps in ((1, speed_caps), (2, acc_caps)):
+            kc = knot_caps(caps)
+            for i in np.flatnonzero(kc > 0):
+                bound = np.full(3, kc[i] / datum_scale[order])
+                prog.AddBoundingBoxConstraint(-bound, bound, X[i, order])
         dyn = DynamicsEvaluator(self.model, self.limits, K, samples, problem.yaw, margin, problem.chart, flatness,
-                                x_ref)
+                                x_ref, problem.piece_speed_max, problem.piece_acc_max)
         if dyn.num_rows:
             b = prog.AddConstraint(_as_drake_function(dyn.evaluate, K, scale), dyn.lower, dyn.upper, x,
                                    description="flatness_limits")
@@ -730,6 +787,9 @@ class TimeOptimalPlanner:
                                 np.max(np.abs(s.A_eq @ p - s.b_eq), initial=0.0))
                 else:
                     worst = max(worst, np.linalg.norm(p - s.center) - s.radius)
+        rest = [i for i in problem.rest_knots if 0 < i < problem.num_pieces]
+        if rest:
+            worst = max(worst, float(np.abs(traj.knots[rest, 1:]).max()))
         cps = traj.control_points()
         for k, reg in enumerate(problem.piece_regions):
             if reg is not None:

@@ -46,6 +46,13 @@ class PlannedTrajectory:
     gates: list = field(default_factory=list)
     attempts: list = field(default_factory=list)  # per-round record of the nonlinear solve
     solve_cpu_s: float = 0.0  # CPU time of the solve (the machine may be shared)
+    # Shots (planning/shot_tour.py): camera pitch (PitchProfile, None = level),
+    # one record per shot with its time span, and the pace limits per piece.
+    pitch: object = None
+    shots: list = field(default_factory=list)
+    piece_speed_max: np.ndarray | None = None
+    piece_acc_max: np.ndarray | None = None
+    piece_yaw_rate_max: np.ndarray | None = None
 
     @property
     def duration(self) -> float:
@@ -63,11 +70,21 @@ class PlannedTrajectory:
             return PiecewisePolynomial.ZeroOrderHold([0.0, self.duration], np.zeros((1, 2)))
         return self.yaw.to_piecewise_polynomial()
 
+    def pitch_trajectory(self):
+        """Camera (gimbal) pitch, rad, as a 1x1 PiecewisePolynomial."""
+        if self.pitch is None:
+            from pydrake.trajectories import PiecewisePolynomial
+
+            return PiecewisePolynomial.ZeroOrderHold([0.0, self.duration], np.zeros((1, 2)))
+        return self.pitch.to_piecewise_polynomial()
+
     def samples(self, rate_hz: float = 1000.0) -> dict:
         from acdc_drake.planning.checks import evaluate_limits
 
         return evaluate_limits(self.position, self.model, self.limits, rate_hz, yaw=self.yaw,
-                               yaw_rate_max=self.yaw_rate_max, chart=self.chart)
+                               yaw_rate_max=self.yaw_rate_max, chart=self.chart,
+                               piece_speed_max=self.piece_speed_max, piece_acc_max=self.piece_acc_max,
+                               piece_yaw_rate_max=self.piece_yaw_rate_max)
 
 
 def dynamic_limits(config: PlannerConfig, vehicle) -> DynamicLimits:
@@ -99,6 +116,10 @@ def plan_tour(waypoints: list[Waypoint], tmap, config: PlannerConfig | None = No
     from acdc_drake.control.vehicle import load_vehicle
 
     config = config or PlannerConfig()
+    if config.shots or config.total_duration_s > 0 or any(getattr(w, "shot", None) is not None for w in waypoints):
+        from acdc_drake.planning.shot_tour import plan_shot_tour
+
+        return plan_shot_tour(waypoints, tmap, config, vehicle)
     t_begin = time.perf_counter()
     if len(waypoints) < 2:
         raise AcdcInputError(f"the planner needs at least 2 waypoints, got {len(waypoints)}")
@@ -113,8 +134,40 @@ def plan_tour(waypoints: list[Waypoint], tmap, config: PlannerConfig | None = No
     astar_radius = box_radius + half_diag  # voxel-to-voxel steps stay clear
     surface = ObstacleSurface(tmap)
 
-    # --- check the waypoints --------------------------------------------
-    waypoints = [Waypoint(w.position.copy(), w.yaw, w.description, w.tolerance_m, dict(w.extra)) for w in waypoints]
+    waypoints, nudges = check_waypoints(waypoints, tmap, surface, config, box_radius)
+
+    # --- A* + shortcut, leg by leg ----------------------------------------
+    polyline = [waypoints[0].position]
+    waypoint_vertex = [0]
+    # Each waypoint joins the A* graph at its own voxel or, when that voxel
+    # lacks the graph's clearance, at the nearest one that has it and that
+    # a clear straight segment reaches.
+    anchors = []
+    for k, wp in enumerate(waypoints):
+        anchors.append(graph_anchor_or_fail(tmap, surface, wp.position, box_radius, astar_radius, config,
+                                            _describe(k, wp)))
+    for k in range(len(waypoints) - 1):
+        leg = leg_polyline(tmap, surface, waypoints[k].position, waypoints[k + 1].position, anchors[k],
+                           anchors[k + 1], config, box_radius, astar_radius,
+                           _describe(k, waypoints[k]), _describe(k + 1, waypoints[k + 1]))
+        polyline.extend(leg[1:])
+        waypoint_vertex.append(len(polyline) - 1)
+    polyline = np.array(polyline)
+    _check_polyline(polyline, surface, box_radius)
+    boxes = build_corridor(polyline, surface, box_radius, 0.5 * res, config.max_box_half_width_m,
+                           config.box_end_extension_m)
+    return _solve_tour(waypoints, nudges, polyline, waypoint_vertex, boxes, model, limits, config, t_begin)
+
+
+def check_waypoints(waypoints, tmap, surface, config: PlannerConfig, box_radius: float):
+    """Copies of the waypoints, each finite, in free space and keeping the
+    corridor's clearance (moved into open space by at most
+    planning.waypoint_nudge_m, listed in the returned nudges), consecutive
+    ones at least two voxels apart."""
+    res = tmap.resolution
+    half_diag = 0.5 * np.sqrt(3.0) * res
+    waypoints = [Waypoint(w.position.copy(), w.yaw, w.description, w.tolerance_m, dict(w.extra),
+                          getattr(w, "shot", None)) for w in waypoints]
     nudges = []
     for k, wp in enumerate(waypoints):
         if not np.all(np.isfinite(wp.position)):
@@ -145,50 +198,48 @@ def plan_tour(waypoints: list[Waypoint], tmap, config: PlannerConfig | None = No
                 f"{_describe(k + 1, waypoints[k + 1])} is within {2 * res:.2f} m of the previous waypoint: "
                 "merge the two or move one apart"
             )
+    return waypoints, nudges
 
-    # --- A* + shortcut, leg by leg ----------------------------------------
-    polyline = [waypoints[0].position]
-    waypoint_vertex = [0]
-    # Each waypoint joins the A* graph at its own voxel or, when that voxel
-    # lacks the graph's clearance, at the nearest one that has it and that
-    # a clear straight segment reaches.
-    anchors = []
-    for k, wp in enumerate(waypoints):
-        anchor = _graph_anchor(tmap, surface, wp.position, box_radius, astar_radius)
-        if anchor is None:
-            raise AcdcInputError(
-                f"{_describe(k, wp)} has no free space around it that keeps {config.safety_margin_m} m from "
-                "obstacles along a path: move it into open space or lower planning.safety_margin_m"
-            )
-        anchors.append(anchor)
-    for k in range(len(waypoints) - 1):
-        a, b = waypoints[k], waypoints[k + 1]
-        try:
-            voxels = astar(tmap, anchors[k], anchors[k + 1], config.clearance_weight, config.clearance_scale_m,
-                           astar_radius)
-        except PathNotFound:
-            voxels = None
-        if voxels is None:
-            raise AcdcInputError(
-                f"{_describe(k + 1, b)} cannot be reached from {_describe(k, a)}: no free path keeps "
-                f"{config.safety_margin_m} m from obstacles; move the waypoint or lower planning.safety_margin_m"
-            )
-        pts = np.vstack([a.position, tmap.center_of(voxels), b.position])
-        leg = shortcut(pts, surface, box_radius)
-        polyline.extend(leg[1:])
-        waypoint_vertex.append(len(polyline) - 1)
-    polyline = np.array(polyline)
+
+def graph_anchor_or_fail(tmap, surface, p, box_radius, astar_radius, config, what: str):
+    anchor = _graph_anchor(tmap, surface, p, box_radius, astar_radius)
+    if anchor is None:
+        raise AcdcInputError(
+            f"{what} has no free space around it that keeps {config.safety_margin_m} m from "
+            "obstacles along a path: move it into open space or lower planning.safety_margin_m"
+        )
+    return anchor
+
+
+def leg_polyline(tmap, surface, a, b, anchor_a, anchor_b, config, box_radius, astar_radius, what_a: str,
+                 what_b: str) -> np.ndarray:
+    """A* between the anchors, then the greedy shortcut: a clear polyline a -> b."""
+    try:
+        voxels = astar(tmap, anchor_a, anchor_b, config.clearance_weight, config.clearance_scale_m, astar_radius)
+    except PathNotFound:
+        voxels = None
+    if voxels is None:
+        raise AcdcInputError(
+            f"{what_b} cannot be reached from {what_a}: no free path keeps "
+            f"{config.safety_margin_m} m from obstacles; move the waypoint or lower planning.safety_margin_m"
+        )
+    pts = np.vstack([a, tmap.center_of(voxels), b])
+    return shortcut(pts, surface, box_radius)
+
+
+def _check_polyline(polyline, surface, box_radius):
     for i in range(len(polyline) - 1):
         if not segment_is_clear(surface, polyline[i], polyline[i + 1], box_radius):
             raise AcdcSolverError(
                 f"the path near ({', '.join(f'{v:.2f}' for v in polyline[i])}) passes too close to an obstacle "
                 "between a waypoint and its voxel; move the waypoint a little into open space"
             )
-    boxes = build_corridor(polyline, surface, box_radius, 0.5 * res, config.max_box_half_width_m,
-                           config.box_end_extension_m)
 
+
+def _solve_tour(waypoints, nudges, polyline, waypoint_vertex, boxes, model, limits, config, t_begin):
+    res_pp = max(1, int(config.pieces_per_box))
     # --- the traversal problem -------------------------------------------
-    pp = max(1, int(config.pieces_per_box))
+    pp = res_pp
     knot_sets, regions, guess, piece_box = [[]], [], [polyline[0]], []
     knot_of_vertex = {0: 0}
     for i, box in enumerate(boxes):

@@ -22,6 +22,8 @@ class Waypoint:
     description: str = ""
     tolerance_m: float | None = None
     extra: dict = field(default_factory=dict)
+    # The shot filmed here (planning.shots.ShotPlan), None: pass through.
+    shot: object = None
 
     def __post_init__(self):
         self.position = np.asarray(self.position, dtype=float).reshape(3)
