@@ -97,9 +97,12 @@ class PlannerWaypoints(LeafSystem):
                 )
         if self._tmap is not None and len(keep) > 1:
             keep = self._drop_repeated_spots(refined, keep, 2.0 * self._tmap.resolution)
+        from acdc_drake.planning.shots import shot_from_refined
+
         output.set_value([
             self._Waypoint(np.array([refined[k].x, refined[k].y, refined[k].z]), float(refined[k].yaw),
-                           refined[k].description)
+                           refined[k].description, extra={"pitch": float(getattr(refined[k], "pitch", 0.0))},
+                           shot=shot_from_refined(refined[k]))
             for k in keep
         ])
 
@@ -125,7 +128,9 @@ class PlannerWaypoints(LeafSystem):
 
 class OnboardCamera(LeafSystem):
     """Renders the gimballed onboard view at `fps` from the plant state and
-    appends it to an MP4 writer (the footage the flight films)."""
+    appends it to an MP4 writer (the footage the flight films).  The
+    optional `camera_pitch` input (the gimbal joint's angle, rad) adds to
+    the fixed mount pitch."""
 
     def __init__(self, renderer, writer, fps: float, camera_pitch_rad: float = 0.0,
                  camera_offset_B=(0.08, 0.0, -0.01), state_size: int = 17):
@@ -136,6 +141,7 @@ class OnboardCamera(LeafSystem):
         self.frames = 0
         self.thumbnails: list[tuple[float, np.ndarray]] = []
         self._state = self.DeclareVectorInputPort("state", state_size)
+        self._gimbal = self.DeclareVectorInputPort("camera_pitch", 1)
         self.DeclarePeriodicPublishEvent(1.0 / fps, 0.0, self._shoot)
 
     def _shoot(self, context):
@@ -146,7 +152,8 @@ class OnboardCamera(LeafSystem):
         q = x[3:7] / np.linalg.norm(x[3:7])
         R_WB = quat_to_rotation(q[None])[0]
         p_WC = x[:3] + R_WB @ self.offset
-        image = self.renderer.render_color(camera_pose(*p_WC, float(quat_yaw(q)), self.pitch))
+        pitch = self.pitch + (float(self._gimbal.Eval(context)[0]) if self._gimbal.HasValue(context) else 0.0)
+        image = self.renderer.render_color(camera_pose(*p_WC, float(quat_yaw(q)), pitch))
         self.writer.append_data(image)
         if self.frames % 30 == 0:
             self.thumbnails.append((context.get_time(), image[::4, ::4].copy()))
@@ -165,6 +172,9 @@ class MissionResult:
     view_renderer: object = None  # the refinement's renderer, for figures
     files: dict = field(default_factory=dict)
     timings_s: dict = field(default_factory=dict)
+    # The footage judged against the shots from the scene's labels
+    # (evaluation only; control/footage_metrics.py), also metrics.json.
+    footage_metrics: dict = field(default_factory=dict)
 
 
 def run_mission(scenario, setup, out_dir: Path, meshcat=None) -> MissionResult:
@@ -258,7 +268,15 @@ def run_mission(scenario, setup, out_dir: Path, meshcat=None) -> MissionResult:
         "onboard_camera",
         OnboardCamera(renderer, writer, execution.footage_fps, math.radians(execution.camera_pitch_deg)),
     )
-    builder.Connect(plant.GetOutputPort("state"), camera.get_input_port())
+    builder.Connect(plant.GetOutputPort("state"), camera.GetInputPort("state"))
+    # The camera's pitch joint follows the planned pitch (top-down shots,
+    # orbits of low subjects).
+    from acdc_drake.control.plant import CameraGimbal
+
+    gimbal = builder.AddNamedSystem("camera_gimbal", CameraGimbal())
+    builder.Connect(planner.GetOutputPort("camera_pitch_trajectory"), gimbal.GetInputPort("pitch_trajectory"))
+    builder.Connect(gimbal.GetOutputPort("camera_pitch"), camera.GetInputPort("camera_pitch"))
+    pitch_log = LogVectorOutput(gimbal.GetOutputPort("camera_pitch"), builder, 0.01)
 
     if meshcat is not None:
         from pydrake.geometry import MeshcatVisualizer, SceneGraph
@@ -330,6 +348,22 @@ def run_mission(scenario, setup, out_dir: Path, meshcat=None) -> MissionResult:
         gusts=list(wind.gusts) if wind is not None else [],
     )
     files = {"footage": footage_path}
+    metrics = {}
+    if getattr(setup, "scene", None) is not None:
+        import json
+
+        from acdc_drake.control.footage_metrics import judge_flight
+        from acdc_drake.scene.camera import CameraIntrinsics
+        from acdc_drake.scene.renderer import SceneRenderer
+
+        t1 = time.time()
+        plog = pitch_log.FindLog(context)
+        flown_pitch = lambda t: np.interp(t, plog.sample_times(), plog.data()[0]) + camera.pitch  # noqa: E731
+        judge = SceneRenderer(setup.scene, CameraIntrinsics(320, 240, setup.intrinsics.fov_x_deg))
+        metrics = judge_flight(plan, flight, setup.scene, judge, pitch_of_time=flown_pitch)
+        (out_dir / "metrics.json").write_text(json.dumps(metrics, indent=1))
+        files["metrics"] = out_dir / "metrics.json"
+        timings["footage_metrics"] = time.time() - t1
     if meshcat is not None:
         meshcat.StopRecording()
         meshcat.PublishRecording()
@@ -349,4 +383,5 @@ def run_mission(scenario, setup, out_dir: Path, meshcat=None) -> MissionResult:
         view_renderer=views.renderer,
         files=files,
         timings_s=timings,
+        footage_metrics=metrics,
     )

@@ -19,8 +19,14 @@ def onboard_camera_poses(flight, fps: float = 30.0, gimbal: bool = True, camera_
     gimbal=True: a stabilising gimbal keeps roll and pitch level (the
     camera's pitch is `camera_pitch_rad`) and follows the body yaw, like a
     cinematography drone.  gimbal=False: the camera is fixed to the body,
-    looking along body +x and pitched by `camera_pitch_rad`."""
+    looking along body +x and pitched by `camera_pitch_rad`.
+    `camera_pitch_rad` is a number or a function of time (the gimbal's
+    pitch along the flight, e.g. `PitchProfile.evaluate`)."""
     times = np.arange(0.0, flight.times[-1] + 1e-9, 1.0 / fps)
+    if callable(camera_pitch_rad):
+        pitches = np.asarray(camera_pitch_rad(times), float).reshape(-1)
+    else:
+        pitches = np.full(len(times), float(camera_pitch_rad))
     states = np.column_stack([np.interp(times, flight.times, flight.states[:, j]) for j in range(7)])
     q = states[:, 3:7] / np.linalg.norm(states[:, 3:7], axis=1, keepdims=True)
     R_WB = quat_to_rotation(q)
@@ -29,9 +35,9 @@ def onboard_camera_poses(flight, fps: float = 30.0, gimbal: bool = True, camera_
     for k in range(len(times)):
         p_WC = states[k, :3] + R_WB[k] @ offset
         if gimbal:
-            poses.append(camera_pose(*p_WC, float(quat_yaw(q[k])), camera_pitch_rad))
+            poses.append(camera_pose(*p_WC, float(quat_yaw(q[k])), float(pitches[k])))
         else:
-            R_BC = camera_rotation(0.0, camera_pitch_rad)  # body x forward == level camera at yaw 0
+            R_BC = camera_rotation(0.0, float(pitches[k]))  # body x forward == level camera at yaw 0
             poses.append(RigidTransform(RotationMatrix(R_WB[k] @ R_BC), p_WC))
     return times, poses
 

@@ -61,3 +61,40 @@ def pose_from_state(x: np.ndarray) -> RigidTransform:
     q = np.asarray(x[Q], float)
     q = q / np.linalg.norm(q)
     return RigidTransform(RotationMatrix(Quaternion(q)), np.asarray(x[:3], float))
+
+
+class CameraGimbal(LeafSystem):
+    """The camera's pitch joint on the quadrotor: a stabilised gimbal that
+    follows a pitch trajectory through a first-order servo, its angle held
+    in [min, max] (default [-90, 0] deg: level to straight down).  Roll and
+    body pitch are stabilised away; the camera's heading is the body's.
+
+    Input port `pitch_trajectory` (abstract PiecewisePolynomial, rad, plan
+    time); output port `camera_pitch` (1, rad)."""
+
+    def __init__(self, time_constant_s: float = 0.05, pitch_min_rad: float = -np.pi / 2, pitch_max_rad: float = 0.0):
+        super().__init__()
+        from pydrake.trajectories import PiecewisePolynomial
+
+        if time_constant_s <= 0:
+            raise ValueError("gimbal time constant must be > 0")
+        self.tau, self.lo, self.hi = time_constant_s, pitch_min_rad, pitch_max_rad
+        self.trajectory_port = self.DeclareAbstractInputPort("pitch_trajectory",
+                                                             AbstractValue.Make(PiecewisePolynomial()))
+        self.DeclareContinuousState(1)
+        self.DeclareVectorOutputPort("camera_pitch", 1, self._calc_pitch, {self.all_state_ticket()})
+
+    def command(self, context) -> float:
+        traj = self.trajectory_port.Eval(context)
+        if traj.get_number_of_segments() == 0:
+            return 0.0
+        t = min(max(context.get_time(), traj.start_time()), traj.end_time())
+        return float(np.clip(traj.value(t)[0, 0], self.lo, self.hi))
+
+    def DoCalcTimeDerivatives(self, context, derivatives):
+        angle = context.get_continuous_state_vector().GetAtIndex(0)
+        derivatives.get_mutable_vector().SetAtIndex(0, (self.command(context) - angle) / self.tau)
+
+    def _calc_pitch(self, context, output):
+        angle = context.get_continuous_state_vector().GetAtIndex(0)
+        output.SetAtIndex(0, float(np.clip(angle, self.lo, self.hi)))

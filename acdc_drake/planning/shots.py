@@ -329,3 +329,16 @@ class ShotBuilder:
         the orbit's smallest radius (the tube's inner edge)."""
         r_in = max(geo.radius_m - self.g.shot_half_width_m, 0.1)
         return 0.95 * self.yaw_rate(geo.shot.pace) * r_in
+
+
+def shot_from_refined(waypoint) -> ShotPlan | None:
+    """The shot a refined waypoint carries (its shot list's type, pace and
+    hold where the director set them), or None for a plain waypoint."""
+    shot_type = getattr(waypoint, "shot_type", "") or ""
+    if shot_type not in SHOT_TYPES:
+        return None
+    pace = getattr(waypoint, "pace", "") or "normal"
+    pace = pace if pace in PACES else "normal"
+    hold = getattr(waypoint, "hold_s", None)
+    hold = PACE_HOLD_S[pace] if hold is None else float(hold)
+    return ShotPlan(shot_type, pace, hold, label=getattr(waypoint, "description", ""))

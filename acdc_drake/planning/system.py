@@ -14,8 +14,9 @@ from acdc_drake.planning.tour import PlannedTrajectory, plan_tour
 
 class TrajectoryPlanner(LeafSystem):
     """Input `waypoints` (list[Waypoint]); outputs `position_trajectory`
-    (3x1 PiecewisePolynomial, m), `yaw_trajectory` (1x1, rad) and `plan`
-    (the PlannedTrajectory with corridor, timing and status)."""
+    (3x1 PiecewisePolynomial, m), `yaw_trajectory` (1x1, rad),
+    `camera_pitch_trajectory` (1x1, rad) and `plan` (the PlannedTrajectory
+    with corridor, shots, timing and status)."""
 
     def __init__(self, tmap, config: PlannerConfig | None = None):
         super().__init__()
@@ -34,6 +35,10 @@ class TrajectoryPlanner(LeafSystem):
                                        self._calc_yaw, prerequisites_of_calc=ticket)
         self.DeclareAbstractOutputPort("plan", lambda: AbstractValue.Make(None), self._calc_planned,
                                        prerequisites_of_calc=ticket)
+        # Camera (gimbal) pitch along the flight, rad: level unless a shot
+        # asks otherwise (top_down, orbits of low subjects).
+        self.DeclareAbstractOutputPort("camera_pitch_trajectory", lambda: AbstractValue.Make(PiecewisePolynomial()),
+                                       self._calc_pitch, prerequisites_of_calc=ticket)
         self.plans_computed = 0  # how often the planner really ran (for tests)
 
     def _calc_plan(self, context, value):
@@ -49,6 +54,9 @@ class TrajectoryPlanner(LeafSystem):
 
     def _calc_yaw(self, context, output):
         output.set_value(self._plan(context).yaw_trajectory())
+
+    def _calc_pitch(self, context, output):
+        output.set_value(self._plan(context).pitch_trajectory())
 
     def _calc_planned(self, context, output):
         output.set_value(self._plan(context))
