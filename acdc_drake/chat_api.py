@@ -16,7 +16,7 @@ import urllib.request
 from collections.abc import Callable
 from typing import TypeVar
 
-from acdc_drake.errors import AcdcInputError
+from acdc_drake.errors import AcdcInputError, redact, register_secret
 
 T = TypeVar("T")
 
@@ -36,6 +36,7 @@ class ChatEndpoint:
         self.base_url = base_url.rstrip("/")
         self.model = model
         self.api_key = api_key
+        register_secret(api_key)  # never printed, even if a server echoes it
         self.timeout_s = float(timeout_s)
         self.max_retries = int(max_retries)
         self.retry_backoff_s = float(retry_backoff_s)
@@ -70,4 +71,4 @@ class ChatEndpoint:
                 last = f"invalid answer: {e}"
             if attempt < self.max_retries:
                 time.sleep(self.retry_backoff_s * 2**attempt)
-        raise AcdcInputError(failure(last))
+        raise AcdcInputError(redact(failure(last)))

@@ -78,21 +78,54 @@ def check_port(port) -> None:
             raise AcdcInputError(f"--port: {port} is in use (or not allowed); choose another or leave it out") from None
 
 
+def check_pose_in_scene(scene, position, what: str) -> None:
+    """Refuse a camera position inside an obstacle or outside every room
+    from the scene alone, before the traversability map is computed."""
+    import numpy as np
+
+    from acdc_drake.scene.model import nearest_obstacle
+
+    p = [float(v) for v in position]
+    obj, d = nearest_obstacle(scene, np.asarray(p))
+    where = f"({p[0]:.2f}, {p[1]:.2f}, {p[2]:.2f})"
+    if obj is not None and d < 0.1:
+        state = "inside" if d < 0 else f"{d:.2f} m from"
+        raise AcdcInputError(f"{what} {where} is {state} obstacle {obj.name!r} ({obj.object_class}); "
+                             "choose a position at least 0.10 m from obstacles")
+    if scene.room_at(np.asarray(p)) is None:
+        raise AcdcInputError(f"{what} {where} is outside every room of scene {scene.name!r}; "
+                             f"rooms: {', '.join(r.name for r in scene.rooms)}")
+
+
+def setup_checked(scenario, poses: dict):
+    """The scene setup, after checking each named position against the
+    scene (cheap) and before the traversability map (seconds, cold)."""
+    from acdc_drake.scene import load_scene
+    from acdc_drake.scene.camera import CameraIntrinsics
+    from acdc_drake.scene.traversability import load_or_compute_traversability
+    from acdc_drake.scene_setup import SceneSetup
+
+    scene = load_scene(scenario.scene, scenario.scene_config.seed)
+    for what, position in poses.items():
+        check_pose_in_scene(scene, position, what)
+    tmap = load_or_compute_traversability(scene, scenario.scene_config.voxel_size_m)
+    r = scenario.render
+    return SceneSetup(scene, tmap, CameraIntrinsics(r.width, r.height, r.fov_x_deg))
+
+
 def _cmd_render(args) -> int:
     import cv2
     import numpy as np
 
-    from acdc_drake.scene.camera import camera_pose
-    from acdc_drake.scene_setup import build_scene
-
     from acdc_drake.outputs import check_output_file
+    from acdc_drake.scene.camera import camera_pose
 
     scenario = scenario_from_args(args)
     x, y, z, yaw_deg = _parse_pose(args.pose)
     check_number("--pitch_deg", args.pitch_deg, -90, 90)
     out = Path(args.out)
     check_output_file(out, "--out", (".png", ".jpg", ".jpeg"))
-    setup = build_scene(scenario)
+    setup = setup_checked(scenario, {"--pose": (x, y, z)})
     from acdc_drake.scene.views import check_free_position
 
     check_free_position(setup.scene, setup.tmap, (x, y, z), what="--pose")

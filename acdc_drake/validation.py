@@ -47,6 +47,8 @@ class Range:
     # Lists: exact length (None: any) and whether an empty list is allowed.
     length: int | None = None
     nonempty: bool = False
+    # A value <= 0 switches the thing off and is accepted as such.
+    off_at_zero: bool = False
 
     def describe(self) -> str:
         lo = "" if self.lo is None else f"{'(' if self.lo_open else '['}{_num(self.lo)}"
@@ -59,9 +61,12 @@ class Range:
             text = f"{'<' if self.hi_open else '<='} {_num(self.hi)}"
         else:
             text = "finite"
-        return text + (f" {self.unit}" if self.unit else "")
+        text += f" {self.unit}" if self.unit else ""
+        return f"<= 0 (off) or {text}" if self.off_at_zero else text
 
     def holds(self, v: float) -> bool:
+        if self.off_at_zero and v <= 0:
+            return True
         if self.lo is not None and (v < self.lo or (self.lo_open and v == self.lo)):
             return False
         if self.hi is not None and (v > self.hi or (self.hi_open and v == self.hi)):
@@ -235,11 +240,12 @@ RULES: dict[str, object] = {
     "planning.pieces_per_box": between(1, 8),
     "planning.waypoint_nudge_m": between(0, 2, unit="m"),
     "planning.default_waypoint_tolerance_m": between(0, 2, unit="m"),
-    # A limit <= 0 disables it, so these may be negative.
-    "planning.limits.speed_max_mps": between(-GENERIC_MAX, 30, unit="m/s"),
-    "planning.limits.acc_max_mps2": between(-GENERIC_MAX, 100, unit="m/s^2"),
-    "planning.limits.yaw_rate_max_deg_s": between(-GENERIC_MAX, 3600, unit="deg/s"),
-    "planning.limits.tilt_max_deg": between(-GENERIC_MAX, 90, unit="deg"),
+    # A limit <= 0 disables it; a positive one must leave the drone able to
+    # move (a near-zero limit stretches the plan to days of 1 kHz samples).
+    "planning.limits.speed_max_mps": between(0.1, 30, unit="m/s", off_at_zero=True),
+    "planning.limits.acc_max_mps2": between(0.1, 100, unit="m/s^2", off_at_zero=True),
+    "planning.limits.yaw_rate_max_deg_s": between(5, 3600, unit="deg/s", off_at_zero=True),
+    "planning.limits.tilt_max_deg": between(5, 90, unit="deg", off_at_zero=True),
     "planning.solver.solver": Choice(("ipopt", "snopt")),
     "planning.solver.samples_per_piece": between(1, 100),
     "planning.solver.constraint_margin": Range(0, 0.5, hi_open=True),
@@ -251,7 +257,7 @@ RULES: dict[str, object] = {
     "planning.solver.linear_solver_scaling": Choice(("none", "mc64", "auction", "matching", "ruiz")),
     "planning.solver.min_piece_s": gt(0, 3600, unit="s"),
     "planning.solver.max_piece_s": gt(0, 3600, unit="s"),
-    "planning.solver.warm_start_speed_mps": gt(0, 30, unit="m/s"),
+    "planning.solver.warm_start_speed_mps": between(0.1, 30, unit="m/s"),
     "planning.solver.retries": between(0, 20),
     "planning.solver.check_rate_hz": between(10, 100000, unit="Hz"),
     # control
@@ -405,13 +411,37 @@ def _check_output_dir(path_text: str) -> None:
     check_output_dir(Path(path_text), "output_dir")
 
 
+def check_vehicle_params(params, where: str) -> None:
+    """Numbers of a vehicle file: finite, and enough thrust and body rate to
+    fly (the planner slows a plan until it meets them; a vehicle that can
+    barely hover or turn would need a plan days long)."""
+    for f in dataclasses.fields(params):
+        value = getattr(params, f.name)
+        flat = value if isinstance(value, list) else [value]
+        flat = [v for item in flat for v in (item if isinstance(item, list) else [item])]
+        for v in flat:
+            if isinstance(v, (int, float)) and not isinstance(v, bool) and not math.isfinite(v):
+                raise AcdcInputError(f"{where}: {f.name} holds {quote(v)}; every number must be finite")
+    lift = 4 * params.rotor_thrust_max_n / (params.mass_kg * params.gravity_m_s2)
+    if lift < 1.2:
+        raise AcdcInputError(f"{where}: four rotors at {params.rotor_thrust_max_n:g} N give {lift:.2f} times the "
+                             "weight; at least 1.2 is needed to manoeuvre: raise rotor_thrust_max_n")
+    if min(params.body_rate_max_rad_s) < 0.5:
+        raise AcdcInputError(f"{where}: body_rate_max_rad_s {params.body_rate_max_rad_s} has a limit below 0.5 "
+                             "rad/s; the vehicle could hardly turn")
+    if not 0.01 <= params.collision_radius_m <= 2.0:
+        raise AcdcInputError(f"{where}: collision_radius_m {params.collision_radius_m:g} is outside [0.01, 2] m")
+
+
 def _check_vehicle(path: str, name: str):
     from acdc_drake.control.vehicle import load_vehicle
 
     try:
-        return load_vehicle(name)
+        params = load_vehicle(name)
+        check_vehicle_params(params, f"vehicle {name!r}")
     except AcdcInputError as e:
         raise AcdcInputError(f"{path}: {e}") from None
+    return params
 
 
 def validate_scenario_values(scenario) -> None:

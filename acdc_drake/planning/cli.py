@@ -68,6 +68,11 @@ def _write_outputs(plan, out_dir: Path, name: str, scene=None) -> None:
     from acdc_drake.planning.export import write_csv, write_json
     from acdc_drake.planning.figures import plot_plan
 
+    if not plan.optimal and "infeasible" in str(plan.status).lower() and "warm start only" in str(plan.status):
+        # Every solve found the constraints unmeetable; the warm start
+        # ignores some of them (piece durations), so it is no answer.
+        raise AcdcSolverError(f"planner: no solution meets the constraints ({plan.status}); relax "
+                              "planning.solver / planning.limits")
     samples = plan.samples(1000.0)
     if samples["violation_ratio"] > 0:
         raise AcdcSolverError(f"planner: the trajectory breaks a dynamic limit (violation ratio "
@@ -151,6 +156,11 @@ def _cmd_plan_race(args) -> int:
                                                                    and lim["thrust_min_N"] >= 0):
         raise AcdcInputError(f"--quad {args.quad}: mass, gravity, inertia, armLength, torCoeff, thrust_max and "
                              "omega_max must be finite and positive, thrust_min finite and >= 0")
+    # The planner slows a lap until it meets the limits: a quadrotor that can
+    # barely hover or turn would need a lap days long.
+    if 4 * lim["thrust_max_N"] < 1.2 * model.mass_kg * model.gravity or min(omega) < 0.5:
+        raise AcdcInputError(f"--quad {args.quad}: thrust_max must give at least 1.2 times the weight over four "
+                             "rotors and every omega_max be at least 0.5 rad/s")
     plan = plan_race(track, model, limits, racing_solver_config(solver=args.solver))
     _write_outputs(plan, Path(args.out_dir), track.name)
     return 0

@@ -40,7 +40,6 @@ def cmd_refine(args) -> int:
     from acdc_drake.refinement.refiner import make_oracle, make_space, make_views, refine_pose
     from acdc_drake.scenario import scenario_from_args
     from acdc_drake.scene.renderer import SceneRenderer
-    from acdc_drake.scene_setup import build_scene
 
     import re
 
@@ -72,7 +71,9 @@ def cmd_refine(args) -> int:
     target = _parse_pose(args.target_pose, "--target_pose") if args.target_pose else None
     out_dir = Path(scenario.output_dir) / "refinement"
     check_output_folder(out_dir, "output_dir")
-    setup = build_scene(scenario)
+    from acdc_drake.cli import setup_checked
+
+    setup = setup_checked(scenario, {"--pose": (x, y, z), **({"--target_pose": target[:3]} if target else {})})
     if target is not None:
         from acdc_drake.scene.views import check_free_position
 
