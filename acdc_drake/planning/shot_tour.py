@@ -57,6 +57,9 @@ from acdc_drake.planning.tour import (
 )
 
 log = logging.getLogger(__name__)
+# Longest transition piece (m); see the leg loop.
+MAX_LEG_PIECE_M = 1.5
+MAX_MOVE_PIECE_M = 0.6
 
 
 @dataclass
@@ -173,8 +176,11 @@ def plan_shot_tour(waypoints, tmap, config: PlannerConfig | None = None, vehicle
                                     what_a, f"{_describe(k, waypoints[k])} ({geo.flown_type})")
             boxes = build_corridor(poly, surface, box_radius, 0.5 * res, config.max_box_half_width_m,
                                    config.box_end_extension_m)
-            pp = max(1, int(config.pieces_per_box))
             for i, box in enumerate(boxes):
+                # Long boxes get more pieces: a cruise at the pace's speed over
+                # one long piece overshoots it between the program's samples.
+                seg = float(np.linalg.norm(poly[i + 1] - poly[i]))
+                pp = max(1, int(config.pieces_per_box), int(math.ceil(seg / MAX_LEG_PIECE_M)))
                 for q in range(1, pp + 1):
                     last = i == len(boxes) - 1 and q == pp
                     end = poly[i] + (poly[i + 1] - poly[i]) * q / pp
@@ -200,8 +206,14 @@ def plan_shot_tour(waypoints, tmap, config: PlannerConfig | None = None, vehicle
             box = (grow_box(prev, sp.end, surface, box_radius, 0.5 * res, g.shot_half_width_m, 0.05)
                    if sp.kind == "move" else None)
             cap = builder.orbit_speed_cap(geo) if geo.flown_type == "orbit" else 0.0
-            pieces.append(_Piece(None if box is None else box.polytope(), sp.end.copy(), True, sp.rest_end,
-                                 sp.min_duration, pace, sp.yaw, sp.pitch, k, cap, box=box))
+            # A straight move gets a free knot halfway for the same reason as
+            # long transition pieces.
+            n_sub = 1 if box is None else max(1, int(math.ceil(np.linalg.norm(sp.end - prev) / MAX_MOVE_PIECE_M)))
+            for q in range(1, n_sub + 1):
+                last = q == n_sub
+                end = prev + (sp.end - prev) * q / n_sub
+                pieces.append(_Piece(None if box is None else box.polytope(), end, last, sp.rest_end and last,
+                                     sp.min_duration, pace, sp.yaw, sp.pitch, k, cap, box=box))
             prev = sp.end.copy()
         shot_pieces.append((first, len(pieces)))
         cursor, cursor_yaw, cursor_pitch = prev, _end_yaw(pieces[-1]), pieces[-1].pitch

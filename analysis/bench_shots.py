@@ -1,0 +1,392 @@
+"""Shots, judged from the footage: one flight per shot type on each scene
+where its subject exists, and the ACDC project-page prompts against two
+baselines.
+
+Everything runs from the cached scans (a scene whose reconstruction is not
+cached is skipped and listed): the reconstruction front end, the offline
+encoder's retrieval of a waypoint from the scan, the shot planned as
+constraints of the time-optimal program (planning/shot_tour.py), the flight
+tracked by the MPCC on the ideal plant, and the flown camera path rendered
+as label + depth images at 5 fps (control/footage_metrics.py; labels are
+evaluation only).
+
+Part 1, shot types: for each type a subject class the scene has; the
+waypoint is the scan frame the encoder retrieves for "a close view of the
+<class>" (rooms: "a wide view of the <room>"), without refinement, so the
+planner's shot is what is measured.  Reported per flight:
+subject_screen_time, orbit in_frame_fraction, blocked_view_time_s, 1 kHz
+violations, minimum clearance (ground-truth signed distance along the flown
+path), measured speed on slow shots, planner solve time.
+
+Part 2, prompts: for each project-page prompt (analysis/prompts/suite.yaml)
+three flights: ACDC (director, refinement, shots), baseline (a) a
+room-by-room tour of the whole building that ignores the prompt, baseline
+(b) the director's retrieved waypoints without refinement or shots.
+prompt_alignment = share of the footage whose frames show an asked subject
+(the camera in an asked room, or an asked object covering >= 5 % of the
+frame) minus the share showing an excluded one; beats_baselines when ACDC's
+is higher than both.
+
+    python analysis/bench_shots.py --out analysis/bench_shots.json
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import os
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+REPO = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(REPO))
+
+SCENARIOS = {"cottage": "default", "restaurant": "restaurant", "luxury": "luxury"}
+FPS = 5.0
+EVAL_SIZE = (320, 240)
+# Per shot type: subject classes in order of preference (the first the
+# scene has is used), or None for a room shot with its room types.
+SUBJECTS = {
+    "establishing": (None, ["living_room", "dining_hall", "living_area", "entrance"]),
+    "close": (["fridge", "stove", "bed", "sofa"], None),
+    "orbit": (["dining_table", "coffee_table", "bed", "kitchen_island"], None),
+    "reveal": (["sofa", "bed", "dining_table"], None),
+    "dolly_in": (["bed", "sofa", "bathtub", "dining_table"], None),
+    "pan": (None, ["living_room", "dining_hall", "living_area", "kitchen"]),
+    "rise": (None, ["kitchen", "commercial_kitchen", "study", "bedroom"]),
+    "top_down": (["dining_table", "coffee_table", "bed"], None),
+}
+PACE = {"orbit": "slow", "pan": "slow", "reveal": "slow", "dolly_in": "slow"}
+TOUR_PROMPT = "Show me every room of the building, one room after the other."
+
+
+def log(message: str) -> None:
+    print(f"[bench_shots] {message}", file=sys.stderr, flush=True)
+
+
+def reconstruction_cached(scene: str) -> bool:
+    poses = REPO / ".cache" / "reconstruction" / "poses"
+    return poses.is_dir() and any(p.name.startswith(f"{scene}_") and (p / "COMPLETE").exists()
+                                  for p in poses.iterdir())
+
+
+class SceneBench:
+    """The cached front end, encoder and judge renderer of one scene."""
+
+    def __init__(self, scene_kind: str, threads: int = 1):
+        from acdc_drake.perception.encoder import make_encoder, set_torch_threads
+        from acdc_drake.reconstruction.system import ReconstructionFrontEnd
+        from acdc_drake.scenario import load_scenario
+        from acdc_drake.scene.camera import CameraIntrinsics
+        from acdc_drake.scene.renderer import SceneRenderer
+        from acdc_drake.scene_setup import build_scene
+
+        self.kind = scene_kind
+        self.scenario = load_scenario(REPO / "scenarios" / "default.yaml", SCENARIOS[scene_kind])
+        self.scenario.perception.num_threads = threads
+        self.scenario.refinement.progress = False
+        self.setup = build_scene(self.scenario)
+        t0 = time.perf_counter()
+        self.frontend = ReconstructionFrontEnd.from_scene(self.setup.scene, self.scenario.reconstruction,
+                                                          self.setup.intrinsics)
+        log(f"{scene_kind}: front end {time.perf_counter() - t0:.0f} s")
+        set_torch_threads(threads)
+        self.encoder = make_encoder(self.scenario.perception)
+        self.scan = self.frontend.exploration_scan
+        self.tmap = self.frontend.result.traversability
+        self.judge = SceneRenderer(self.setup.scene, CameraIntrinsics(*EVAL_SIZE, self.setup.intrinsics.fov_x_deg))
+        self._retriever = None
+
+    @property
+    def scene(self):
+        return self.setup.scene
+
+    def retriever(self):
+        from acdc_drake.perception.retrieval import FrameRetriever
+
+        if self._retriever is None:
+            frames = [self.scan.frame(i) for i in range(self.scan.num_frames)]
+            self._retriever = FrameRetriever(self.encoder, frames, self.scan.X_WC)
+        return self._retriever
+
+    def retrieve_pose(self, text: str):
+        from acdc_drake.scene.camera import pose_from_transform
+
+        best = self.retriever().retrieve([text], k=1)[0].frames[0]
+        x, y, z, yaw, _, _ = pose_from_transform(best.X_WC)
+        return np.array([x, y, z]), yaw, best.index
+
+    def fly_and_judge(self, plan, subjects=None, excluded=None):
+        from acdc_drake.control.flight import fly
+        from acdc_drake.control.footage import onboard_camera_poses
+        from acdc_drake.control.footage_metrics import footage_metrics, render_frames
+        from acdc_drake.control.reference import ReferencePath
+        from acdc_drake.control.vehicle import load_vehicle
+
+        vehicle = load_vehicle(self.scenario.control.vehicle.vehicle)
+        ref = ReferencePath(plan.position_trajectory(), plan.yaw_trajectory())
+        t0 = time.perf_counter()
+        flight = fly(ref, vehicle, self.scenario.control, None, duration_s=plan.duration + 1.0)
+        fly_s = time.perf_counter() - t0
+        pitch = plan.pitch.evaluate if plan.pitch is not None else 0.0
+        times, poses = onboard_camera_poses(flight, FPS, True, pitch)
+        frames = render_frames(self.judge, self.scene, times, poses, 1.0 / FPS)
+        d = self.scene.signed_distance(flight.positions)
+        out = {"flight_s": float(plan.duration), "fly_wall_s": fly_s, "min_clearance_m": float(d.min()),
+               "collisions": int(np.sum((d[1:] < vehicle.collision_radius_m) & (d[:-1] >= vehicle.collision_radius_m))),
+               "max_flown_speed_m_s": float(np.linalg.norm(flight.states[:, 7:10], axis=1).max())}
+        return flight, frames, out
+
+
+# ---- part 1 -------------------------------------------------------------------
+def instances_of(scene, classes):
+    from acdc_drake.control.footage_metrics import object_instances
+
+    inst = object_instances(scene)
+    for c in classes:
+        hits = [i for i in inst if i[0] == c]
+        if hits:
+            return c, hits
+    return None, []
+
+
+def rooms_of(scene, types):
+    for t in types:
+        rooms = [r for r in scene.rooms if r.room_type == t or r.name == t]
+        if rooms:
+            return rooms[0]
+    return None
+
+
+def shot_flight(sb: SceneBench, shot_type: str, args) -> dict:
+    from acdc_drake.control.footage_metrics import ShotTruth, TruthSubject, footage_metrics
+    from acdc_drake.planning.shots import PACE_HOLD_S, ShotPlan
+    from acdc_drake.planning.tour import plan_tour
+    from acdc_drake.planning.waypoint import Waypoint
+
+    classes, room_types = SUBJECTS[shot_type]
+    pace = PACE.get(shot_type, "normal")
+    if classes:
+        cls, hits = instances_of(sb.scene, classes)
+        if cls is None:
+            return {"shot_type": shot_type, "skipped": f"the {sb.kind} has none of {classes}"}
+        text = f"a close view of the {cls.replace('_', ' ')}"
+    else:
+        room = rooms_of(sb.scene, room_types)
+        if room is None:
+            return {"shot_type": shot_type, "skipped": f"the {sb.kind} has none of {room_types}"}
+        text = f"a wide view of the {room.room_type.replace('_', ' ')}"
+    p, yaw, frame = sb.retrieve_pose(text)
+    wp = Waypoint(p, yaw, text, shot=ShotPlan(shot_type, pace, PACE_HOLD_S[pace]))
+    t0 = time.process_time()
+    plan = plan_tour([wp], sb.tmap, sb.scenario.planning)
+    plan_cpu = time.process_time() - t0
+    rec = plan.shots[0]
+    if classes:
+        subject = np.asarray(rec["subject"])
+        best = min(hits, key=lambda h: float(np.linalg.norm(h[2] - subject)))
+        truth = TruthSubject(best[1], best[0], best[2])
+    else:
+        truth = TruthSubject(room.name)
+    flight, frames, fl = sb.fly_and_judge(plan)
+    m = footage_metrics(frames, [ShotTruth(rec["t_start"], rec["t_end"], truth, rec["flown_type"])])
+    s = plan.samples(1000.0)
+    in_shot = (s["t"] >= rec["t_start"]) & (s["t"] <= rec["t_end"])
+    out = {
+        "scene": sb.kind, "shot_type": shot_type, "flown_type": rec["flown_type"], "pace": pace,
+        "retrieval_text": text, "scan_frame": int(frame), "subject_truth": truth.text(),
+        "subject_screen_time": m["shots"][0]["subject_screen_time"],
+        "blocked_view_time_s": m["blocked_view_time_s"],
+        "violations_1khz": float(s["violation_ratio"]), "planned_min_clearance_m": float(
+            sb.scene.signed_distance(s["position"]).min()),
+        "planned_max_speed_in_shot_m_s": float(s["speed"][in_shot].max()) if in_shot.any() else 0.0,
+        "planner_solve_s": float(plan.solve_s), "planner_cpu_s": plan_cpu, "plan_s": float(plan.plan_s),
+        "arc_deg": rec["arc_deg"], "radius_m": rec["radius_m"], "move_m": rec["move_m"], "notes": rec["notes"],
+        **fl,
+    }
+    if "in_frame_fraction" in m["shots"][0]:
+        out["in_frame_fraction"] = m["shots"][0]["in_frame_fraction"]
+    if pace == "slow":
+        t = flight.times
+        shot_mask = (t >= rec["t_start"]) & (t <= rec["t_end"])
+        out["flown_max_speed_in_shot_m_s"] = float(np.linalg.norm(flight.states[shot_mask, 7:10], axis=1).max())
+    return out
+
+
+# ---- part 2 -------------------------------------------------------------------
+def load_prompts():
+    import yaml
+
+    suite = yaml.safe_load((REPO / "analysis" / "prompts" / "suite.yaml").read_text())
+    items = suite["prompts"] if isinstance(suite, dict) else suite
+    return [p for p in items if p.get("category") == "project_page"]
+
+
+def rooms_of_types(scene, types) -> list:
+    out = []
+    for t in types or []:
+        out += [r.name for r in scene.rooms if r.room_type == t or r.name == t or r.name.startswith(t)]
+    return sorted(set(out))
+
+
+def alignment(frames, asked_rooms, excluded_rooms) -> dict:
+    from acdc_drake.control.footage_metrics import TruthSubject, seen, visible_or_inside
+
+    asked = np.zeros(len(frames.times), bool)
+    for r in asked_rooms:
+        asked |= seen(frames, TruthSubject(r))
+    shown = np.zeros(len(frames.times), bool)
+    for r in excluded_rooms:
+        shown |= visible_or_inside(frames, TruthSubject(r))
+    rooms_seen = sorted({r for r in asked_rooms if seen(frames, TruthSubject(r)).any()})
+    return {"asked_share": float(asked.mean()), "excluded_share": float(shown.mean()),
+            "excluded_time_s": float(shown.sum() * frames.dt), "prompt_alignment": float(asked.mean() - shown.mean()),
+            "asked_rooms_seen": rooms_seen, "asked_rooms_missed": sorted(set(asked_rooms) - set(rooms_seen))}
+
+
+def plan_waypoints(sb: SceneBench, waypoints, shots: bool):
+    from acdc_drake.mission import PlannerWaypoints
+    from acdc_drake.planning.tour import plan_tour
+
+    clearance = sb.scenario.planning.safety_margin_m + math.sqrt(3) * sb.tmap.resolution
+    system = PlannerWaypoints(sb.tmap, clearance)
+    ctx = system.CreateDefaultContext()
+    system.get_input_port().FixValue(ctx, list(waypoints))
+    wps = list(system.get_output_port().Eval(ctx))
+    if not shots:
+        for w in wps:
+            w.shot = None
+    t0 = time.process_time()
+    plan = plan_tour(wps, sb.tmap, sb.scenario.planning)
+    return plan, time.process_time() - t0
+
+
+def prompt_flights(sb: SceneBench, item, args) -> dict:
+    from acdc_drake.control.footage_metrics import footage_metrics, truth_subject_of_shot, ShotTruth
+    from acdc_drake.director.system import direct_scan
+    from acdc_drake.refinement.refiner import make_oracle, make_space, make_views
+    from acdc_drake.refinement.system import refine_waypoints
+
+    sc = sb.scenario
+    expect = item.get("expect", {})
+    asked = rooms_of_types(sb.scene, expect.get("include"))
+    excluded = rooms_of_types(sb.scene, expect.get("exclude"))
+    quiet = lambda m: None  # noqa: E731
+    initial, _, _ = direct_scan(item["prompt"], sb.scan, sb.encoder, sc.director, sc.perception.top_k, log=quiet)
+    rc = sc.refinement
+    if args.iterations:
+        rc.iterations = args.iterations
+    space = make_space(rc)
+    views = make_views(rc, sb.frontend.scene_handle.make_renderer, rc.render_width or sb.setup.intrinsics.width,
+                       rc.render_height or sb.setup.intrinsics.height, sb.setup.intrinsics.fov_x_deg, space)
+    t0 = time.perf_counter()
+    refined = refine_waypoints(initial, views, make_oracle(rc, encoder=sb.encoder), rc, sb.tmap)
+    refine_s = time.perf_counter() - t0
+    tour, _, _ = direct_scan(TOUR_PROMPT, sb.scan, sb.encoder, sc.director, sc.perception.top_k, log=quiet)
+    out = {"id": item["id"], "scene": sb.kind, "prompt": item["prompt"], "asked_rooms": asked,
+           "excluded_rooms": excluded, "refinement_iterations": rc.iterations, "refinement_s": refine_s}
+    for name, wps, shots in (("acdc", refined, True), ("baseline_tour", tour, False),
+                             ("baseline_unrefined", initial, False)):
+        try:
+            plan, plan_cpu = plan_waypoints(sb, wps, shots)
+        except Exception as e:  # an arm that cannot fly is recorded, not hidden
+            out[name] = {"error": f"{type(e).__name__}: {e}"}
+            log(f"{item['id']} {name}: {e}")
+            continue
+        flight, frames, fl = sb.fly_and_judge(plan)
+        entry = {"waypoints": len(plan.waypoints), "shot_types": [s["flown_type"] for s in plan.shots],
+                 "planner_cpu_s": plan_cpu, "planner_solve_s": float(plan.solve_s),
+                 "violations_1khz": float(plan.samples(1000.0)["violation_ratio"]), **fl,
+                 **alignment(frames, asked, excluded)}
+        if plan.shots:
+            truths = [ShotTruth(r["t_start"], r["t_end"], truth_subject_of_shot(r, sb.scene, w.position),
+                                r["flown_type"]) for r, w in zip(plan.shots, plan.waypoints)]
+            m = footage_metrics(frames, truths)
+            entry.update({"subject_screen_time": m["subject_screen_time"], "order_ok": m["order_ok"],
+                          "blocked_view_time_s": m["blocked_view_time_s"],
+                          "per_shot_screen_time": [s["subject_screen_time"] for s in m["shots"]]})
+            if "orbit_in_frame_fraction" in m:
+                entry["orbit_in_frame_fraction"] = m["orbit_in_frame_fraction"]
+        out[name] = entry
+        log(f"{item['id']} {name}: alignment {entry['prompt_alignment']:.3f}, {plan.duration:.0f} s flight")
+    scores = {k: out[k].get("prompt_alignment", -np.inf) for k in ("acdc", "baseline_tour", "baseline_unrefined")}
+    out["beats_baselines"] = bool(scores["acdc"] > max(scores["baseline_tour"], scores["baseline_unrefined"]))
+    return out
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--out", type=Path, required=True)
+    ap.add_argument("--parts", default="1,2", help="comma-separated: 1 shot types, 2 prompts")
+    ap.add_argument("--scenes", default="cottage,restaurant,luxury")
+    ap.add_argument("--shots", default=",".join(SUBJECTS))
+    ap.add_argument("--prompts", default="", help="comma-separated ids (default: all six)")
+    ap.add_argument("--iterations", type=int, default=0, help="refinement iterations (0: the scenario's)")
+    args = ap.parse_args()
+    parts = {int(p) for p in args.parts.split(",") if p}
+    result = {"command": " ".join(sys.argv), "started": time.strftime("%Y-%m-%d %H:%M:%S"),
+              "load_average_at_start": list(os.getloadavg()), "cpu_count": os.cpu_count(), "skipped_scenes": {},
+              "shot_flights": [], "prompts": []}
+    benches = {}
+    prompts = load_prompts()
+    if args.prompts:
+        prompts = [p for p in prompts if p["id"] in args.prompts.split(",")]
+    for kind in args.scenes.split(","):
+        if not reconstruction_cached(kind):
+            result["skipped_scenes"][kind] = "reconstruction not cached (.cache/reconstruction/poses)"
+            log(f"{kind}: skipped, reconstruction not cached")
+            continue
+        benches[kind] = sb = SceneBench(kind)
+        if 1 in parts:
+            for t in args.shots.split(","):
+                r = shot_flight(sb, t, args)
+                result["shot_flights"].append(r)
+                log(f"{kind} {t}: " + ", ".join(f"{k} {v:.3f}" if isinstance(v, float) else f"{k} {v}"
+                                                for k, v in r.items() if k in (
+                                                    "flown_type", "subject_screen_time", "in_frame_fraction",
+                                                    "min_clearance_m", "violations_1khz", "planner_solve_s",
+                                                    "skipped")))
+                args.out.write_text(json.dumps(result, indent=1))
+        if 2 in parts:
+            for item in prompts:
+                if item["scene"] == kind:
+                    result["prompts"].append(prompt_flights(sb, item, args))
+                    args.out.write_text(json.dumps(result, indent=1))
+    result["summary"] = summarize(result)
+    result["finished"] = time.strftime("%Y-%m-%d %H:%M:%S")
+    result["load_average_at_end"] = list(os.getloadavg())
+    args.out.write_text(json.dumps(result, indent=1))
+    print(json.dumps(result["summary"], indent=1))
+
+
+def summarize(result) -> dict:
+    flights = [f for f in result["shot_flights"] if "skipped" not in f]
+    s = {"shot_flights": len(flights)}
+    if flights:
+        s["subject_screen_time_min"] = min(f["subject_screen_time"] for f in flights)
+        s["shots_meeting_screen_time_0.8"] = sum(f["subject_screen_time"] >= 0.8 for f in flights)
+        orbits = [f["in_frame_fraction"] for f in flights if "in_frame_fraction" in f]
+        if orbits:
+            s["orbit_in_frame_fraction_min"] = min(orbits)
+        s["blocked_view_time_s_max"] = max(f["blocked_view_time_s"] for f in flights)
+        s["violations_1khz_max"] = max(f["violations_1khz"] for f in flights)
+        s["min_clearance_m"] = min(f["min_clearance_m"] for f in flights)
+        slow = [f["flown_max_speed_in_shot_m_s"] for f in flights if "flown_max_speed_in_shot_m_s" in f]
+        if slow:
+            s["slow_flown_speed_max_m_s"] = max(slow)
+        s["planner_solve_s_max"] = max(f["planner_solve_s"] for f in flights)
+        s["flown_types_differing"] = [f"{f['scene']} {f['shot_type']}->{f['flown_type']}" for f in flights
+                                      if f["flown_type"] != f["shot_type"]]
+    if result["prompts"]:
+        s["beats_baselines"] = {p["id"]: p["beats_baselines"] for p in result["prompts"]}
+        s["prompt_alignment"] = {p["id"]: {k: p[k].get("prompt_alignment") for k in
+                                           ("acdc", "baseline_tour", "baseline_unrefined")} for p in result["prompts"]}
+    return s
+
+
+if __name__ == "__main__":
+    main()
