@@ -59,6 +59,25 @@ def reachable_subset(positions: np.ndarray, tmap, clearance_m: float, search_m: 
     return [k for k, g in enumerate(groups) if g == best]
 
 
+def planning_with_asked_length(planning, prompt: str):
+    """The planner config with the flight length the prompt asks for ("in
+    30 seconds", read by the director's parser) as its total duration,
+    unless planning.total_duration_s already sets one."""
+    import dataclasses
+
+    if planning.total_duration_s > 0:
+        return planning
+    try:
+        from acdc_drake.director.parsing import parse
+    except ImportError:  # a director without the prompt parser
+        return planning
+    asked = float(parse(prompt).duration_s)
+    if asked <= 0:
+        return planning
+    _log(f"the prompt asks for a {asked:g} s flight: planning.total_duration_s = {asked:g}")
+    return dataclasses.replace(planning, total_duration_s=asked)
+
+
 class PlannerWaypoints(LeafSystem):
     """Refined waypoints (refinement's dataclass) -> planner `Waypoint`s,
     keeping those the planner can connect (a waypoint in a part of the map
@@ -230,7 +249,8 @@ def run_mission(scenario, setup, out_dir: Path, meshcat=None) -> MissionResult:
     astar_clearance = scenario.planning.safety_margin_m + math.sqrt(3) * tmap.resolution
     to_planner = builder.AddNamedSystem("planner_waypoints", PlannerWaypoints(tmap, astar_clearance))
     builder.Connect(refiner.GetOutputPort("refined_waypoints"), to_planner.get_input_port())
-    planner = builder.AddNamedSystem("trajectory_planner", TrajectoryPlanner(tmap, scenario.planning))
+    planner = builder.AddNamedSystem("trajectory_planner", TrajectoryPlanner(tmap, planning_with_asked_length(
+        scenario.planning, scenario.prompt)))
     builder.Connect(to_planner.get_output_port(), planner.GetInputPort("waypoints"))
 
     vehicle = load_vehicle(scenario.control.vehicle.vehicle)
