@@ -112,13 +112,35 @@ def ray_depths(tmap, origin, directions, max_range_m: float = 8.0) -> np.ndarray
 
 def place_subject(tmap, position, yaw: float, pitch: float = 0.0, fov_x_deg: float = 90.0,
                   aspect: float = 0.75) -> np.ndarray:
-    """The point a refined view is about, from the map alone: rays over the
-    middle of the view (30 % of the width, 60 % of the height) are cast
-    into the traversability map; the subject is the median of the hits no
-    farther than their median depth (the nearer half: the furniture in
-    front of the wall behind it).  Falls back to 1.5 m along the view axis
-    when nothing is hit."""
+    """The point a refined view is about, from the map alone.
+
+    Rays over the middle of the view (40 % of the width, the full height)
+    are cast into the traversability map (built from the scan).  A hit is
+    on furniture when its voxel column has free space above it and it is
+    not the floor (walls reach the ceiling; the floor is the lowest free
+    level under the camera); the subject is the median of the nearer half
+    of the furniture hits.  Without enough of them (a wide view of a
+    room), it is the median of the nearer half of the hits in the central
+    30 % x 60 % of the view, and 1.5 m along the view axis when nothing at
+    all is hit."""
     position = np.asarray(position, float)
+    res = tmap.resolution
+    dirs = view_rays(yaw, pitch, fov_x_deg, aspect, 0.4, 1.0, 15)
+    depth = ray_depths(tmap, position, dirs)
+    hit = np.isfinite(depth)
+    if hit.any():
+        pts = position + dirs[hit] * (depth[hit, None] + 0.25 * res)
+        idx = np.clip(tmap.index_of(pts), 0, np.array(tmap.shape) - 1)
+        occ = tmap.occupied
+        free_above = np.array([(~occ[i, j, k + 1:]).any() for i, j, k in idx])
+        cam = np.clip(tmap.index_of(position)[0], 0, np.array(tmap.shape) - 1)
+        column = ~occ[cam[0], cam[1], :]
+        floor_z = tmap.origin[2] + res * (int(np.argmax(column)) if column.any() else 0)
+        furniture = free_above & (pts[:, 2] > floor_z + 0.1)
+        if furniture.sum() >= 3:
+            d = depth[hit][furniture]
+            near = d <= np.median(d)
+            return np.median(pts[furniture][near], axis=0)
     dirs = view_rays(yaw, pitch, fov_x_deg, aspect, 0.3, 0.6)
     depth = ray_depths(tmap, position, dirs)
     hit = np.isfinite(depth)
