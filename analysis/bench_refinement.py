@@ -1,19 +1,23 @@
-"""Benchmark of pose refinement (issue 5).
+"""Benchmark of pose refinement.  With no flags it runs all three parts
+and writes analysis/bench_refinement.json.
 
-Part 1 (`--parts 1`): the paper's robustness study on our scenes.  A target
-pose T* is picked in a scene; 7 initial poses within 1 m of it with
-arbitrary yaw are refined for 100 iterations with the reference-view oracle
-(cosine similarity of image embeddings to the target view).  Records the
-cosine similarity per iteration, the iteration at which it first reaches
-0.95, and the final position / yaw error to T*.  Writes a PNG with the 7
-curves and before/after thumbnails.  The embedding is the frozen
-EfficientNet-Lite0 feature maps of `--embedding-stages` pooled on the grids
-of `--embedding-grids` (defaults: `OracleConfig.reference_embedding_stages`
-and `reference_embedding_grids`).  A landscape probe comes first: cosine vs
-yaw at T* (0..355 deg, 5 deg steps) and on a 0.25 m grid of positions within
-1 m, for the study's embedding, last session's (head, grids 1+2+4) and the
-global pool, with a summary (maximum at T*?, local maxima over a 30 deg
-window, monotone within it?) in the JSON and a PNG.
+Part 1 (`--parts 1`): the paper's robustness study on our scenes.  For each
+target pose T* in the cottage's living room (`--targets`: "open", far from
+the room centre looking at it, and "overview", the room's levelled corner
+pose), 7 initial poses within 1 m of it with arbitrary yaw are refined with
+the reference-view oracle (cosine similarity of image embeddings to the
+target view), over 3 refinement seeds, by the refinement defaults ("ours")
+and by the paper's Algorithm 1 ("algorithm1": 64 candidates uniform in a
+fixed 1 m / +-30 deg trust region, a Thompson duel per iteration, all
+iterations) on the same starts and views.  Every run is a record in
+`part1.runs` (final cosine, iteration of first cos >= 0.95, final position /
+yaw error, comparisons made and why the loop stopped, wall time);
+`part1.study[T*][arm]` summarises 21 runs with the targets: all reach cos
+0.95, median iterations to 0.95 <= 35, median final error <= 0.2 m and <= 10
+deg.  Writes a PNG per T* with the seed-0 curves and before/after
+thumbnails.  `--landscape` adds a similarity probe around T* (cosine vs yaw
+and on a position grid, for the study's embedding and baselines);
+`--endgame-probe` scores all candidates of the late iterations.
 
 Part 2 (`--parts 2`): our numpy preference GP against BoTorch's PairwiseGP
 (PairwiseLogitLikelihood), with the same trust-region candidates and the
@@ -23,7 +27,13 @@ near the optimum; regret per comparison, per-iteration overhead at fixed
 hyperparameters, evidence-fit time, and overhead against the number of
 comparisons.
 
-    python analysis/bench_refinement.py --out /tmp/bench_refinement.json
+Part 3 (`--parts 3`, bench_refinement_shots.py): the refined waypoints of
+the three scenes' default scenarios: establishing shots' heights, the share
+of the room's floor in view before and after (ground truth, evaluation
+only), seconds per waypoint.
+
+    OMP_NUM_THREADS=1 python analysis/bench_refinement.py
+    python analysis/bench_refinement.py --parts 1 --targets open --refine-seeds 1 --out /tmp/quick.json
 """
 
 from __future__ import annotations
@@ -55,6 +65,7 @@ import numpy as np  # noqa: E402
 
 REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO))
+sys.path.insert(0, str(REPO / "analysis"))
 
 from acdc_drake.refinement.config import OracleConfig  # noqa: E402
 from acdc_drake.refinement.dts import choose_challenger, dueling_thompson_refine  # noqa: E402
@@ -701,6 +712,8 @@ def _suffix(args) -> str:
         ("fit", args.fit_every, bool(args.fit_every)),
         ("seed", args.seed, bool(args.seed)),
     ]
+    if args.local_schedule:
+        changed.append(("sched_" + args.local_schedule, 0.0, True))
     if args.local_scales:
         changed.append(("lscales", float(len(args.local_scales.split(","))), True))
     return room + emb + "".join(f"_{name}{value:g}" for name, value, on in changed if on)
@@ -875,6 +888,8 @@ def study_config(args, algorithm: str):
             setattr(loc, name, getattr(args, flag))
     if args.local_scales:
         loc.scales = [float(v) for v in args.local_scales.split(",")]
+    if args.local_schedule:
+        loc.schedule = args.local_schedule
     return config
 
 
@@ -962,7 +977,8 @@ def part1(args) -> dict:
         for arm in arms:
             config = configs[arm]
             runs = []
-            for refine_seed in range(args.refine_seeds):
+            seeds = args.refine_seeds if arm == "ours" or args.algorithm1_seeds <= 0 else args.algorithm1_seeds
+            for refine_seed in range(seeds):
                 for k, init in enumerate(initials):
                     oracle = RecordingOracle(base)
                     # refine_seed 0 is the earlier studies' stream
@@ -1002,7 +1018,7 @@ def part1(args) -> dict:
                           f"{run['final_yaw_err_deg']:.1f} deg, {run['wall_s']:.1f} s", flush=True)
             entry[arm] = summarize_study(runs)
             entry[arm]["per_refinement_seed"] = {
-                str(s): summarize_study([r for r in runs if r["refine_seed"] == s]) for s in range(args.refine_seeds)
+                str(s): summarize_study([r for r in runs if r["refine_seed"] == s]) for s in range(seeds)
             }
             if args.endgame_probe:
                 entry[arm]["endgame_probe"] = summarize_endgame([r for r in runs if "endgame" in r])
@@ -1065,7 +1081,11 @@ def _plot_robustness(runs, target_img, args, target_rule: str) -> None:
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--out", default=str(REPO / "analysis" / "bench_refinement.json"), help="JSON file for the results")
-    ap.add_argument("--parts", default="1,2", help="comma-separated parts to run (1, 2)")
+    ap.add_argument("--parts", default="1,2,3", help="comma-separated parts to run (1, 2, 3)")
+    ap.add_argument("--keep-other-parts", action="store_true",
+                    help="update only the parts run in an existing --out file and keep its other parts")
+    ap.add_argument("--shot-scenarios", default="default,restaurant,luxury",
+                    help="part 3: scenarios of scenarios/default.yaml whose waypoints are refined")
     ap.add_argument("--threads", type=int, default=1, help="BLAS/torch threads for both GPs")
     ap.add_argument("--seeds", type=int, default=10)
     ap.add_argument("--iterations", type=int, default=100)
@@ -1077,6 +1097,8 @@ def main(argv=None) -> int:
                     help="part 1: comma-separated T* rules: far from the room centre with 1 m clearance, looking "
                     "at the centre (open), and the room's levelled overview pose from a corner (overview)")
     ap.add_argument("--no-algorithm1", action="store_true", help="part 1: skip the paper's Algorithm 1 arm")
+    ap.add_argument("--algorithm1-seeds", type=int, default=0,
+                    help="part 1: refinement seeds of the Algorithm 1 arm (0: as --refine-seeds)")
     ap.add_argument("--fit-every", type=int, default=0, help="part 1: refit kernel hyperparameters every N comparisons (0: fixed)")
     ap.add_argument("--trans-lengthscale", type=float, default=0.0, help="part 1: kernel translation lengthscale (m; 0: config default)")
     ap.add_argument("--rot-lengthscale-deg", type=float, default=0.0, help="part 1: kernel yaw lengthscale (deg; 0: config default)")
@@ -1104,6 +1126,7 @@ def main(argv=None) -> int:
     ap.add_argument("--local-candidates", type=int, default=0, help="part 1: refinement.local.candidates (0: default)")
     ap.add_argument("--local-min-radius", type=float, default=0.0, help="part 1: refinement.local.min_radius_m (0: default)")
     ap.add_argument("--local-min-rot-deg", type=float, default=0.0, help="part 1: refinement.local.min_rot_deg (0: default)")
+    ap.add_argument("--local-schedule", default="", help="part 1: refinement.local.schedule (empty: default)")
     ap.add_argument("--local-scales", default="", help="part 1: refinement.local.scales, comma-separated (empty: default)")
     ap.add_argument("--seed", type=int, default=0, help="part 1: initial poses and refinement seed")
     ap.add_argument("--torch-threads", type=int, default=1, help="part 1: threads for the image embedding")
@@ -1130,10 +1153,22 @@ def main(argv=None) -> int:
         out["part1"] = part1(args)
     if "2" in parts:
         out["part2"] = part2(args)
+    if "3" in parts:
+        from bench_refinement_shots import part3
+
+        out["part3"] = part3(args, log=lambda m: print(m, flush=True))
     out["wall_s"] = time.perf_counter() - t0
     # Timings on a shared machine depend on what else runs: record it.
     out["load_average_1_5_15_min"] = list(os.getloadavg())
     out["cpu_count"] = os.cpu_count()
+    if args.keep_other_parts and Path(args.out).exists():
+        # Each part records its own wall time and load; the others stay as they were.
+        old = json.loads(Path(args.out).read_text())
+        for p in parts:
+            old[f"part{p}"] = out[f"part{p}"]
+            old[f"part{p}"]["wall_s"] = out["wall_s"]
+            old[f"part{p}"]["load_average_1_5_15_min"] = out["load_average_1_5_15_min"]
+        out = old
     Path(args.out).parent.mkdir(parents=True, exist_ok=True)
     Path(args.out).write_text(json.dumps(out, indent=1))
     summary = {}
@@ -1149,6 +1184,8 @@ def main(argv=None) -> int:
             "overhead_cpu_ms_per_iter": {k: v["overhead_cpu_ms_per_iter"] for k, v in p2["problems"].items()},
             **{k: p2[k] for k in ("fit_ms", "overhead_ms_by_comparisons", "targets")},
         }
+    if "part3" in out:
+        summary["part3"] = out["part3"]["summary"]
     print(json.dumps(summary, indent=1))
     return 0
 

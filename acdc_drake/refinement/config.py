@@ -144,6 +144,9 @@ class LocalSearchConfig:
     [min, max].  The global trust region itself stays fixed, so a start that
     still faces away keeps its wide draw."""
 
+    # Which iterations are local: "lose_shift" (keep the kind of draw that
+    # just won, switch after a lost duel) or "every" (every `every`-th).
+    schedule: str = "lose_shift"
     # 0 turns the local iterations off (Algorithm 1's candidate rule).
     every: int = 2
     candidates: int = 64
@@ -176,7 +179,7 @@ class RefinementConfig:
     iterations: int = 100
     # Stop once the incumbent has survived this many duels in a row
     # (0: always run all iterations).  The trace records why it stopped.
-    stop_after_unchanged: int = 15
+    stop_after_unchanged: int = 20
     # Duel the retrieval's other candidates for the waypoint (when the
     # director passes them) against the retrieved pose first, one
     # comparison each, and refine the winner.
@@ -229,11 +232,16 @@ class RefinementConfig:
     kernel: KernelConfig = field(default_factory=KernelConfig)
     evidence_fit: EvidenceFitConfig = field(default_factory=EvidenceFitConfig)
     oracle: OracleConfig = field(default_factory=OracleConfig)
-    # Render size for the views the oracle compares (0: the camera's).
-    render_width: int = 320
-    render_height: int = 240
+    # Render size for the views the oracle compares (0: the camera's):
+    # the description encoder's input (the LiT image tower sees 288 x 224;
+    # the reference-view embedder resizes to 224 x 224), so no pixel is
+    # rendered only to be averaged away by the encoder's resize.
+    render_width: int = 288
+    render_height: int = 224
     # Views are rendered at this multiple of that size and averaged down
-    # (anti-aliasing; see RendererViews).
+    # (anti-aliasing; see RendererViews).  A render costs about in
+    # proportion to its pixels (576 x 448: 0.24 s, 288 x 224: 0.08 s on one
+    # loaded core).
     render_supersample: int = 2
     seed: int = 0
     # Show a progress bar per waypoint on stderr.

@@ -10,9 +10,9 @@ and keep the challenger if it won.  Exactly one comparison per iteration.
 Our additions (all off in Algorithm 1):
 * `starts`: the first iterations duel the incumbent against each extra
   start (the retrieval's other candidates) instead of a sampled challenger.
-* `local` / `local_every`: every `local_every`-th iteration draws its
+* `local` / `local_every` / `local_schedule`: some iterations draw their
   candidates near the incumbent at the adaptive step of `LocalStep`
-  instead of over the whole trust region.  A Thompson draw over the whole
+  instead of over the whole trust region (`iteration_mode` says which).  A Thompson draw over the whole
   region prefers far candidates (their utility is the most uncertain), so
   near the top it rarely proposes the small step that would still improve;
   the local iterations do, while the global ones keep the wide search.
@@ -89,6 +89,7 @@ def dueling_thompson_refine(
     draw_rng: np.random.Generator | None = None,
     local: LocalStep | None = None,
     local_every: int = 0,
+    local_schedule: str = "every",
     local_candidates: int = 0,
     starts: list[np.ndarray] | None = None,
     stop_after_unchanged: int = 0,
@@ -104,26 +105,40 @@ def dueling_thompson_refine(
         return _refine_loop(
             initial, judge, gp, sampler, iterations, candidates, rng, fit_every, fit_kwargs, on_iteration,
             rng if draw_rng is None else draw_rng, local if local_every > 0 else None, local_every,
-            local_candidates or candidates, list(starts or []), stop_after_unchanged,
+            local_schedule, local_candidates or candidates, list(starts or []), stop_after_unchanged,
         )
 
 
-def iteration_mode(it: int, n_starts: int, local_every: int) -> str:
-    """"start" for the first `n_starts` iterations, then "local" on every
-    `local_every`-th iteration after them (0: never) and "global" otherwise."""
+def iteration_mode(it: int, n_starts: int, local_every: int, last: tuple[str, bool] | None = None,
+                   schedule: str = "every") -> str:
+    """"start" for the first `n_starts` iterations; then, with `local_every`
+    0, always "global".  Schedule "every": "local" on every
+    `local_every`-th iteration, "global" otherwise.  Schedule "lose_shift":
+    keep the previous iteration's draw after a won duel and switch to the
+    other after a lost one (`last` = (mode, won)), so a search that keeps
+    winning with wide steps keeps taking them, and one whose wide draws
+    stop winning near a top alternates them with local steps."""
     if it < n_starts:
         return "start"
+    if local_every <= 0:
+        return "global"
+    if schedule == "lose_shift":
+        if last is None or last[0] == "start":
+            return "global"
+        mode, won = last
+        return mode if won else ("local" if mode == "global" else "global")
     k = it - n_starts
-    return "local" if local_every > 0 and k % local_every == local_every - 1 else "global"
+    return "local" if k % local_every == local_every - 1 else "global"
 
 
 def _refine_loop(initial, judge, gp, sampler, iterations, candidates, rng, fit_every, fit_kwargs, on_iteration,
-                 draw_rng, local, local_every, local_candidates, starts, stop_after_unchanged):
+                 draw_rng, local, local_every, local_schedule, local_candidates, starts, stop_after_unchanged):
     incumbent = np.asarray(initial, dtype=float).copy()
     trace = RefinementTrace(incumbents=[incumbent.copy()], stop_reason=STOP_ITERATIONS)
     unchanged = 0
+    last = None
     for it in range(iterations):
-        mode = iteration_mode(it, len(starts), local_every if local is not None else 0)
+        mode = iteration_mode(it, len(starts), local_every if local is not None else 0, last, local_schedule)
         t0 = time.perf_counter()
         if mode == "start":
             cands = np.asarray(starts[it], dtype=float)[None, :]
@@ -161,6 +176,7 @@ def _refine_loop(initial, judge, gp, sampler, iterations, candidates, rng, fit_e
         if won:
             incumbent = challenger.copy()
         unchanged = 0 if won else unchanged + 1
+        last = (mode, won)
         trace.incumbents.append(incumbent.copy())
         if on_iteration is not None:
             on_iteration(it, trace)

@@ -32,6 +32,7 @@ from acdc_drake.refinement.trust_region import LocalStep, TrustRegionSampler, cl
 
 ORACLE_KINDS = ("description", "reference_view", "vlm")
 ALGORITHMS = ("local_global", "algorithm1")
+LOCAL_SCHEDULES = ("lose_shift", "every")
 
 
 def validate_config(config: RefinementConfig) -> None:
@@ -41,6 +42,7 @@ def validate_config(config: RefinementConfig) -> None:
         (config.iterations >= 1, "iterations", "at least 1"),
         (config.stop_after_unchanged >= 0, "stop_after_unchanged", "0 (never stop early) or a positive count"),
         (config.local.every >= 0, "local.every", "0 (no local iterations) or a positive period"),
+        (config.local.schedule in LOCAL_SCHEDULES, "local.schedule", f"one of {', '.join(LOCAL_SCHEDULES)}"),
         (config.local.candidates >= 1, "local.candidates", "at least 1"),
         (0 < config.local.min_radius_m <= config.local.radius_m <= config.local.max_radius_m, "local.radius_m",
          "positive, between local.min_radius_m and local.max_radius_m"),
@@ -355,6 +357,7 @@ def refine_pose(
             local=make_local_step(config),
             local_candidates=config.local.candidates,
             local_every=config.local.every if ours else 0,
+            local_schedule=config.local.schedule,
             starts=starts,
             stop_after_unchanged=config.stop_after_unchanged if ours else 0,
         )

@@ -102,9 +102,25 @@ def test_iteration_modes_starts_then_every_kth_local():
     assert {iteration_mode(i, 0, 0) for i in range(10)} == {"global"}
 
 
-def test_refinement_alternates_global_and_local_challengers():
+def test_lose_shift_keeps_the_winning_draw_and_switches_after_a_loss():
+    assert iteration_mode(0, 0, 2, None, "lose_shift") == "global"
+    assert iteration_mode(3, 1, 2, ("start", True), "lose_shift") == "global"
+    assert iteration_mode(3, 0, 2, ("global", True), "lose_shift") == "global"
+    assert iteration_mode(3, 0, 2, ("global", False), "lose_shift") == "local"
+    assert iteration_mode(3, 0, 2, ("local", True), "lose_shift") == "local"
+    assert iteration_mode(3, 0, 2, ("local", False), "lose_shift") == "global"
+    assert iteration_mode(3, 0, 0, ("global", False), "lose_shift") == "global"  # local off
     res = refine_pose(np.array([1.8, 1.0, 1.1, -1.0]), "v", PoseViews(), UtilityOracle(),
-                      config(seed=0, iterations=30, stop_after_unchanged=0))
+                      config(seed=0, iterations=40, stop_after_unchanged=0))
+    for (m0, d0), m1 in zip(zip(res.trace.modes, res.trace.duels), res.trace.modes[1:]):
+        assert m1 == (m0 if d0.challenger_won else {"global": "local", "local": "global"}[m0])
+    assert {"global", "local"} <= set(res.trace.modes)
+
+
+def test_refinement_alternates_global_and_local_challengers():
+    c = config(seed=0, iterations=30, stop_after_unchanged=0)
+    c.local.schedule = "every"
+    res = refine_pose(np.array([1.8, 1.0, 1.1, -1.0]), "v", PoseViews(), UtilityOracle(), c)
     assert res.trace.modes == ["global", "local"] * 15
     c = RefinementConfig().local
     for d, mode in zip(res.trace.duels, res.trace.modes):
@@ -187,6 +203,7 @@ def test_make_local_step_follows_the_config():
         ("algorithm", "turbo", "refinement.algorithm"),
         ("stop_after_unchanged", -1, "refinement.stop_after_unchanged"),
         ("local.every", -2, "refinement.local.every"),
+        ("local.schedule", "sometimes", "refinement.local.schedule"),
         ("local.candidates", 0, "refinement.local.candidates"),
         ("local.radius_m", 0.8, "refinement.local.radius_m"),
         ("local.min_radius_m", 0.0, "refinement.local.radius_m"),
