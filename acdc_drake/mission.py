@@ -86,13 +86,17 @@ class PlannerWaypoints(LeafSystem):
     the waypoint before it (two descriptions of one shot: the planner needs
     two voxels between consecutive waypoints)."""
 
-    def __init__(self, tmap=None, clearance_m: float = 0.0):
+    def __init__(self, tmap=None, clearance_m: float = 0.0, room_of=None):
         super().__init__()
         from acdc_drake.planning.waypoint import Waypoint
 
         self._Waypoint = Waypoint
         self._tmap, self._clearance = tmap, clearance_m
+        # Names the room of a position in messages (a simulated scene's
+        # labels; None where there is no scene).
+        self._room_of = room_of
         self.dropped: list[str] = []
+        self.dropped_details: list[dict] = []  # description, room, reason
         self._in = self.DeclareAbstractInputPort("refined_waypoints", AbstractValue.Make([]))
         self.DeclareAbstractOutputPort(
             "waypoints", lambda: AbstractValue.Make([]), self._calc,
@@ -103,12 +107,18 @@ class PlannerWaypoints(LeafSystem):
         refined = list(self._in.Eval(context))
         keep = list(range(len(refined)))
         self.dropped = []
+        self.dropped_details = []
         if self._tmap is not None and len(refined) > 1:
             keep = reachable_subset(np.array([[w.x, w.y, w.z] for w in refined]), self._tmap, self._clearance)
-            self.dropped = [refined[k].description for k in range(len(refined)) if k not in keep]
-            for d in self.dropped:
-                _log(f"dropping waypoint {d!r}: the map connects it to no other waypoint at "
-                     f"{self._clearance:.2f} m clearance")
+            for k in range(len(refined)):
+                if k in keep:
+                    continue
+                d, room = refined[k].description, self._room_name(refined[k])
+                self.dropped.append(d)
+                self.dropped_details.append({"description": d, "room": room, "reason": "unreachable"})
+                _log(f"dropping waypoint {d!r}{f' in the {room}' if room else ''}: the map connects it to no other "
+                     f"waypoint at {self._clearance:.2f} m clearance (rescan the doorway on the way there, or lower "
+                     "planning.safety_margin_m)")
             if len(keep) < 2:
                 raise AcdcInputError(
                     "planner: fewer than two waypoints lie in one connected part of the traversability map; "
@@ -125,6 +135,9 @@ class PlannerWaypoints(LeafSystem):
             for k in keep
         ])
 
+    def _room_name(self, w) -> str | None:
+        return self._room_of(np.array([w.x, w.y, w.z])) if self._room_of is not None else None
+
     def _drop_repeated_spots(self, refined, keep: list[int], min_separation_m: float) -> list[int]:
         kept: list[int] = []
         for k in keep:
@@ -133,6 +146,8 @@ class PlannerWaypoints(LeafSystem):
                 gap = float(np.linalg.norm([refined[k].x - prev.x, refined[k].y - prev.y, refined[k].z - prev.z]))
                 if gap < min_separation_m:
                     self.dropped.append(refined[k].description)
+                    self.dropped_details.append({"description": refined[k].description,
+                                                 "room": self._room_name(refined[k]), "reason": "same spot"})
                     _log(f"dropping waypoint {refined[k].description!r}: refined to {gap:.2f} m from the waypoint "
                          f"before it ({prev.description!r}), the same shot")
                     continue
@@ -188,6 +203,9 @@ class MissionResult:
     environment_text: str
     footage_frames: int
     dropped_waypoints: list = field(default_factory=list)
+    dropped_waypoint_details: list = field(default_factory=list)  # description, room, reason
+    # Places the scan visited that the planner cannot reach on the map.
+    unreachable_visited_rooms: list = field(default_factory=list)
     view_renderer: object = None  # the refinement's renderer, for figures
     files: dict = field(default_factory=dict)
     timings_s: dict = field(default_factory=dict)
@@ -221,7 +239,8 @@ def run_mission(scenario, setup, out_dir: Path, meshcat=None) -> MissionResult:
     _log("reconstruction front end: exploration scan, SfM + pose graph, traversability (cached)")
     frontend = builder.AddNamedSystem(
         "reconstruction_front_end",
-        ReconstructionFrontEnd.from_scene(setup.scene, scenario.reconstruction, setup.intrinsics),
+        ReconstructionFrontEnd.from_scene(setup.scene, scenario.reconstruction, setup.intrinsics,
+                                          safety_margin_m=scenario.planning.safety_margin_m),
     )
     tmap = frontend.result.traversability
     timings["reconstruction"] = time.time() - t0
@@ -247,7 +266,8 @@ def run_mission(scenario, setup, out_dir: Path, meshcat=None) -> MissionResult:
     # The planner's A* graph keeps safety_margin_m plus a whole voxel
     # diagonal from occupied voxel centres (planning/tour.py).
     astar_clearance = scenario.planning.safety_margin_m + math.sqrt(3) * tmap.resolution
-    to_planner = builder.AddNamedSystem("planner_waypoints", PlannerWaypoints(tmap, astar_clearance))
+    to_planner = builder.AddNamedSystem("planner_waypoints", PlannerWaypoints(
+        tmap, astar_clearance, room_of=lambda p: getattr(setup.scene.room_at(p), "name", None)))
     builder.Connect(refiner.GetOutputPort("refined_waypoints"), to_planner.get_input_port())
     planner = builder.AddNamedSystem("trajectory_planner", TrajectoryPlanner(tmap, planning_with_asked_length(
         scenario.planning, scenario.prompt)))
@@ -400,6 +420,8 @@ def run_mission(scenario, setup, out_dir: Path, meshcat=None) -> MissionResult:
         environment_text=director.environment.text() if director.environment else "",
         footage_frames=camera.frames,
         dropped_waypoints=list(to_planner.dropped),
+        dropped_waypoint_details=list(to_planner.dropped_details),
+        unreachable_visited_rooms=[r.as_dict() for r in frontend.unreachable_regions],
         view_renderer=views.renderer,
         files=files,
         timings_s=timings,

@@ -149,6 +149,8 @@ def _summary(scenario, setup, result, samples: dict, seconds: float, files: dict
         "flight": tracking_metrics(result.flight, setup.scene),
         "footage_frames": result.footage_frames,
         "dropped_waypoints": result.dropped_waypoints,
+        "dropped_waypoint_details": result.dropped_waypoint_details,
+        "unreachable_visited_rooms": result.unreachable_visited_rooms,
         "timings_s": {k: round(v, 1) for k, v in result.timings_s.items()},
         "seconds": round(seconds, 1),
         "files": {k: str(v) for k, v in files.items()},

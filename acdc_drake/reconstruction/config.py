@@ -278,11 +278,19 @@ class MapConfig:
     # Voxels within this radius (m) of the scanner's path are free (it
     # moved through them).
     trajectory_free_radius_m: float = 0.2
-    # Depth points closer than this to a voxel face do not occupy the voxel
-    # (see mapping.fuse_depth_views); about the depth quantisation.
-    surface_face_tolerance_m: float = 0.003
-    # A voxel is occupied when it holds at least this many depth points.
+    # A depth point occupies the voxel it falls in only when it lies within
+    # this many voxel edges of the voxel's centre: 0.5 is the reference
+    # map's rule (an obstacle within half a voxel of the centre), which
+    # keeps doorways their true width; sqrt(3)/2 = 0.87 counts the whole
+    # cube and narrows every opening by up to a voxel on each side.
+    surface_hit_radius_voxels: float = 0.5
+    # A voxel is occupied when it holds at least this many such points.
     min_surface_hits: int = 2
+    # ... unless at least this many times as many views saw through its
+    # centre as put a point near it (free observations overrule a few
+    # noisy hits, e.g. a jamb's points moved into the opening by pose
+    # error); 0 disables.
+    free_to_hit_ratio: float = 0.0
     # TSDF mesh for rendering: voxel size (m) and truncation (m).
     tsdf_voxel_m: float = 0.03
     tsdf_truncation_m: float = 0.12

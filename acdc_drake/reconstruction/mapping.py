@@ -1,12 +1,21 @@
 """Maps from fused poses and depth: a voxel traversability map and a
 coloured TSDF mesh.
 
-Traversability by voxel fusion: a voxel is *free* when some depth image saw
-through it (its centre projects onto a valid depth reading that lies more
-than `free_margin_m` behind it) and no depth point landed in it; every
-other voxel (surface, solid interior, never observed) is occupied, the
-conservative choice for a flying vehicle.  The grid can be given (to compare
-with a ground-truth map cell by cell) or is fitted to the observed points.
+Traversability by voxel fusion, with the reference rasteriser's own rule
+(a voxel is occupied when an obstacle lies within half a voxel of its
+centre, `scene.traversability`): a depth point occupies a voxel only when it
+lies within `surface_hit_radius_voxels` of the voxel's centre, not anywhere
+in its cube, so a surface that grazes a corner (up to sqrt(3)/2 voxel away)
+does not shrink a doorway by a voxel on each side.  A voxel is *free* when
+some depth image saw through it (its centre projects onto a valid depth
+reading that lies more than `free_margin_m` behind it) and it is not a
+surface voxel; a voxel with a few stray hits that many more views saw
+through is free too (`free_to_hit_ratio`: pose error moves a jamb's points
+a few centimetres into the opening).  Every other voxel (surface, solid
+interior, never observed) is occupied, the conservative choice for a flying
+vehicle.  The space the scanner itself moved through is carved free.  The
+grid can be given (to compare with a ground-truth map cell by cell) or is
+fitted to the observed points.
 """
 
 from __future__ import annotations
@@ -82,23 +91,22 @@ def fuse_depth_views(
         origin, shape = grid_for_points(np.concatenate([pts, path_points]), res)
     origin = np.asarray(origin, dtype=float)
     shape = tuple(int(s) for s in shape)
-    hits = np.zeros(shape, dtype=np.int32)
-    free_count = np.zeros(shape, dtype=np.int32)
+    hits = np.zeros(shape, dtype=np.int32)  # depth points near the voxel centre
+    hit_views = np.zeros(shape, dtype=np.int32)  # views with such a point
+    free_count = np.zeros(shape, dtype=np.int32)  # views that saw through the centre
+    hit_radius = config.surface_hit_radius_voxels
     for depth, K, T in views:
         H, W = depth.shape
-        # Surface points -> hit counts.
+        # Surface points -> hit counts, only within `hit_radius` voxels of
+        # the centre of the voxel they fall in.
         pts = backproject(depth, K, T, config.pixel_stride, config.max_depth_m)
         rel = (pts - origin) / res
         vox = np.floor(rel).astype(int)
-        # A surface that only touches a voxel's face (to within the depth
-        # quantisation) does not occupy it: the reference rasteriser marks
-        # a voxel occupied when its centre is closer than half a voxel to
-        # an obstacle, which a face-aligned wall is not.
-        frac = rel - vox
-        tol = config.surface_face_tolerance_m / res
-        interior = np.all((frac > tol) & (frac < 1.0 - tol), axis=1)
-        ok = interior & np.all((vox >= 0) & (vox < np.array(shape)), axis=1)
-        np.add.at(hits, tuple(vox[ok].T), 1)
+        near_centre = np.linalg.norm(rel - vox - 0.5, axis=1) < hit_radius
+        ok = near_centre & np.all((vox >= 0) & (vox < np.array(shape)), axis=1)
+        flat = np.ravel_multi_index(tuple(vox[ok].T), shape)
+        np.add.at(hits.reshape(-1), flat, 1)
+        hit_views.reshape(-1)[np.unique(flat)] += 1
         # Free space: voxel centres in front of the measured surface.  Only
         # the voxels inside the view's frustum box up to its farthest
         # reading can qualify, so only those are projected (same result as
@@ -119,7 +127,11 @@ def fuse_depth_views(
         seen_through = np.isfinite(measured) & (measured > 0) & (z[sel] < measured - config.free_margin_m)
         seen = idx[sel[seen_through]]
         free_count[seen[:, 0], seen[:, 1], seen[:, 2]] += 1
-    free = (free_count >= config.min_free_observations) & (hits < config.min_surface_hits)
+    surface = hits >= config.min_surface_hits
+    if config.free_to_hit_ratio > 0:
+        # Free observations overrule a few noisy hits.
+        surface &= free_count < config.free_to_hit_ratio * hit_views
+    free = (free_count >= config.min_free_observations) & ~surface
     # The space the scanner itself moved through is free.
     if config.trajectory_free_radius_m > 0:
         near_path = np.zeros(shape, dtype=bool)
@@ -128,7 +140,7 @@ def fuse_depth_views(
         near_path[tuple(vox[ok].T)] = True
         r = int(np.ceil(config.trajectory_free_radius_m / res))
         ball = np.linalg.norm(np.mgrid[-r : r + 1, -r : r + 1, -r : r + 1], axis=0) * res <= config.trajectory_free_radius_m
-        free |= ndimage.binary_dilation(near_path, structure=ball) & (hits < config.min_surface_hits)
+        free |= ndimage.binary_dilation(near_path, structure=ball) & ~surface
     occupied = ~free
     occupied[[0, -1], :, :] = True
     occupied[:, [0, -1], :] = True

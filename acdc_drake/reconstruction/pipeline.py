@@ -10,6 +10,7 @@ from __future__ import annotations
 import dataclasses
 import json
 import logging
+import os
 import sys
 import tempfile
 import time
@@ -55,6 +56,7 @@ class ReconstructionResult:
     traversability: TraversabilityMap | None  # None for a trajectory with no map yet
     mesh_path: Path | None = None  # coloured TSDF mesh (PLY), if built
     stats: dict = field(default_factory=dict)
+    cache_entry: Path | None = None  # the cache folder it was loaded from
 
     @property
     def registered_fraction(self) -> float:
@@ -95,10 +97,15 @@ def poses_cache_key(sequence: ScanSequence, config: ReconstructionConfig) -> str
     )
 
 
+# Bump when the map fusion (mapping.py) makes different maps from the same
+# settings (part of the map cache key).
+MAP_FUSION_VERSION = "2"
+
+
 def cache_key(sequence: ScanSequence, config: ReconstructionConfig, grid: GridSpec | None, build_mesh: bool) -> str:
     """Key of the maps built on a fused trajectory: its key plus the map
-    settings, the grid and whether a mesh is built."""
-    return poses_cache_key(sequence, config) + "_map_" + config_hash(config.map, grid, build_mesh)
+    settings, the fusion version, the grid and whether a mesh is built."""
+    return poses_cache_key(sequence, config) + "_map_" + config_hash(config.map, grid, build_mesh, MAP_FUSION_VERSION)
 
 
 def reconstruct(
@@ -358,4 +365,19 @@ def _load(entry: Path, sequence: ScanSequence) -> ReconstructionResult:
         traversability=TraversabilityMap.load(entry / "traversability.npz"),
         mesh_path=mesh if mesh.exists() else None,
         stats=json.loads((entry / "stats.json").read_text()),
+        cache_entry=entry,
     )
+
+
+def update_stats(result: ReconstructionResult, **entries) -> None:
+    """Add `entries` to the result's stats and to its cache entry's
+    stats.json (replaced atomically: other runs may be reading it)."""
+    result.stats.update(entries)
+    if result.cache_entry is None:
+        return
+    path = result.cache_entry / "stats.json"
+    stats = json.loads(path.read_text())
+    stats.update(entries)
+    tmp = path.with_name(f"stats.{os.getpid()}.tmp")
+    tmp.write_text(json.dumps(stats, indent=1))
+    os.replace(tmp, path)

@@ -15,6 +15,8 @@ at build time with an `AcdcInputError`), and cached on disk by content hash
 
 from __future__ import annotations
 
+import math
+import sys
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -25,7 +27,12 @@ from pydrake.systems.framework import LeafSystem
 
 from acdc_drake.errors import AcdcInputError
 from acdc_drake.reconstruction.config import ReconstructionConfig
-from acdc_drake.reconstruction.pipeline import GridSpec, ReconstructionResult, reconstruct
+from acdc_drake.reconstruction.connectivity import (
+    UnreachableRegion,
+    unreachable_visited_regions,
+    unreachable_warning,
+)
+from acdc_drake.reconstruction.pipeline import GridSpec, ReconstructionResult, reconstruct, update_stats
 from acdc_drake.reconstruction.sequence import ScanSequence
 from acdc_drake.scene.camera import CameraIntrinsics
 from acdc_drake.scene.model import SceneModel
@@ -126,6 +133,9 @@ class ReconstructionFrontEnd(LeafSystem):
             registered=result.registered,
         )
         self.scene_handle = scene_handle
+        # Places the scan visited that the planner cannot reach (filled by
+        # check_connectivity when the planner's margin is known).
+        self.unreachable_regions: list[UnreachableRegion] = []
         self.DeclareAbstractOutputPort(
             "scan", lambda: AbstractValue.Make(self.exploration_scan), self._calc_scan,
             # Constant: never invalidated by time or state, so nothing
@@ -153,13 +163,24 @@ class ReconstructionFrontEnd(LeafSystem):
 
     @staticmethod
     def from_scene(
-        scene: SceneModel, config: ReconstructionConfig, intrinsics: CameraIntrinsics | None = None
+        scene: SceneModel,
+        config: ReconstructionConfig,
+        intrinsics: CameraIntrinsics | None = None,
+        safety_margin_m: float | None = None,
     ) -> "ReconstructionFrontEnd":
         """Front end of a simulated scene: its scan is rendered and
-        reconstructed (both cached)."""
+        reconstructed (both cached).  With the planner's `safety_margin_m`,
+        the places the scan visited that the planner cannot reach are
+        reported (`check_connectivity`)."""
         check_render_source(config)
         result, _ = reconstruct_scene_scan(scene, config, intrinsics)
-        return ReconstructionFrontEnd(result, _scene_handle(result, config, scene))
+        frontend = ReconstructionFrontEnd(result, _scene_handle(result, config, scene))
+        if safety_margin_m is not None:
+            frontend.unreachable_regions = check_connectivity(
+                result, planner_graph_clearance(safety_margin_m, result.traversability.resolution),
+                room_of=lambda p: getattr(scene.room_at(p), "name", None),
+            )
+        return frontend
 
     @staticmethod
     def from_sequence(sequence: ScanSequence, config: ReconstructionConfig) -> "ReconstructionFrontEnd":
@@ -173,6 +194,29 @@ class ReconstructionFrontEnd(LeafSystem):
             )
         result = reconstruct(sequence, config, build_mesh=True)
         return ReconstructionFrontEnd(result, _scene_handle(result, config, None))
+
+
+def planner_graph_clearance(safety_margin_m: float, resolution: float) -> float:
+    """The clearance the planner's A* graph keeps from occupied voxel
+    centres: the safety margin plus a whole voxel diagonal (planning/tour.py)."""
+    return safety_margin_m + math.sqrt(3.0) * resolution
+
+
+def check_connectivity(result: ReconstructionResult, clearance_m: float, room_of=None) -> list[UnreachableRegion]:
+    """The places the scan walked into that the fused map cuts off from the
+    scan's start at `clearance_m`; warns naming them and records them in
+    the reconstruction's stats (and its cached stats.json)."""
+    regions = unreachable_visited_regions(
+        result.traversability, result.T_WC[:, :3, 3], clearance_m, result.sequence.rate_hz, room_of=room_of
+    )
+    update_stats(result, connectivity={
+        "clearance_m": round(float(clearance_m), 4),
+        "unreachable_visited_rooms": list(dict.fromkeys(r.name for r in regions)),
+        "unreachable_visited_regions": [r.as_dict() for r in regions],
+    })
+    if regions:
+        print(f"[reconstruction] warning: {unreachable_warning(regions, clearance_m)}", file=sys.stderr, flush=True)
+    return regions
 
 
 def _scene_handle(result: ReconstructionResult, config: ReconstructionConfig, scene) -> SceneHandle:

@@ -97,19 +97,7 @@ def compute_traversability(scene: SceneModel, resolution: float = 0.1) -> Traver
     lo, hi = scene.bounds()
     origin = np.floor(lo / resolution) * resolution
     shape = np.ceil((hi - origin) / resolution).astype(int) + 1
-    occupied = np.zeros(shape, dtype=bool)
-    half = 0.5 * resolution
-    for obj in scene.obstacles():
-        a, b = obj.aabb()
-        i0 = np.clip(np.floor((a - half - origin) / resolution).astype(int), 0, shape - 1)
-        i1 = np.clip(np.ceil((b + half - origin) / resolution).astype(int), 0, shape - 1)
-        grid = np.stack(
-            np.meshgrid(*(np.arange(i0[k], i1[k] + 1) for k in range(3)), indexing="ij"), axis=-1
-        ).reshape(-1, 3)
-        centers = origin + (grid + 0.5) * resolution
-        hit = obj.signed_distance(centers) < half
-        g = grid[hit]
-        occupied[g[:, 0], g[:, 1], g[:, 2]] = True
+    occupied = rasterise(scene.obstacles(), origin, shape, resolution)
     # Outside every room (plus the wall thickness, so doorways stay open) is
     # not flyable.
     ix, iy = np.meshgrid(np.arange(shape[0]), np.arange(shape[1]), indexing="ij")
@@ -136,6 +124,26 @@ def compute_traversability(scene: SceneModel, resolution: float = 0.1) -> Traver
         occupied=occupied,
         distance_m=distance,
     )
+
+
+def rasterise(objects, origin: np.ndarray, shape, resolution: float) -> np.ndarray:
+    """Bool grid: True where a voxel centre lies within half a voxel of one
+    of `objects` (or inside it)."""
+    shape = np.asarray(shape, dtype=int)
+    occupied = np.zeros(shape, dtype=bool)
+    half = 0.5 * resolution
+    for obj in objects:
+        a, b = obj.aabb()
+        i0 = np.clip(np.floor((a - half - origin) / resolution).astype(int), 0, shape - 1)
+        i1 = np.clip(np.ceil((b + half - origin) / resolution).astype(int), 0, shape - 1)
+        grid = np.stack(
+            np.meshgrid(*(np.arange(i0[k], i1[k] + 1) for k in range(3)), indexing="ij"), axis=-1
+        ).reshape(-1, 3)
+        centers = origin + (grid + 0.5) * resolution
+        hit = obj.signed_distance(centers) < half
+        g = grid[hit]
+        occupied[g[:, 0], g[:, 1], g[:, 2]] = True
+    return occupied
 
 
 def cache_dir() -> Path:
