@@ -13,7 +13,8 @@ import re
 
 from acdc_drake.chat_api import ChatEndpoint
 from acdc_drake.director.config import DirectorConfig
-from acdc_drake.director.director import OfflineDirectorModel, WaypointDescription
+from acdc_drake.director.director import OfflineDirectorModel
+from acdc_drake.director.shots import PACES, SHOT_LIST_SCHEMA, SHOT_TYPES, describe, validate_shot_list
 from acdc_drake.errors import AcdcInputError
 
 SYSTEM = (
@@ -56,37 +57,49 @@ class ChatDirectorModel:
             )
         return ChatDirectorModel(ChatClient(base, model, key, config.chat_timeout_s, config.chat_max_retries))
 
-    def write_descriptions(self, prompt, environment, n):
-        count = f"exactly {n}" if n > 0 else "between 2 and 10"
+    def write_shot_list(self, prompt, environment, n=0, max_shots=10):
+        """The same shot list the offline director writes, answered as JSON
+        by `SHOT_LIST_SCHEMA` and checked by `validate_shot_list` against
+        the rooms and objects the scan shows."""
+        rooms = {r.name: list(r.objects) for r in environment.rooms}
+        count = f"exactly {n}" if n > 0 else f"between 2 and {max_shots}"
         ask = (
             f"{environment.text()}\nThe user asks: {prompt!r}\n"
-            f"Write {count} waypoint descriptions, each one sentence saying what the camera should show "
-            "(a room or an object of this building, as the video shows it). If the request names nothing "
-            'the building has, answer {"error": "<why>"}. Otherwise answer {"descriptions": ["...", ...]}.'
+            f"Plan {count} shots. Each shot films rooms of this building (by the names above: "
+            f"{', '.join(rooms)}), optionally one object the room shows. Shot types: {', '.join(SHOT_TYPES)}; "
+            f"paces: {', '.join(PACES)}. Say \"order\": \"person\" when the user gave the order of the shots "
+            "(list them in that order), \"free\" otherwise. List rooms or objects the user ruled out in "
+            "\"excluded\" and anything you could not follow in \"warnings\". If the request names nothing "
+            'the building has, answer {"error": "<why, naming what the building has>"}. Otherwise answer JSON '
+            f"matching this schema: {json.dumps(SHOT_LIST_SCHEMA)}"
         )
 
         def validate(data):
-            if isinstance(data.get("error"), str):
+            if isinstance(data.get("error"), str) and not data.get("shots"):
                 raise AcdcInputError(f"prompt: the director cannot film this request: {data['error']}")
-            texts = data["descriptions"]
-            if not isinstance(texts, list) or not texts or not all(isinstance(t, str) and t.strip() for t in texts):
-                raise ValueError('"descriptions" must be a non-empty list of sentences')
-            if n > 0 and len(texts) != n:
-                raise ValueError(f"expected {n} descriptions, got {len(texts)}")
-            return [WaypointDescription(t.strip(), "", "free") for t in texts]
+            shot_list = validate_shot_list(data, rooms)
+            if n > 0 and len(shot_list.shots) != n:
+                raise ValueError(f"expected {n} shots, got {len(shot_list.shots)}")
+            if len(shot_list.shots) > max_shots:
+                raise ValueError(f"at most {max_shots} shots, got {len(shot_list.shots)}")
+            for shot in shot_list.shots:
+                room = environment.room(shot.room)
+                shot.description = describe(shot.shot_type, shot.subjects[0], room.objects if room else [])
+            return shot_list
 
         messages = [{"role": "system", "content": SYSTEM}, {"role": "user", "content": ask}]
-        return self.client.ask_json(messages, validate, "waypoint descriptions")
+        return self.client.ask_json(messages, validate, "shot list")
 
-    def choose_and_order(self, descriptions, candidates):
+    def choose_and_order(self, shot_list, candidates, environment=None):
         from acdc_drake.refinement.oracles import image_data_url
 
+        descriptions = shot_list.shots
         if any(c.image is None for cands in candidates for c in cands):
             # Without images the model cannot choose; fall back honestly.
-            return OfflineDirectorModel().choose_and_order(descriptions, candidates)
+            return OfflineDirectorModel().choose_and_order(shot_list, candidates, environment)
         content = [{"type": "text", "text": "Candidate frames for each waypoint description follow."}]
         for k, (d, cands) in enumerate(zip(descriptions, candidates)):
-            content.append({"type": "text", "text": f"Waypoint {k}: {d.text}"})
+            content.append({"type": "text", "text": f"Waypoint {k}: {d.description}"})
             for i, c in enumerate(cands):
                 content.append({"type": "text", "text": f"waypoint {k}, candidate {i}:"})
                 content.append({"type": "image_url", "image_url": {"url": image_data_url(c.image)}})
@@ -97,13 +110,18 @@ class ChatDirectorModel:
             '{"choices": [candidate index per waypoint], "order": [waypoint indices in visiting order]}.',
         })
         n = len(descriptions)
+        if shot_list.order == "person":
+            content.append({"type": "text", "text": "The user gave the order: keep order = "
+                            f"{list(range(n))}."})
 
         def validate(data):
             choices, order = data["choices"], data["order"]
             if len(choices) != n or not all(isinstance(c, int) and 0 <= c < len(candidates[k]) for k, c in enumerate(choices)):
                 raise ValueError(f'"choices" must hold {n} candidate indices')
-            if sorted(order) != list(range(n)):
+            if not isinstance(order, list) or sorted(order) != list(range(n)):
                 raise ValueError(f'"order" must be a permutation of 0..{n - 1}')
+            if shot_list.order == "person" and list(order) != list(range(n)):
+                raise ValueError("the user's order must be kept")
             return list(choices), list(order)
 
         messages = [{"role": "system", "content": SYSTEM}, {"role": "user", "content": content}]

@@ -10,55 +10,72 @@ from pydrake.systems.framework import LeafSystem
 
 from acdc_drake.director.config import DirectorConfig
 from acdc_drake.director.director import Candidate, direct, make_director_model
-from acdc_drake.director.environment import describe_environment
 from acdc_drake.refinement.system import InitialWaypoint
 from acdc_drake.scene.camera import pose_from_transform
 
 
-def direct_scan(prompt: str, scan, encoder, config: DirectorConfig, top_k: int = 3, log=None):
+def direct_scan(prompt: str, scan, encoder, config: DirectorConfig, top_k: int = 3, log=None, tmap=None):
     """(initial waypoints, environment description, directed waypoints) for
-    an `ExplorationScan` (frames + fused poses)."""
+    an `ExplorationScan` (frames + fused poses) and its traversability map;
+    each directed waypoint carries its shot."""
+    initial, environment, plan = direct_scan_plan(prompt, scan, encoder, config, top_k, log, tmap)
+    return initial, environment, plan.waypoints
+
+
+def direct_scan_plan(prompt: str, scan, encoder, config: DirectorConfig, top_k: int = 3, log=None, tmap=None):
+    """(initial waypoints, environment description, `DirectorPlan`)."""
+    import numpy as np
+
     from acdc_drake.perception.retrieval import FrameRetriever
 
     log = log or (lambda m: print(f"[director] {m}", file=sys.stderr, flush=True))
     frames = [scan.frame(i) for i in range(scan.num_frames)]
-    # Every frame has a fused pose (the pose graph covers frames SfM did not
-    # register), so every frame can be described and chosen.
-    usable = list(range(scan.num_frames))
     log(f"embedding {len(frames)} scan frames")
     retriever = FrameRetriever(encoder, frames, scan.X_WC)
-    environment = describe_environment(retriever.frame_embeddings[usable], encoder, config.min_room_frames)
-    # describe_environment indexed the usable frames; map back to scan indices.
-    for room in environment.rooms:
-        room.frames = [usable[i] for i in room.frames]
-    environment.object_frames = {o: [usable[i] for i in f] for o, f in environment.object_frames.items()}
-    full_room = [""] * scan.num_frames
-    for j, i in enumerate(usable):
-        full_room[i] = environment.frame_room[j]
-    environment.frame_room = full_room
+    positions = np.array([X.translation() for X in scan.X_WC])
+    environment = describe_scan_environment(retriever.frame_embeddings, encoder, positions, tmap)
     log(environment.text())
     model = make_director_model(config)
 
-    def retrieve(texts):
+    def retrieve(texts, frame_sets):
+        sims = retriever.similarities(texts)
         out = []
-        for cs in retriever.retrieve(texts, k=top_k):
-            cands = cs.frames
+        for row, allowed in zip(sims, frame_sets):
+            idx = np.arange(len(row)) if allowed is None else np.asarray(allowed, dtype=int)
+            best = idx[np.argsort(-row[idx], kind="stable")[:top_k]]
             out.append([
-                Candidate(f.index, f.similarity, f.X_WC.translation().copy(), pose_from_transform(f.X_WC)[3],
-                          frames[f.index] if config.backend == "chat" else None)
-                for f in cands
+                Candidate(int(i), float(row[i]), scan.X_WC[i].translation().copy(), pose_from_transform(scan.X_WC[i])[3],
+                          frames[i] if config.backend == "chat" else None)
+                for i in best
             ])
         return out
 
-    directed = direct(prompt, environment, retrieve, model, config.num_waypoints, config.max_waypoints)
-    initial = [
+    plan = direct(prompt, environment, retrieve, model, config.num_waypoints, config.max_waypoints)
+    for w in plan.shot_list.warnings:
+        log(f"warning: {w}")
+    for line in plan.shot_list.summary():
+        log(line)
+    return initial_waypoints(plan), environment, plan
+
+
+def initial_waypoints(plan) -> list[InitialWaypoint]:
+    """The refinement's input, in visiting order; the name carries the shot
+    type for the stages that do not read the shot list yet."""
+    return [
         InitialWaypoint(d.description, float(d.position[0]), float(d.position[1]), float(d.position[2]), d.yaw,
-                        name=f"wp{k}_frame{d.frame_index}")
-        for k, d in enumerate(directed)
+                        name=f"wp{k}_{d.shot.shot_type if d.shot else 'view'}_frame{d.frame_index}")
+        for k, d in enumerate(plan.waypoints)
     ]
-    for w in initial:
-        log(f"{w.name}: {w.description}")
-    return initial, environment, directed
+
+
+def describe_scan_environment(frame_embeddings, encoder, positions, tmap):
+    """The scan's environment description; without a map, frames are grouped
+    by the room kind they show (no geodesic distances)."""
+    from acdc_drake.director.environment import describe_frames_without_map, describe_scan
+
+    if tmap is None:
+        return describe_frames_without_map(frame_embeddings, encoder, positions)
+    return describe_scan(frame_embeddings, encoder, positions, tmap)
 
 
 class DirectorSystem(LeafSystem):
@@ -71,16 +88,26 @@ class DirectorSystem(LeafSystem):
         self.environment = None
         self.directed = None
         self.runs = 0  # how often direction really ran (once per scan)
+        self.shot_list = None
         self._scan = self.DeclareAbstractInputPort("scan", AbstractValue.Make(object()))
+        # The traversability map places the frames in rooms and measures
+        # flyable distances; optional (without it rooms come from the frames alone).
+        self._map = self.DeclareAbstractInputPort("traversability_map", AbstractValue.Make(object()))
         self.DeclareAbstractOutputPort(
             "initial_waypoints",
             lambda: AbstractValue.Make([InitialWaypoint("", 0, 0, 0, 0)]),
             self._calc,
-            prerequisites_of_calc={self.input_port_ticket(self._scan.get_index())},
+            prerequisites_of_calc={self.input_port_ticket(self._scan.get_index()),
+                                   self.input_port_ticket(self._map.get_index())},
         )
 
     def _calc(self, context, output):
         scan = self._scan.Eval(context)
+        tmap = self._map.Eval(context) if self._map.HasValue(context) else None
+        if tmap is not None and not hasattr(tmap, "occupied"):
+            tmap = None
         self.runs += 1
-        initial, self.environment, self.directed = direct_scan(self.prompt, scan, self.encoder, self.config, self.top_k)
+        initial, self.environment, plan = direct_scan_plan(self.prompt, scan, self.encoder, self.config,
+                                                           self.top_k, tmap=tmap)
+        self.directed, self.shot_list = plan.waypoints, plan.shot_list
         output.set_value(initial)

@@ -1,136 +1,333 @@
-"""Director: environment description, descriptions, choice, order, chat backend."""
+"""Director: operators of the parser, grounding and refusals, the shot list,
+the chat backend's schema, the scan description and the order kept into
+the planner's waypoints."""
 
+import json
 
 import numpy as np
 import pytest
 
 from acdc_drake.director.chat import ChatClient, ChatDirectorModel
 from acdc_drake.director.director import (
-    Candidate, OfflineDirectorModel, direct, shortest_open_path)
-from acdc_drake.director.environment import describe_environment
-from acdc_drake.director.vocabulary import OBJECT_TERMS, ROOM_TERMS, find_terms
+    Candidate, OfflineDirectorModel, check_prompt_is_understood, direct, shortest_open_path, tour_order)
+from acdc_drake.director.environment import (
+    EnvironmentDescription, FlightMap, SeenRoom, describe_scan, segment_places)
+from acdc_drake.director.grounding import shot_list_for
+from acdc_drake.director.parsing import parse
+from acdc_drake.director.shots import validate_shot_list
 from acdc_drake.errors import AcdcInputError
-
-import re
-
-CANONICAL = list(ROOM_TERMS) + list(OBJECT_TERMS)
-ALIASES = {**ROOM_TERMS, **OBJECT_TERMS}
+from acdc_drake.scene.traversability import TraversabilityMap
 
 
-class SubjectEncoder:
-    """Embeds a text as the indicator of the vocabulary subjects it names
-    (any of their phrases, as whole words); a 'frame' is given as the text
-    of what it shows."""
+# ---- a small house -----------------------------------------------------------------
+def _house() -> EnvironmentDescription:
+    """Entrance, living room, kitchen, bedroom, two bathrooms; 10 frames each
+    (frames 10k..10k+9 in room k), rooms 3 m apart along x."""
+    spec = [("entrance", ["console table"]), ("living room", ["sofa", "television"]),
+            ("kitchen", ["stove", "fridge"]), ("bedroom", ["bed", "wardrobe"]),
+            ("bathroom", ["bathtub", "sink"]), ("bathroom", ["shower", "sink"])]
+    rooms = []
+    for k, (kind, objs) in enumerate(spec):
+        rooms.append(SeenRoom("", kind, list(range(10 * k, 10 * k + 10)), objs, 12.0 + k,
+                              np.array([3.0 * k, 0.0, 1.4]), {o: 0.5 for o in objs}))
+    from acdc_drake.director.environment import _finish
 
-    dim = len(CANONICAL)
-
-    def _vec(self, text):
-        v = np.full(self.dim, 0.01)
-        for i, c in enumerate(CANONICAL):
-            if any(re.search(r"(?<![a-z])" + re.escape(a) + r"(?![a-z])", text) for a in ALIASES[c]):
-                v[i] += 1.0
-        return v / np.linalg.norm(v)
-
-    def embed_texts(self, texts):
-        return np.array([self._vec(t) for t in texts])
-
-
-def _scan():
-    """12 frames: 4 living room (sofa, television), 4 kitchen (fridge, stove), 4 bedroom (bed)."""
-    shows = (["living room sofa television"] * 4 + ["kitchen fridge stove"] * 4 + ["bedroom bed"] * 4)
-    enc = SubjectEncoder()
-    emb = enc.embed_texts(shows)
-    positions = np.array([[i * 0.8, (i // 4) * 3.0, 1.5] for i in range(12)])
-    return enc, emb, positions
+    positions = np.array([[3.0 * (i // 10) + 0.1 * (i % 10), 0.0, 1.4] for i in range(60)])
+    return _finish(rooms, 60, positions, None)
 
 
-def _retriever(enc, emb, positions):
-    def retrieve(texts):
-        sims = enc.embed_texts(texts) @ emb.T
-        return [[Candidate(int(i), float(row[i]), positions[i], 0.0) for i in np.argsort(-row)[:3]] for row in sims]
+def _retrieve_for(env):
+    """Candidates: the room's frames, first frame best."""
+    positions = np.array([[3.0 * (i // 10) + 0.1 * (i % 10), 0.0, 1.4] for i in range(60)])
+
+    def retrieve(texts, frame_sets):
+        return [[Candidate(int(i), 1.0 - 0.01 * n, positions[i], 0.0) for n, i in enumerate(fs[:3])]
+                for fs in frame_sets]
+
     return retrieve
 
 
-def test_environment_description_finds_rooms_and_objects():
-    enc, emb, _ = _scan()
-    env = describe_environment(emb, enc)
-    assert [r.name for r in env.rooms] == ["living room", "kitchen", "bedroom"]
-    assert {"sofa", "television", "fridge", "stove", "bed"} <= set(env.objects)
-    assert env.room("kitchen").frames == [4, 5, 6, 7]
-    assert set(env.room("living room").objects[:2]) == {"sofa", "television"}
-    assert env.room_of_object("bed") == "bedroom"
-    assert "kitchen" in env.text()
+def _shots(prompt, env=None):
+    sl = shot_list_for(prompt, env or _house())
+    return [(s.subjects[0].room, s.subjects[0].object, s.shot_type, s.pace) for s in sl.shots], sl
 
 
-def test_tour_visits_every_room_in_a_short_order():
-    enc, emb, pos = _scan()
-    env = describe_environment(emb, enc)
-    wps = direct("Create a drone tour that highlights the modern design of the house", env,
-                 _retriever(enc, emb, pos), OfflineDirectorModel())
-    assert len(wps) == 3
-    assert all("modern design" in w.description for w in wps)
-    assert [w.description.split(" showing")[0] for w in wps] == [
-        "a wide view of the living room", "a wide view of the kitchen", "a wide view of the bedroom"]
-    # Each waypoint takes a frame of its own room.
-    rooms = {0: range(0, 4), 1: range(4, 8), 2: range(8, 12)}
-    assert all(w.frame_index in rooms[k] for k, w in enumerate(wps))
+# ---- operators -------------------------------------------------------------------
+def test_order_words_mark_the_persons_order():
+    p = parse("Start in the kitchen, then the living room, and finish on the bed")
+    assert p.ordered and [m.canonical for m in p.mentions] == ["kitchen", "living room", "bed"]
+    assert [m.anchor for m in p.mentions] == ["first", "", "last"]
+    p = parse("Before the dining hall show the kitchen")
+    assert p.mentions[1].relation == ("before", [0])
+    p = parse("1: the entrance 2: the kitchen 3: the bedroom")
+    assert [m.step for m in p.mentions] == [1, 2, 3]
+    p = parse("first the kitchen, second the entrance, third the bedroom")
+    assert [m.ordinal for m in p.mentions] == [1, 2, 3]
+    assert not parse("the kitchen and the bedroom").ordered
 
 
-def test_named_subjects_and_missing_subjects():
-    enc, emb, pos = _scan()
-    env = describe_environment(emb, enc)
-    wps = direct("Show me the fridge", env, _retriever(enc, emb, pos), OfflineDirectorModel())
-    assert any("fridge" in w.description for w in wps) and len(wps) >= 2
-    assert all(4 <= w.frame_index < 8 for w in wps if "fridge" in w.description)
-    with pytest.raises(AcdcInputError, match="'swimming pool'.*does not show.*living room, kitchen, bedroom"):
-        direct("Film the swimming pool at sunset", env, _retriever(enc, emb, pos), OfflineDirectorModel())
-    with pytest.raises(AcdcInputError, match="'bathtub'"):
-        direct("Show the bathtub", env, _retriever(enc, emb, pos), OfflineDirectorModel())
-    with pytest.raises(AcdcInputError, match="prompt: is empty"):
-        direct("  ", env, _retriever(enc, emb, pos), OfflineDirectorModel())
-    with pytest.raises(AcdcInputError, match="'qwxz zzvv' names no room, object or part of this building"):
-        direct("qwxz zzvv", env, _retriever(enc, emb, pos), OfflineDirectorModel())
-    # A request for the whole building without naming a room is a tour.
-    wps = direct("Shoot a video that shows how spacious this house feels", env, _retriever(enc, emb, pos),
-                 OfflineDirectorModel())
-    assert len(wps) >= 2
+def test_negation_and_exclusivity():
+    p = parse("Everything except the bathrooms")
+    assert p.strong_tour and p.mentions[0].negated and p.mentions[0].plural
+    for prompt in ("skip the kitchen", "without the kitchen", "no kitchen please", "avoid the kitchen",
+                   "don't go into the kitchen", "leave out the kitchen"):
+        assert parse(prompt).mentions[0].negated, prompt
+    assert not parse("show the kitchen").mentions[0].negated
+    assert parse("only the kitchen, nothing else").exclusive
+    assert not parse("the storage, only then the kitchen").exclusive
 
 
-def test_vocabulary_prefers_longest_phrase():
-    assert [c for _, c in find_terms("the dining table in the dining room", OBJECT_TERMS)] == ["dining table"]
-    assert [c for _, c in find_terms("the bar counter", ROOM_TERMS)] == ["bar"]
-    assert [c for _, c in find_terms("a TV and a couch", OBJECT_TERMS)] == ["television", "sofa"]
+def test_counts_pace_and_duration():
+    assert parse("give me three shots of the kitchen").count == 3
+    assert parse("a couple of views of the bar").count == 2
+    p = parse("a quick tour in 30 seconds")
+    assert p.global_pace == "quick" and p.duration_s == 30
+    assert parse("a two-minute tour").duration_s == 120
+    p = parse("linger on the bedroom, then zip through the kitchen")
+    assert [m.pace for m in p.mentions] == ["slow", "quick"]
+    p = parse("slowly show the kitchen, actually do it quickly")
+    assert p.global_pace == "quick"
 
 
-def test_shortest_open_path_beats_nearest_neighbour_trap():
-    pts = np.array([[0, 0, 0], [1, 0, 0], [-1.1, 0, 0], [2, 0, 0], [-2.2, 0, 0]], float)
-    order = shortest_open_path(pts, start=0)
-    length = sum(np.linalg.norm(pts[order[i]] - pts[order[i + 1]]) for i in range(len(order) - 1))
-    assert order[0] == 0 and length <= 6.6 + 1e-9  # optimum from 0: 0,1,3,2,4 = 1+1+3.1+1.1 = 6.2
+@pytest.mark.parametrize("prompt, shot", [
+    ("circle around the sofa", "orbit"), ("orbit the bed", "orbit"), ("do a 360 around the bed", "orbit"),
+    ("look down on the bed from above", "top_down"), ("a bird's-eye view of the kitchen", "top_down"),
+    ("start close on the bed and pull back", "reveal"), ("get up close to the stove", "close"),
+    ("pan across the living room", "pan"), ("fly through the kitchen", "dolly_in"),
+    ("push in on the fridge", "dolly_in"), ("rise up over the bed", "rise"),
+    ("a wide establishing shot of the kitchen", "establishing"),
+])
+def test_shot_words(prompt, shot):
+    shots, _ = _shots(prompt)
+    assert shots[0][2] == shot, shots
 
 
-def test_chat_director_validates_answers(chat_stub):
-    enc, emb, pos = _scan()
-    env = describe_environment(emb, enc)
-    model = ChatDirectorModel(ChatClient(chat_stub.url, "test-model", timeout_s=5, max_retries=1))
-    chat_stub.answers = [(200, '{"descriptions": []}'), (200, 'Sure! {"descriptions": ["the kitchen with its fridge", "the bed"]}')]
-    descs = model.write_descriptions("show the kitchen and the bed", env, 0)
-    assert [d.text for d in descs] == ["the kitchen with its fridge", "the bed"]
-    assert len(chat_stub.requests) == 2 and "kitchen" in chat_stub.requests[0][2]["messages"][1]["content"]
-    cands = [[Candidate(i, 0.9, pos[i], 0.0, np.zeros((8, 8, 3), np.uint8)) for i in (4, 5, 6)],
-             [Candidate(i, 0.9, pos[i], 0.0, np.zeros((8, 8, 3), np.uint8)) for i in (8, 9, 10)]]
-    chat_stub.answers = [(200, '{"choices": [2, 0], "order": [1, 0]}')]
-    assert model.choose_and_order(descs, cands) == ([2, 0], [1, 0])
-    chat_stub.answers = [(200, '{"choices": [5, 0], "order": [1, 0]}'), (200, '{"choices": [0], "order": [0, 0]}')]
-    with pytest.raises(AcdcInputError, match="gave no valid frame choice and order after 2 attempts"):
-        model.choose_and_order(descs, cands)
-    chat_stub.answers = [(200, '{"error": "there is no pool"}')]
+def test_typos_are_corrected_and_said():
+    shots, sl = _shots("show the kitchn and the bedrom")
+    assert [s[0] for s in shots] == ["kitchen", "bedroom"]
+    assert any("'kitchn' as 'kitchen'" in w for w in sl.warnings)
+
+
+# ---- grounding -------------------------------------------------------------------
+def test_negation_gives_the_rest_of_the_building():
+    shots, sl = _shots("Everything except the bathrooms")
+    rooms = [s[0] for s in shots]
+    assert "bathroom" not in rooms and "bathroom 2" not in rooms
+    assert {"entrance", "living room", "kitchen", "bedroom"} <= set(rooms)
+    assert set(sl.excluded) == {"bathroom", "bathroom 2"}
+
+
+def test_objects_instances_and_shot_types():
+    shots, _ = _shots("circle slowly around the sofa, then the second bathroom")
+    assert shots[0] == ("living room", "sofa", "orbit", "slow")
+    shots, _ = _shots("the bedroom and its bathroom, then the other bathroom")
+    assert [s[0] for s in shots] == ["bedroom", "bathroom", "bathroom 2"]
+
+
+def test_single_subject_still_gives_two_views_of_it():
+    shots, _ = _shots("only the kitchen")
+    assert len(shots) >= 2 and all(s[0] == "kitchen" for s in shots)
+
+
+def test_meaning_grounds_roles_and_moods():
+    assert _shots("someone who loves to cook wants to see what matters to them")[0][0][0] == "kitchen"
+    assert _shots("where would our guests sleep")[0][0][0] == "bedroom"
+
+
+def test_refusal_names_missing_subjects_once_and_what_the_building_has():
+    with pytest.raises(AcdcInputError) as e:
+        shot_list_for("film the swimming pool and the pool", _house())
+    msg = str(e.value)
+    assert msg.count("'swimming pool'") == 1 and "'pool'" not in msg
+    assert "entrance, living room, kitchen, bedroom, bathroom, bathroom 2" in msg and "\n" not in msg
+
+
+def test_partial_match_goes_ahead_with_a_warning():
+    shots, sl = _shots("the kitchen and the swimming pool")
+    assert shots[0][0] == "kitchen"
+    assert any("no 'swimming pool'" in w for w in sl.warnings)
+
+
+def test_contradiction_follows_the_later_clause():
+    shots, sl = _shots("only the kitchen, and the bedroom too")
+    assert {s[0] for s in shots} == {"kitchen", "bedroom"} and sl.warnings
+    shots, sl = _shots("skip the kitchen. Actually, show the kitchen and the bedroom")
+    assert "kitchen" in {s[0] for s in shots} and any("later clause" in w for w in sl.warnings)
+
+
+@pytest.mark.parametrize("prompt", ["", "   ", "...", "asdf qwerty zxcv", "what's the weather like tomorrow?"])
+def test_unreadable_prompts_are_refused_in_one_line(prompt):
+    with pytest.raises(AcdcInputError) as e:
+        shot_list_for(prompt, _house())
+    assert "\n" not in str(e.value) and str(e.value).startswith("prompt:")
+    with pytest.raises(AcdcInputError):
+        check_prompt_is_understood(prompt)
+
+
+def test_unused_words_are_warned():
+    _, sl = _shots("show the kitchen with zorblax")
+    assert any("'zorblax'" in w for w in sl.warnings)
+
+
+# ---- order ----------------------------------------------------------------------------
+def test_persons_order_is_kept_through_choose_and_order_into_planner_waypoints():
+    from acdc_drake.mission import PlannerWaypoints
+    from acdc_drake.director.system import initial_waypoints
+
+    env = _house()
+    plan = direct("Start in the bedroom, then the entrance, then the kitchen, finish in the living room", env,
+                  _retrieve_for(env), OfflineDirectorModel())
+    assert [w.shot.room for w in plan.waypoints] == ["bedroom", "entrance", "kitchen", "living room"]
+    assert plan.shot_list.order == "person" and [s.position for s in plan.shot_list.shots] == [0, 1, 2, 3]
+    # The model's own order would be the shortest path: the person's wins.
+    chosen, order = OfflineDirectorModel().choose_and_order(plan.shot_list, [[Candidate(0, 1, w.position, 0)]
+                                                            for w in plan.waypoints], env)
+    assert order == [0, 1, 2, 3]
+    system = PlannerWaypoints()
+    context = system.CreateDefaultContext()
+    system.get_input_port().FixValue(context, initial_waypoints(plan))
+    out = system.get_output_port().Eval(context)
+    xs = [float(w.position[0]) for w in out]
+    assert xs == [float(w.position[0]) for w in plan.waypoints]
+    assert [round(x) for x in xs] == [9, 0, 6, 3]
+
+
+def _u_map() -> TraversabilityMap:
+    """A U-shaped flyable space: two arms along y joined at y ~ 0, a wall
+    between the arms (straight lines cross it)."""
+    occ = np.ones((60, 60, 30), bool)
+    occ[5:15, 5:55, 1:28] = False  # left arm
+    occ[45:55, 5:55, 1:28] = False  # right arm
+    occ[5:55, 5:15, 1:28] = False  # bottom bar
+    dist = np.zeros(occ.shape, np.float32)
+    from scipy import ndimage
+
+    dist = (ndimage.distance_transform_edt(~occ) * 0.1).astype(np.float32)
+    return TraversabilityMap(origin=np.zeros(3), resolution=0.1, occupied=occ, distance_m=dist)
+
+
+def test_free_order_starts_at_the_entrance_and_follows_flyable_distances():
+    tmap = _u_map()
+    fm = FlightMap(tmap)
+    a, b = np.array([[1.0, 5.0, 1.4]]), np.array([[5.0, 5.0, 1.4]])
+    assert fm.distances(a, b)[0, 0] > 8.0  # down, across and up: not the 4 m straight line
+    env = _house()
+    env.flight_map = fm
+    # Entrance at the top of the left arm; shots at the top of the right arm,
+    # the bottom bar and the middle of the left arm.
+    env.rooms[0].center = np.array([1.0, 5.4, 1.4])
+    pts = np.array([[5.0, 5.0, 1.4], [3.0, 1.0, 1.4], [1.0, 3.0, 1.4]])
+    # Straight lines from the entrance would go to the right arm early.
+    assert tour_order(pts, env) == [2, 1, 0]
+
+
+def test_shortest_open_path_is_exact_for_small_tours():
+    pts = np.array([[0, 0], [1, 0], [-1.1, 0], [2, 0], [-2.2, 0]], float)
+    D = np.linalg.norm(pts[:, None] - pts[None], axis=-1)
+    order = shortest_open_path(D, start=0)
+    assert order[0] == 0 and sum(D[order[i], order[i + 1]] for i in range(4)) == pytest.approx(6.2)
+
+
+# ---- the scan description ----------------------------------------------------------------
+def _two_room_map() -> TraversabilityMap:
+    """Two 4 x 4 m rooms split by a wall with a 1 m doorway 2 m high; 3 m ceiling."""
+    occ = np.ones((100, 50, 32), bool)
+    occ[5:45, 5:45, 1:30] = False
+    occ[55:95, 5:45, 1:30] = False
+    occ[45:55, 20:30, 1:21] = False  # doorway below its lintel
+    from scipy import ndimage
+
+    dist = (ndimage.distance_transform_edt(~occ) * 0.1).astype(np.float32)
+    return TraversabilityMap(origin=np.zeros(3), resolution=0.1, occupied=occ, distance_m=dist)
+
+
+class _WordEncoder:
+    """Texts and 'frames' embedded by the words they contain."""
+
+    vocab = ["kitchen", "bedroom", "bed", "stove", "entrance", "living"]
+
+    def embed_texts(self, texts):
+        out = []
+        for t in texts:
+            v = np.array([1.0 if w in t.split() or f"{w}s" in t.split() else 0.0 for w in self.vocab]) + 0.05
+            out.append(v / np.linalg.norm(v))
+        return np.array(out)
+
+
+def test_places_split_at_doorways_and_frames_take_their_place():
+    tmap = _two_room_map()
+    labels = segment_places(tmap)
+    assert len(np.unique(labels[labels > 0])) == 2
+    enc = _WordEncoder()
+    # 20 frames in each room; the kitchen's show a stove, the bedroom's a bed;
+    # two kitchen frames look through the door at the bed.
+    shows = ["kitchen stove"] * 18 + ["bedroom bed"] * 2 + ["bedroom bed"] * 20
+    emb = enc.embed_texts(shows)
+    pos = np.array([[1.0 + 0.1 * i, 2.0, 1.4] for i in range(20)] + [[6.0 + 0.1 * i, 2.0, 1.4] for i in range(20)])
+    env = describe_scan(emb, enc, pos, tmap)
+    assert [r.kind for r in env.rooms] == ["kitchen", "bedroom"]
+    assert env.rooms[0].frames == list(range(20)) and env.rooms[1].frames == list(range(20, 40))
+    assert "stove" in env.rooms[0].objects and "bed" in env.rooms[1].objects and "bed" not in env.rooms[0].objects
+
+
+# ---- the chat backend --------------------------------------------------------------------
+def _chat(chat_stub):
+    return ChatDirectorModel(ChatClient(chat_stub.url, "test-model", timeout_s=5, max_retries=1))
+
+
+def test_chat_backend_returns_a_validated_shot_list(chat_stub):
+    env = _house()
+    answer = {"shots": [{"subjects": [{"room": "kitchen", "object": "stove"}], "shot_type": "orbit", "pace": "slow"},
+                        {"subjects": [{"room": "bedroom"}], "shot_type": "establishing", "pace": "normal",
+                         "hold_s": 2}], "order": "person", "excluded": ["bathroom"], "warnings": []}
+    chat_stub.answers = [(200, "Here you are: " + json.dumps(answer))]
+    sl = _chat(chat_stub).write_shot_list("orbit the stove slowly, then the bedroom", env, 0, 10)
+    assert [(s.room, s.subjects[0].object, s.shot_type, s.pace) for s in sl.shots] == [
+        ("kitchen", "stove", "orbit", "slow"), ("bedroom", "", "establishing", "normal")]
+    assert sl.order == "person" and sl.excluded == ["bathroom"] and sl.shots[1].hold_s == 2
+    assert "kitchen" in sl.shots[0].description
+    sent = chat_stub.requests[0][2]["messages"][1]["content"]
+    assert "orbit the stove" in sent and '"shot_type"' in sent
+
+
+@pytest.mark.parametrize("bad", [
+    "no json here",
+    '{"shots": []}',
+    '{"shots": [{"subjects": [{"room": "kitchen"}], "shot_type": "orbit"}]}',  # partial: no pace
+    '{"shots": [{"subjects": [{"room": "garage"}], "shot_type": "orbit", "pace": "slow"}]}',
+    '{"shots": [{"subjects": [{"room": "kitchen", "object": "piano"}], "shot_type": "orbit", "pace": "slow"}]}',
+    '{"shots": [{"subjects": [{"room": "kitchen"}], "shot_type": "spin", "pace": "slow"}]}',
+    '{"shots": [{"subjects": [{"room": "kitchen"}], "shot_type": "orbit", "pace": "slow", "hold_s": -1}]}',
+])
+def test_chat_backend_retries_then_rejects_malformed_and_partial_answers(chat_stub, bad):
+    chat_stub.answers = [(200, bad), (200, bad)]
+    with pytest.raises(AcdcInputError, match="gave no valid shot list after 2 attempts"):
+        _chat(chat_stub).write_shot_list("the kitchen", _house(), 0, 10)
+
+
+def test_chat_backend_recovers_after_a_malformed_answer_and_passes_refusals_on(chat_stub):
+    good = '{"shots": [{"subjects": [{"room": "kitchen"}], "shot_type": "pan", "pace": "quick"}]}'
+    chat_stub.answers = [(200, '{"shots": [{"subjects": []}]}'), (200, good)]
+    sl = _chat(chat_stub).write_shot_list("pan the kitchen", _house(), 0, 10)
+    assert sl.shots[0].shot_type == "pan" and len(chat_stub.requests) == 2
+    chat_stub.answers = [(200, '{"error": "there is no pool; the building has a kitchen"}')]
     with pytest.raises(AcdcInputError, match="cannot film this request: there is no pool"):
-        model.write_descriptions("film the pool", env, 0)
+        _chat(chat_stub).write_shot_list("film the pool", _house(), 0, 10)
+
+
+def test_chat_choice_keeps_the_persons_order(chat_stub):
+    env = _house()
+    sl = validate_shot_list({"shots": [{"subjects": [{"room": "kitchen"}], "shot_type": "pan", "pace": "quick"},
+                                       {"subjects": [{"room": "bedroom"}], "shot_type": "pan", "pace": "quick"}],
+                             "order": "person"}, {r.name: r.objects for r in env.rooms})
+    img = np.zeros((8, 8, 3), np.uint8)
+    cands = [[Candidate(i, 0.9, np.array([i, 0, 1.0]), 0.0, img) for i in (20, 21)],
+             [Candidate(i, 0.9, np.array([i, 0, 1.0]), 0.0, img) for i in (30, 31)]]
+    chat_stub.answers = [(200, '{"choices": [1, 0], "order": [1, 0]}'), (200, '{"choices": [1, 0], "order": [0, 1]}')]
+    assert _chat(chat_stub).choose_and_order(sl, cands, env) == ([1, 0], [0, 1])
 
 
 def test_chat_director_unreachable_server_is_a_clear_error():
     model = ChatDirectorModel(ChatClient("http://127.0.0.1:9/v1", "m", timeout_s=1, max_retries=0))
-    enc, emb, _ = _scan()
-    with pytest.raises(AcdcInputError, match="no valid waypoint descriptions after 1 attempts"):
-        model.write_descriptions("a tour", describe_environment(emb, enc), 0)
+    with pytest.raises(AcdcInputError, match="no valid shot list after 1 attempts"):
+        model.write_shot_list("a tour", _house(), 0, 10)

@@ -1,0 +1,374 @@
+"""What rooms and objects are for: the offline director's written knowledge.
+
+A language model knows that a chef works in a kitchen and that a bedroom is
+restful; the offline director is told.  Every room kind carries the names
+people use for it, the phrases the image-text encoder recognises it by, and
+short sentences about what happens there (activities), who uses it (people)
+and how it feels (moods).  The sentences are embedded once with the shipped
+sentence encoder; a clause that names no room or object is matched against
+them by meaning (`grounding.py`).
+
+Nothing here comes from a scene's labels: whether a building has a room or
+an object is decided from its scan.  The table is about buildings in
+general, including places the embedded scenes lack, so that a request for
+them is recognised and refused by name rather than ignored.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+
+@dataclass(frozen=True)
+class RoomKind:
+    name: str  # canonical, as the director writes it
+    names: tuple[str, ...]  # what people call it (singular; plurals are derived)
+    encoder_phrases: tuple[str, ...]  # room words the image-text encoder was trained on
+    activities: tuple[str, ...] = ()
+    people: tuple[str, ...] = ()
+    moods: tuple[str, ...] = ()
+    # Kinds that can stand in for this one when the building has none of it
+    # ("the living room" of a house with an open living area).
+    stand_ins: tuple[str, ...] = ()
+
+
+@dataclass(frozen=True)
+class ObjectKind:
+    name: str  # canonical, as the director writes it
+    names: tuple[str, ...]
+    encoder_phrases: tuple[str, ...]  # object words the encoder was trained on
+    rooms: tuple[str, ...]  # room kinds it is usually found in
+    uses: tuple[str, ...] = ()
+
+
+ROOMS: tuple[RoomKind, ...] = (
+    RoomKind(
+        "entrance",
+        ("entrance", "entryway", "entry", "foyer", "front door", "entrance hall", "vestibule", "reception",
+         "lobby", "doorway", "way in", "front of the house", "mudroom"),
+        ("entrance",),
+        ("people arrive and are welcomed at the entrance", "guests hang their coats and take off their shoes",
+         "the first thing a visitor sees when they walk in", "a host greets and seats arriving customers",
+         "check in on arrival"),
+        ("a visitor or guest arriving", "a host or hostess greeting people", "a courier at the door"),
+        ("welcoming first impression", "inviting"),
+    ),
+    RoomKind(
+        "living room",
+        ("living room", "living area", "lounge", "sitting room", "family room", "den", "front room", "tv room",
+         "great room"),
+        ("living room",),
+        ("relax on the sofa and watch television", "read a book in an armchair", "spend the evening together",
+         "entertain friends and chat", "curl up and unwind", "family time and games"),
+        ("the family gathering", "friends visiting to hang out", "children playing"),
+        ("cosy and comfortable", "warm and homely", "spacious and bright", "relaxed"),
+        ("open living area",),
+    ),
+    RoomKind(
+        "open living area",
+        ("open living area", "open plan living area", "open-plan living", "living and dining area", "great room",
+         "open space"),
+        ("open living area",),
+        ("relax by the fireplace on the sofa", "watch television in the evening", "eat dinner at the dining table",
+         "entertain guests and host parties", "read by the fire", "unwind after work in the evening"),
+        ("the family gathering in the evening", "guests at a party"),
+        ("luxurious and elegant", "spacious, open and airy", "modern and stylish", "warm by the fire",
+         "grand and impressive"),
+        ("living room", "dining room"),
+    ),
+    RoomKind(
+        "dining room",
+        ("dining room", "dining area", "eating area", "dinner table area"),
+        ("dining room",),
+        ("eat meals together at the table", "have dinner with family", "host a dinner party",
+         "share food with guests"),
+        ("dinner guests", "the family at mealtimes"),
+        ("elegant and formal", "romantic candlelit dinner", "warm and sociable"),
+        ("dining hall", "open living area", "breakfast nook"),
+    ),
+    RoomKind(
+        "kitchen",
+        ("kitchen", "cooking area", "kitchenette", "galley"),
+        ("kitchen",),
+        ("cook meals and prepare food", "bake, boil and fry on the stove", "wash the dishes at the sink",
+         "keep groceries in the fridge", "make coffee and breakfast"),
+        ("a home cook or someone who loves cooking", "a parent making dinner"),
+        ("modern and sleek", "clean and practical", "bright and functional"),
+        ("commercial kitchen",),
+    ),
+    RoomKind(
+        "commercial kitchen",
+        ("commercial kitchen", "restaurant kitchen", "professional kitchen", "industrial kitchen",
+         "kitchen line", "cookline"),
+        ("commercial kitchen",),
+        ("chefs cook and plate the dishes", "food preparation and processing", "plate dishes for service",
+         "store food at safe temperatures in refrigerators", "clean stainless steel surfaces",
+         "food hygiene and safety checks"),
+        ("a chef or cook at work", "kitchen staff", "a food safety or health inspector checking hygiene",
+         "a new cook starting work"),
+        ("sanitary and hygienic", "spotless stainless steel", "busy and professional", "clean and orderly"),
+        ("kitchen",),
+    ),
+    RoomKind(
+        "breakfast nook",
+        ("breakfast nook", "nook", "breakfast corner", "breakfast area", "breakfast room"),
+        ("breakfast nook",),
+        ("eat breakfast by the window", "have a morning coffee", "a quick casual meal"),
+        ("the family in the morning",),
+        ("sunny and bright", "cosy and casual", "cheerful morning light"),
+        ("dining room",),
+    ),
+    RoomKind(
+        "dining hall",
+        ("dining hall", "dining room", "main hall", "seating area", "restaurant floor", "eating area",
+         "front of house dining"),
+        ("dining hall",),
+        ("customers sit down and eat a meal", "diners are served food at tables", "families and friends eat out",
+         "waiters serve guests"),
+        ("a customer or diner", "a waiter or waitress serving", "a family eating out", "a food critic"),
+        ("comfortable and welcoming", "warm and lively", "rustic and charming", "elegant dining"),
+        ("dining room",),
+    ),
+    RoomKind(
+        "bar",
+        ("bar", "bar area", "pub", "lounge bar", "cocktail bar", "taproom"),
+        ("bar",),
+        ("order a drink at the counter", "bartenders pour beer and mix cocktails", "sit on a bar stool with friends",
+         "watch the game over a pint", "a night out drinking"),
+        ("a bartender or barman at work", "friends out for drinks", "sports fans"),
+        ("lively and buzzing", "fun and social", "intimate and relaxed evening", "nightlife"),
+    ),
+    RoomKind(
+        "bedroom",
+        ("bedroom", "master bedroom", "guest bedroom", "guest room", "spare room", "main bedroom", "kids room",
+         "sleeping area", "bed room"),
+        ("bedroom", "master bedroom"),
+        ("sleep at night in bed", "rest and nap", "get dressed and keep clothes in the wardrobe", "rest after a long day",
+         "wake up in the morning"),
+        ("an overnight guest sleeping", "a couple", "a child going to bed", "visiting parents staying over"),
+        ("calm, quiet and restful", "private and peaceful", "cosy and soft", "romantic"),
+    ),
+    RoomKind(
+        "bathroom",
+        ("bathroom", "washroom", "restroom", "toilet", "loo", "lavatory", "wc", "ensuite", "en suite",
+         "powder room", "shower room", "wet room", "restrooms", "men's room", "ladies' room"),
+        ("washroom", "bathroom", "restroom"),
+        ("take a shower or a bath", "wash hands at the sink", "use the toilet", "brush teeth and get ready"),
+        ("a guest freshening up", "customers using the facilities", "a cleaner scrubbing"),
+        ("clean and hygienic", "fresh spa feeling", "sanitary and spotless", "tiled and bright"),
+    ),
+    RoomKind(
+        "hallway",
+        ("hallway", "corridor", "hall", "passage", "passageway", "landing", "stairwell", "staircase area"),
+        ("hallway",),
+        ("walk between rooms", "go up the stairs to the next floor", "pass through on the way to the bedrooms"),
+        ("anyone moving through the house",),
+        ("long and narrow", "connecting"),
+    ),
+    RoomKind(
+        "storage room",
+        ("storage room", "storage", "storeroom", "store room", "pantry", "stockroom", "supply room",
+         "dry store", "larder", "utility room"),
+        ("storage",),
+        ("keep supplies and stock on shelves", "store dry food and ingredients", "deliveries are dropped off",
+         "check stock and inventory", "inspectors check that stored food is labelled, dated and kept off the floor"),
+        ("a delivery driver dropping supplies", "kitchen staff fetching ingredients", "an inspector checking food storage"),
+        ("orderly and organised", "clean and tidy storage"),
+    ),
+    RoomKind(
+        "study",
+        ("study", "office", "home office", "library", "den", "workroom", "reading room"),
+        ("study",),
+        ("work at the desk on a computer", "read and write quietly", "do homework", "keep books on the shelves",
+         "take video calls"),
+        ("someone working from home", "a writer", "a student doing homework"),
+        ("quiet and focused", "scholarly", "calm"),
+    ),
+)
+
+OBJECTS: tuple[ObjectKind, ...] = (
+    ObjectKind("sofa", ("sofa", "couch", "settee", "loveseat", "sectional"), ("sofa",),
+               ("living room", "open living area"), ("sit and relax with the family",)),
+    ObjectKind("armchair", ("armchair", "easy chair", "reading chair", "lounge chair"), ("armchair",),
+               ("living room", "study", "bedroom"), ("read a book",)),
+    ObjectKind("television", ("television", "tv", "telly", "tv set", "flat screen"), ("television", "tv"),
+               ("living room", "open living area", "bar", "bedroom"), ("watch a film or the game",)),
+    ObjectKind("fireplace", ("fireplace", "hearth", "fire place", "fire", "mantelpiece", "log burner"),
+               ("fireplace",), ("living room", "open living area"), ("warm up by the fire",)),
+    ObjectKind("dining table", ("dining table", "table", "dinner table", "kitchen table"), ("dining table",),
+               ("dining room", "dining hall", "breakfast nook", "open living area"), ("eat a meal",)),
+    ObjectKind("chair", ("chair", "seat", "dining chair"), ("chair",),
+               ("dining room", "dining hall", "breakfast nook", "open living area")),
+    ObjectKind("coffee table", ("coffee table",), ("coffee table",), ("living room", "open living area")),
+    ObjectKind("bed", ("bed", "double bed", "king bed", "queen bed"), ("bed",), ("bedroom",), ("sleep",)),
+    ObjectKind("wardrobe", ("wardrobe", "closet", "armoire"), ("wardrobe",), ("bedroom",), ("keep clothes",)),
+    ObjectKind("dresser", ("dresser", "chest of drawers", "vanity"), ("dresser",), ("bedroom",)),
+    ObjectKind("nightstand", ("nightstand", "bedside table", "night table"), ("nightstand",), ("bedroom",)),
+    ObjectKind("bathtub", ("bathtub", "tub", "bath", "soaking tub"), ("bathtub",), ("bathroom",),
+               ("soak in a hot bath",)),
+    ObjectKind("shower", ("shower", "shower cubicle", "walk-in shower"), ("shower",), ("bathroom",)),
+    ObjectKind("toilet", ("toilet", "loo seat", "wc pan"), ("toilet",), ("bathroom",)),
+    ObjectKind("urinal", ("urinal",), ("urinal",), ("bathroom",)),
+    ObjectKind("hand dryer", ("hand dryer", "dryer"), ("hand dryer",), ("bathroom",)),
+    ObjectKind("sink", ("sink", "basin", "washbasin", "wash basin"), ("sink",),
+               ("bathroom", "kitchen", "commercial kitchen"), ("wash hands and dishes",)),
+    ObjectKind("fridge", ("fridge", "refrigerator", "freezer", "cooler"), ("fridge",),
+               ("kitchen", "commercial kitchen"), ("keep food cold",)),
+    ObjectKind("stove", ("stove", "cooker", "hob", "cooktop", "burner"), ("stove",),
+               ("kitchen", "commercial kitchen"), ("cook",)),
+    ObjectKind("oven", ("oven",), ("oven",), ("kitchen", "commercial kitchen"), ("bake",)),
+    ObjectKind("kitchen island", ("kitchen island", "island"), ("kitchen island",), ("kitchen",)),
+    ObjectKind("counter", ("counter", "countertop", "worktop", "kitchen counter", "steel counter", "prep table",
+                           "work surface"), ("counter", "steel counter"), ("kitchen", "commercial kitchen")),
+    ObjectKind("bar counter", ("bar counter", "bar top", "the bar itself"), ("bar counter",), ("bar",),
+               ("order drinks",)),
+    ObjectKind("bar stool", ("bar stool", "stool", "barstool"), ("bar stool", "stool"), ("bar", "kitchen")),
+    ObjectKind("beer taps", ("beer taps", "taps", "draught taps", "beer tap"), ("beer taps",), ("bar",)),
+    ObjectKind("booth", ("booth", "banquette"), ("booth",), ("dining hall",)),
+    ObjectKind("host stand", ("host stand", "hostess stand", "reception desk", "podium", "maitre d stand"),
+               ("host stand",), ("entrance",), ("greet guests",)),
+    ObjectKind("menu board", ("menu board", "menu", "specials board"), ("menu board",), ("entrance",)),
+    ObjectKind("coat rack", ("coat rack", "coat stand", "coat hooks"), ("coat rack",), ("entrance",)),
+    ObjectKind("bookshelf", ("bookshelf", "bookcase", "books", "library shelves"), ("bookshelf",),
+               ("study", "living room", "open living area"), ("read",)),
+    ObjectKind("desk", ("desk", "writing desk", "workstation"), ("desk",), ("study",), ("work",)),
+    ObjectKind("shelf", ("shelf", "shelves", "shelving", "racks", "rack"), ("shelf",),
+               ("storage room", "bar", "commercial kitchen")),
+    ObjectKind("crate", ("crate", "crates", "boxes"), ("crate",), ("storage room",)),
+    ObjectKind("stairs", ("stairs", "staircase", "stairway", "stair"), ("stairs",), ("hallway",),
+               ("go upstairs",)),
+    ObjectKind("painting", ("painting", "artwork", "picture", "paintings on the wall"), ("painting",),
+               ("living room", "hallway", "dining room", "dining hall")),
+    ObjectKind("plant", ("plant", "houseplant", "greenery", "plants"), ("plant",),
+               ("living room", "dining hall", "open living area")),
+    ObjectKind("mirror", ("mirror",), ("mirror",), ("bathroom", "entrance", "bedroom")),
+    ObjectKind("window", ("window", "windows"), ("window",), ("living room", "dining room", "bedroom")),
+    ObjectKind("lamp", ("lamp", "floor lamp", "reading lamp"), ("lamp", "floor lamp"), ("living room", "bedroom")),
+    ObjectKind("rug", ("rug", "carpet"), ("rug",), ("living room", "bedroom")),
+    ObjectKind("sideboard", ("sideboard", "buffet", "credenza"), ("sideboard",), ("dining room", "dining hall")),
+    ObjectKind("console table", ("console table", "hall table"), ("console table",), ("entrance", "hallway")),
+    ObjectKind("dishwasher", ("dishwasher",), ("dishwasher",), ("kitchen",)),
+    ObjectKind("microwave", ("microwave",), ("microwave",), ("kitchen",)),
+    ObjectKind("fruit bowl", ("fruit bowl", "fruit"), ("fruit bowl",), ("kitchen", "breakfast nook")),
+    ObjectKind("clock", ("clock",), ("clock",), ("kitchen", "breakfast nook")),
+    ObjectKind("pot", ("pot", "pots", "pans", "pots and pans", "saucepan"), ("pot",), ("commercial kitchen",)),
+    ObjectKind("range hood", ("range hood", "extractor", "extractor hood", "hood"), ("range hood",),
+               ("kitchen", "commercial kitchen")),
+    ObjectKind("office chair", ("office chair", "desk chair"), ("office chair",), ("study",)),
+)
+
+# Places and things a building may have that no room kind above covers:
+# named in a prompt they are subjects the building lacks (refused by name),
+# never words to ignore.  Synonyms map to one name, so a refusal names each
+# once.
+ABSENT_PLACES: dict[str, tuple[str, ...]] = {
+    "swimming pool": ("swimming pool", "pool", "indoor pool", "lap pool"),
+    "garden": ("garden", "backyard", "back yard", "yard", "lawn", "front yard"),
+    "garage": ("garage", "carport"),
+    "parking lot": ("parking lot", "car park", "parking", "parking space", "driveway"),
+    "balcony": ("balcony", "terrace", "patio", "deck", "veranda", "porch"),
+    "roof": ("roof", "rooftop", "roof terrace"),
+    "gym": ("gym", "home gym", "fitness room", "workout room"),
+    "sauna": ("sauna", "steam room", "hot tub", "jacuzzi", "spa room"),
+    "wine cellar": ("wine cellar", "cellar", "basement"),
+    "attic": ("attic", "loft"),
+    "elevator": ("elevator",),
+    "laundry room": ("laundry room", "laundry", "washing machine"),
+    "nursery": ("nursery",),
+    "cinema room": ("cinema room", "home cinema", "home theater", "home theatre", "media room"),
+    "piano": ("piano",),
+    "aquarium": ("aquarium", "fish tank"),
+    "dance floor": ("dance floor",),
+    "upstairs floor": ("upstairs", "second floor", "first floor", "top floor", "downstairs"),
+}
+
+# Groups of rooms people name by role ("the back of house").
+ROOM_GROUPS: dict[str, tuple[str, ...]] = {
+    "back of house": ("commercial kitchen", "storage room"),
+    "staff areas": ("commercial kitchen", "storage room"),
+    "front of house": ("entrance", "dining hall", "bar"),
+    "private rooms": ("bedroom", "bathroom"),
+    "bedrooms and bathrooms": ("bedroom", "bathroom"),
+    "wet rooms": ("bathroom",),
+    "living spaces": ("living room", "open living area", "dining room", "kitchen"),
+    "common areas": ("living room", "open living area", "dining room", "kitchen", "dining hall", "bar", "entrance"),
+    "public areas": ("entrance", "dining hall", "bar"),
+}
+
+
+def room_kind(name: str) -> RoomKind:
+    for r in ROOMS:
+        if r.name == name:
+            return r
+    raise KeyError(name)
+
+
+def object_kind(name: str) -> ObjectKind:
+    for o in OBJECTS:
+        if o.name == name:
+            return o
+    raise KeyError(name)
+
+
+def encoder_object_phrases() -> dict[str, tuple[str, ...]]:
+    return {o.name: o.encoder_phrases for o in OBJECTS}
+
+
+@dataclass(frozen=True)
+class Passage:
+    room: str  # room kind the sentence is about
+    text: str
+    facet: str  # "name", "activity", "people", "mood", "object"
+
+
+def passages() -> list[Passage]:
+    """Every sentence of the table, tagged by the room kind it supports."""
+    out: list[Passage] = []
+    for r in ROOMS:
+        out.append(Passage(r.name, f"the {r.name}", "name"))
+        out += [Passage(r.name, f"{a} in the {r.name}", "activity") for a in r.activities]
+        out += [Passage(r.name, f"{p} in the {r.name}", "people") for p in r.people]
+        out += [Passage(r.name, f"a {m} {r.name}", "mood") for m in r.moods]
+    for o in OBJECTS:
+        for room in o.rooms:
+            for use in o.uses:
+                out.append(Passage(room, f"{use} at the {o.name} in the {room}", "object"))
+    return out
+
+
+@dataclass
+class Lexicon:
+    """Every name of the table, normalised: phrase -> (kind, canonical)."""
+
+    phrases: dict[str, tuple[str, str]] = field(default_factory=dict)
+
+    @staticmethod
+    def build() -> "Lexicon":
+        lex = Lexicon()
+
+        def add(phrase: str, kind: str, canonical: str) -> None:
+            for p in {phrase, plural(phrase)}:
+                lex.phrases.setdefault(p, (kind, canonical))
+
+        # Rooms before objects, so that "bar" is the room and "the bar
+        # counter" the object (longer phrases win anyway).
+        for r in ROOMS:
+            for n in (r.name, *r.names):
+                add(n, "room", r.name)
+        for o in OBJECTS:
+            for n in (o.name, *o.names):
+                add(n, "object", o.name)
+        for place, names in ABSENT_PLACES.items():
+            for n in names:
+                add(n, "absent", place)
+        for group in ROOM_GROUPS:
+            add(group, "group", group)
+        return lex
+
+
+def plural(phrase: str) -> str:
+    if phrase.endswith(("s", "sh", "ch", "x")):
+        return phrase if phrase.endswith("s") else phrase + "es"
+    if phrase.endswith("y") and phrase[-2:-1] not in "aeiou":
+        return phrase[:-1] + "ies"
+    return phrase + "s"
