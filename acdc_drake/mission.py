@@ -202,6 +202,7 @@ class MissionResult:
     flight: object
     environment_text: str
     footage_frames: int
+    shot_list: object = None  # the director's ShotList (visiting order)
     dropped_waypoints: list = field(default_factory=list)
     dropped_waypoint_details: list = field(default_factory=list)  # description, room, reason
     # Places the scan visited that the planner cannot reach on the map.
@@ -251,6 +252,7 @@ def run_mission(scenario, setup, out_dir: Path, meshcat=None) -> MissionResult:
         "director", DirectorSystem(scenario.prompt, encoder, scenario.director, scenario.perception.top_k)
     )
     builder.Connect(frontend.GetOutputPort("scan"), director.GetInputPort("scan"))
+    builder.Connect(frontend.GetOutputPort("traversability_map"), director.GetInputPort("traversability_map"))
 
     # Refinement compares views at its own (smaller) size; the footage uses
     # the scenario's camera.
@@ -418,6 +420,7 @@ def run_mission(scenario, setup, out_dir: Path, meshcat=None) -> MissionResult:
         plan=plan,
         flight=flight,
         environment_text=director.environment.text() if director.environment else "",
+        shot_list=director.shot_list,
         footage_frames=camera.frames,
         dropped_waypoints=list(to_planner.dropped),
         dropped_waypoint_details=list(to_planner.dropped_details),
