@@ -120,6 +120,11 @@ def _write_mission_outputs(scenario, setup, result, samples: dict, out_dir: Path
     files["refinement_views"] = save_before_after(
         result.view_renderer, result.initial_waypoints, result.refined_waypoints, out_dir / "refinement_before_after.png"
     )
+    if getattr(result, "shot_list", None) is not None:
+        # The director's shot list: subjects, shot types, pace, order, exclusions, warnings.
+        files["plan"] = out_dir / "plan.json"
+        files["plan"].write_text(json.dumps({"prompt": scenario.prompt, "environment": result.environment_text,
+                                             **result.shot_list.to_json()}, indent=2))
     if meshcat is not None:
         from pydrake.geometry import Rgba
 
