@@ -279,9 +279,10 @@ def main(argv: list[str] | None = None) -> int:
     debug = getattr(args, "debug", False) or getattr(args, "debug_top", False)
     try:
         from acdc_drake.outputs import sweep_stale_cache_entries
-        from acdc_drake.scene.traversability import cache_dir
 
-        sweep_stale_cache_entries(cache_dir())
+        # scene.traversability.cache_dir(), without importing scipy for it.
+        cache = os.environ.get("ACDC_CACHE_DIR") or str(Path(__file__).resolve().parents[1] / ".cache")
+        sweep_stale_cache_entries(Path(cache))
         return int(args.handler(args) or 0)
     except AcdcInputError as e:
         if debug:

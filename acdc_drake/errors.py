@@ -52,8 +52,8 @@ _SECRETS: set[str] = set()
 # A key written inline (YAML, JSON, a header) whose value we were never told.
 _INLINE_KEY = re.compile(
     r"""(?ix)
-    (["']?[\w.-]*(?:api[_-]?key|token|secret|password)["']?\s*[:=]\s*["']?)   # name and separator
-    ([^\s"',}\]]+)                                                            # the value
+    ((?:api[_-]?key|token|secret|password)["']?\s{0,8}[:=]\s{0,8}["']?)   # name and separator
+    ([^\s"',}\]]+)                                                         # the value
     """
 )
 _BEARER = re.compile(r"(?i)(bearer\s+)([^\s\"',}]+)")

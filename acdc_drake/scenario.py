@@ -255,9 +255,27 @@ def _check(value, tp, path: str) -> None:
         raise AcdcInputError(f"{path}: expected {_type_name(tp)}, got {shown} ({type(value).__name__})")
 
 
+def _too_big(data, limit: int = 100_000) -> bool:
+    """True when YAML data holds more than `limit` nodes once its aliases
+    are expanded (a few anchors can stand for billions of nodes)."""
+    count, stack = 0, [data]
+    while stack:
+        node = stack.pop()
+        count += 1
+        if count > limit:
+            return True
+        if isinstance(node, dict):
+            stack.extend(node.values())
+        elif isinstance(node, list):
+            stack.extend(node)
+    return False
+
+
 def _apply(data, defaults: Scenario, where: str) -> Scenario:
     if data is None:
         return defaults
+    if _too_big(data):
+        raise AcdcInputError(f"{where}: more than 100000 YAML nodes (after expanding aliases); a scenario is small")
     try:
         _check(data, Scenario, "")
     except AcdcInputError as e:
