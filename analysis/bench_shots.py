@@ -5,10 +5,11 @@ baselines.
 Everything runs from the cached scans (a scene whose reconstruction is not
 cached is skipped and listed): the reconstruction front end, the offline
 encoder's retrieval of a waypoint from the scan, the shot planned as
-constraints of the time-optimal program (planning/shot_tour.py), the flight
-tracked by the MPCC on the ideal plant, and the flown camera path rendered
-as label + depth images at 5 fps (control/footage_metrics.py; labels are
-evaluation only).
+constraints of the time-optimal program (planning/shot_tour.py), and the
+plan's camera path (position, locked or splined heading, gimbal pitch)
+rendered as label + depth images at 5 fps (control/footage_metrics.py;
+labels are evaluation only).  With --fly each plan is also flown by the
+MPCC on the ideal plant and the flown camera path is judged instead.
 
 Part 1, shot types: for each type a subject class the scene has; the
 waypoint is the scan frame the encoder retrieves for "a close view of the
@@ -77,7 +78,7 @@ def reconstruction_cached(scene: str) -> bool:
 class SceneBench:
     """The cached front end, encoder and judge renderer of one scene."""
 
-    def __init__(self, scene_kind: str, threads: int = 1):
+    def __init__(self, scene_kind: str, threads: int = 1, fly: bool = False):
         from acdc_drake.perception.encoder import make_encoder, set_torch_threads
         from acdc_drake.reconstruction.system import ReconstructionFrontEnd
         from acdc_drake.scenario import load_scenario
@@ -85,7 +86,7 @@ class SceneBench:
         from acdc_drake.scene.renderer import SceneRenderer
         from acdc_drake.scene_setup import build_scene
 
-        self.kind = scene_kind
+        self.kind, self.fly = scene_kind, fly
         self.scenario = load_scenario(REPO / "scenarios" / "default.yaml", SCENARIOS[scene_kind])
         self.scenario.perception.num_threads = threads
         self.scenario.refinement.progress = False
@@ -123,22 +124,30 @@ class SceneBench:
     def fly_and_judge(self, plan, subjects=None, excluded=None):
         from acdc_drake.control.flight import fly
         from acdc_drake.control.footage import onboard_camera_poses
-        from acdc_drake.control.footage_metrics import footage_metrics, render_frames
+        from acdc_drake.control.footage_metrics import planned_camera_poses, render_frames
         from acdc_drake.control.reference import ReferencePath
         from acdc_drake.control.vehicle import load_vehicle
 
         vehicle = load_vehicle(self.scenario.control.vehicle.vehicle)
+        out = {"flight_s": float(plan.duration), "flown": bool(self.fly)}
+        if not self.fly:
+            # The plan's own camera path (a perfect tracker), checked at 1 kHz.
+            times, poses = planned_camera_poses(plan, FPS)
+            frames = render_frames(self.judge, self.scene, times, poses, 1.0 / FPS)
+            s = plan.samples(1000.0)
+            out["min_clearance_m"] = float(self.scene.signed_distance(s["position"]).min())
+            return None, frames, out
         ref = ReferencePath(plan.position_trajectory(), plan.yaw_trajectory())
         t0 = time.perf_counter()
         flight = fly(ref, vehicle, self.scenario.control, None, duration_s=plan.duration + 1.0)
-        fly_s = time.perf_counter() - t0
+        out["fly_wall_s"] = time.perf_counter() - t0
         pitch = plan.pitch.evaluate if plan.pitch is not None else 0.0
         times, poses = onboard_camera_poses(flight, FPS, True, pitch)
         frames = render_frames(self.judge, self.scene, times, poses, 1.0 / FPS)
         d = self.scene.signed_distance(flight.positions)
-        out = {"flight_s": float(plan.duration), "fly_wall_s": fly_s, "min_clearance_m": float(d.min()),
-               "collisions": int(np.sum((d[1:] < vehicle.collision_radius_m) & (d[:-1] >= vehicle.collision_radius_m))),
-               "max_flown_speed_m_s": float(np.linalg.norm(flight.states[:, 7:10], axis=1).max())}
+        out.update({"min_clearance_m": float(d.min()),
+                    "collisions": int(np.sum((d[1:] < vehicle.collision_radius_m) & (d[:-1] >= vehicle.collision_radius_m))),
+                    "max_flown_speed_m_s": float(np.linalg.norm(flight.states[:, 7:10], axis=1).max())})
         return flight, frames, out
 
 
@@ -210,7 +219,7 @@ def shot_flight(sb: SceneBench, shot_type: str, args) -> dict:
     }
     if "in_frame_fraction" in m["shots"][0]:
         out["in_frame_fraction"] = m["shots"][0]["in_frame_fraction"]
-    if pace == "slow":
+    if pace == "slow" and flight is not None:
         t = flight.times
         shot_mask = (t >= rec["t_start"]) & (t <= rec["t_end"])
         out["flown_max_speed_in_shot_m_s"] = float(np.linalg.norm(flight.states[shot_mask, 7:10], axis=1).max())
@@ -326,6 +335,9 @@ def main() -> None:
     ap.add_argument("--shots", default=",".join(SUBJECTS))
     ap.add_argument("--prompts", default="", help="comma-separated ids (default: all six)")
     ap.add_argument("--iterations", type=int, default=0, help="refinement iterations (0: the scenario's)")
+    ap.add_argument("--fly", action="store_true",
+                    help="fly each plan with the MPCC on the ideal plant and judge the flown camera path "
+                         "(about 10x slower than real time on a shared core); default: the plan's camera path")
     args = ap.parse_args()
     parts = {int(p) for p in args.parts.split(",") if p}
     result = {"command": " ".join(sys.argv), "started": time.strftime("%Y-%m-%d %H:%M:%S"),
@@ -340,7 +352,7 @@ def main() -> None:
             result["skipped_scenes"][kind] = "reconstruction not cached (.cache/reconstruction/poses)"
             log(f"{kind}: skipped, reconstruction not cached")
             continue
-        benches[kind] = sb = SceneBench(kind)
+        benches[kind] = sb = SceneBench(kind, fly=args.fly)
         if 1 in parts:
             for t in args.shots.split(","):
                 r = shot_flight(sb, t, args)
@@ -378,6 +390,9 @@ def summarize(result) -> dict:
         slow = [f["flown_max_speed_in_shot_m_s"] for f in flights if "flown_max_speed_in_shot_m_s" in f]
         if slow:
             s["slow_flown_speed_max_m_s"] = max(slow)
+        slow_plan = [f["planned_max_speed_in_shot_m_s"] for f in flights if f["pace"] == "slow"]
+        if slow_plan:
+            s["slow_planned_speed_max_m_s"] = max(slow_plan)
         s["planner_solve_s_max"] = max(f["planner_solve_s"] for f in flights)
         s["flown_types_differing"] = [f"{f['scene']} {f['shot_type']}->{f['flown_type']}" for f in flights
                                       if f["flown_type"] != f["shot_type"]]

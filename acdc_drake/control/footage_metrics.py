@@ -226,6 +226,24 @@ def truth_subject_of_shot(record: dict, scene, anchor, reach_m: float = 1.5) -> 
     return TruthSubject(room_name)
 
 
+def planned_camera_poses(plan, fps: float, camera_offset_B=(0.08, 0.0, -0.01)):
+    """Camera poses along the plan itself (position, heading, gimbal pitch)
+    at `fps`: the footage a perfect tracker films."""
+    from acdc_drake.scene.camera import camera_pose
+
+    times = np.arange(0.0, plan.duration + 1e-9, 1.0 / fps)
+    p = plan.position.evaluate(times)
+    yaw = plan.yaw.evaluate(times) if plan.yaw is not None else np.zeros(len(times))
+    pitch = plan.pitch.evaluate(times) if getattr(plan, "pitch", None) is not None else np.zeros(len(times))
+    off = np.asarray(camera_offset_B, float)
+    poses = []
+    for k in range(len(times)):
+        c, s = np.cos(yaw[k]), np.sin(yaw[k])
+        p_WC = p[k] + np.array([c * off[0] - s * off[1], s * off[0] + c * off[1], off[2]])
+        poses.append(camera_pose(*p_WC, float(yaw[k]), float(pitch[k])))
+    return times, poses
+
+
 def judge_flight(plan, flight, scene, renderer, fps: float = 5.0, pitch_of_time=None, excluded=None,
                  subjects=None) -> dict:
     """Render label and depth images along the flown camera path (the

@@ -105,8 +105,10 @@ class ShotGeometryConfig:
     # first, then 120 when the room has no space for it.
     orbit_arc_deg: float = 150.0
     # Orbit radius range (m): close enough to fill the frame, far enough
-    # that a 90 deg lens keeps a piece of furniture whole.
-    orbit_radius_min_m: float = 0.9
+    # that a 90 deg lens keeps a piece of furniture whole and an error of
+    # half a metre in the subject point (placed from the map) keeps its
+    # centre in the middle of the frame.
+    orbit_radius_min_m: float = 1.2
     orbit_radius_max_m: float = 2.2
     # Largest arc between two orbit knots on the circle (deg).
     orbit_step_deg: float = 30.0

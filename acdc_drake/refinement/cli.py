@@ -37,9 +37,7 @@ def cmd_refine(args) -> int:
     import numpy as np
 
     from acdc_drake.cli import _parse_pose
-    from acdc_drake.refinement.refiner import make_oracle, make_space, make_views, refine_pose
     from acdc_drake.scenario import scenario_from_args
-    from acdc_drake.scene.renderer import SceneRenderer
 
     import re
 
@@ -78,6 +76,10 @@ def cmd_refine(args) -> int:
         from acdc_drake.scene.views import check_free_position
 
         check_free_position(setup.scene, setup.tmap, target[:3], what="--target_pose")
+    # The refiner brings torch; imported once the inputs are known good.
+    from acdc_drake.refinement.refiner import make_oracle, make_space, make_views, refine_pose
+    from acdc_drake.scene.renderer import SceneRenderer
+
     w = config.render_width or scenario.render.width
     h = config.render_height or scenario.render.height
     space = make_space(config)

@@ -9,7 +9,7 @@ import pytest
 
 from acdc_drake.errors import AcdcInputError
 from acdc_drake.planning.checks import evaluate_limits
-from acdc_drake.planning.config import PlannerConfig, ShotEntry
+from acdc_drake.planning.config import PlannerConfig, ShotEntry, ShotGeometryConfig
 from acdc_drake.planning.shots import ShotPlan, place_subject
 from acdc_drake.planning.tour import plan_tour
 from acdc_drake.planning.waypoint import Waypoint
@@ -25,10 +25,21 @@ def _flight(shot_type, pace="slow", hold=1.0, config=None):
     return wps
 
 
+def _small_room_config(**kw):
+    # Room b is 4 x 3 m: an orbit there needs a radius below the default minimum.
+    return PlannerConfig(shot_geometry=ShotGeometryConfig(orbit_radius_min_m=0.9), **kw)
+
+
 @pytest.fixture(scope="module")
 def flights(tmap):
-    return {t: plan_tour(_flight(t), tmap, PlannerConfig())
+    return {t: plan_tour(_flight(t), tmap, _small_room_config())
             for t in ("establishing", "orbit", "reveal", "dolly_in", "pan", "rise", "top_down")}
+
+
+def test_an_orbit_the_room_has_no_space_for_is_flown_as_a_pan_and_says_so(tmap):
+    plan = plan_tour(_flight("orbit"), tmap, PlannerConfig())  # radius >= 1.2 m: 0.3 m from the walls
+    assert plan.shots[1]["flown_type"] == "pan"
+    assert "no clear orbit" in plan.status
 
 
 def _shot_samples(plan, k=1):
