@@ -78,7 +78,7 @@ def check_port(port) -> None:
             raise AcdcInputError(f"--port: {port} is in use (or not allowed); choose another or leave it out") from None
 
 
-def check_pose_in_scene(scene, position, what: str) -> None:
+def check_pose_in_scene(scene, position, what: str, min_clearance_m: float = 0.1) -> None:
     """Refuse a camera position inside an obstacle or outside every room
     from the scene alone, before the traversability map is computed."""
     import numpy as np
@@ -88,16 +88,16 @@ def check_pose_in_scene(scene, position, what: str) -> None:
     p = [float(v) for v in position]
     obj, d = nearest_obstacle(scene, np.asarray(p))
     where = f"({p[0]:.2f}, {p[1]:.2f}, {p[2]:.2f})"
-    if obj is not None and d < 0.1:
+    if obj is not None and (d < 0 or d < min_clearance_m):
         state = "inside" if d < 0 else f"{d:.2f} m from"
         raise AcdcInputError(f"{what} {where} is {state} obstacle {obj.name!r} ({obj.object_class}); "
-                             "choose a position at least 0.10 m from obstacles")
+                             f"choose a position at least {max(min_clearance_m, 0.1):.2f} m from obstacles")
     if scene.room_at(np.asarray(p)) is None:
         raise AcdcInputError(f"{what} {where} is outside every room of scene {scene.name!r}; "
                              f"rooms: {', '.join(r.name for r in scene.rooms)}")
 
 
-def setup_checked(scenario, poses: dict):
+def setup_checked(scenario, poses: dict, min_clearance_m: float = 0.1):
     """The scene setup, after checking each named position against the
     scene (cheap) and before the traversability map (seconds, cold)."""
     from acdc_drake.scene import load_scene
@@ -107,7 +107,7 @@ def setup_checked(scenario, poses: dict):
 
     scene = load_scene(scenario.scene, scenario.scene_config.seed)
     for what, position in poses.items():
-        check_pose_in_scene(scene, position, what)
+        check_pose_in_scene(scene, position, what, min_clearance_m)
     tmap = load_or_compute_traversability(scene, scenario.scene_config.voxel_size_m)
     r = scenario.render
     return SceneSetup(scene, tmap, CameraIntrinsics(r.width, r.height, r.fov_x_deg))

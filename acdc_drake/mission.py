@@ -350,6 +350,9 @@ def run_mission(scenario, setup, out_dir: Path, meshcat=None) -> MissionResult:
         _log(f"plan: {plan.duration:.1f} s through {len(refined)} waypoints ({plan.status})")
         if not plan.optimal and "infeasible" in str(plan.status).lower():
             raise AcdcSolverError(f"planner: {plan.status}")
+        from acdc_drake.planning.cli import check_plan_meets_constraints
+
+        check_plan_meets_constraints(plan, scenario.planning.solver)
         duration = plan.duration + execution.settle_s
         if wind is not None:
             wind.gusts = seeded_gusts(hardware, duration)

@@ -14,7 +14,7 @@ TOGT_DIR = REPO_ROOT / ".." / "shared" / "benchmarks" / "togt"
 
 
 def _finite(value, what: str) -> float:
-    if isinstance(value, bool):
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
         raise TypeError(f"{what} must be a number, got {value!r}")
     v = float(value)
     if not math.isfinite(v):
@@ -62,17 +62,35 @@ def _read_waypoints(path: Path):
     return out
 
 
-def _write_outputs(plan, out_dir: Path, name: str, scene=None) -> None:
+def check_plan_meets_constraints(plan, solver=None) -> None:
+    """AcdcSolverError when the planner fell back to its warm start because
+    no solve met the constraints and that warm start breaks one of them
+    (the piece-duration bounds, which only the nonlinear program holds)."""
+    from acdc_drake.errors import AcdcSolverError
+
+    status = str(plan.status)
+    if plan.optimal or "warm start only" not in status:
+        return
+    if "infeasible" in status.lower():
+        raise AcdcSolverError(f"planner: no solution meets the constraints ({status[:300]}); relax "
+                              "planning.solver or planning.limits")
+    if solver is not None:
+        d = np.asarray(plan.position.durations, float)
+        if d.max() > solver.max_piece_s * (1 + 1e-6) or d.min() < solver.min_piece_s * (1 - 1e-6):
+            raise AcdcSolverError(
+                f"planner: no solve met the constraints and the fallback has pieces of {d.min():.2f}-{d.max():.2f} s, "
+                f"outside planning.solver min_piece_s {solver.min_piece_s:g} / max_piece_s {solver.max_piece_s:g}; "
+                "widen that range"
+            )
+
+
+def _write_outputs(plan, out_dir: Path, name: str, scene=None, solver=None) -> None:
     from acdc_drake.errors import AcdcSolverError
     from acdc_drake.outputs import staged_files
     from acdc_drake.planning.export import write_csv, write_json
     from acdc_drake.planning.figures import plot_plan
 
-    if not plan.optimal and "infeasible" in str(plan.status).lower() and "warm start only" in str(plan.status):
-        # Every solve found the constraints unmeetable; the warm start
-        # ignores some of them (piece durations), so it is no answer.
-        raise AcdcSolverError(f"planner: no solution meets the constraints ({plan.status}); relax "
-                              "planning.solver / planning.limits")
+    check_plan_meets_constraints(plan, solver)
     samples = plan.samples(1000.0)
     if samples["violation_ratio"] > 0:
         raise AcdcSolverError(f"planner: the trajectory breaks a dynamic limit (violation ratio "
@@ -94,23 +112,29 @@ def _write_outputs(plan, out_dir: Path, name: str, scene=None) -> None:
 def _cmd_plan_tour(args) -> int:
     from acdc_drake.planning.tour import plan_tour
     from acdc_drake.planning.tour_waypoints import tour_waypoints
-    from acdc_drake.scenario import scenario_from_args
-    from acdc_drake.scene_setup import build_scene
-
     from acdc_drake.outputs import check_output_folder
+    from acdc_drake.scenario import scenario_from_args
 
     scenario = scenario_from_args(args)
     check_output_folder(Path(args.out_dir), "--out_dir")
     waypoints = _read_waypoints(Path(args.waypoints)) if args.waypoints else None
     if waypoints is None and not 2 <= args.auto <= 30:
         raise AcdcInputError(f"--auto: {args.auto}; ask for 2 to 30 waypoints")
-    setup = build_scene(scenario)
+    if waypoints is not None and len(waypoints) < 2:
+        raise AcdcInputError(f"--waypoints {args.waypoints}: the planner needs at least 2 waypoints, got "
+                             f"{len(waypoints)}")
+    from acdc_drake.cli import setup_checked
+
+    # Positions inside an obstacle or outside every room are refused from
+    # the scene alone, before the traversability map is computed.
+    setup = setup_checked(scenario, {f"--waypoints entry {k}": w.position for k, w in enumerate(waypoints or [])},
+                          min_clearance_m=0.0)
     cfg = scenario.planning
     if waypoints is None:
         radius = cfg.safety_margin_m + math.sqrt(3.0) * setup.tmap.resolution + 0.05
         waypoints = tour_waypoints(setup.scene, setup.tmap, args.auto, radius)
     plan = plan_tour(waypoints, setup.tmap, cfg)
-    _write_outputs(plan, Path(args.out_dir), f"tour_{scenario.scene}_{len(waypoints)}wp", setup.scene)
+    _write_outputs(plan, Path(args.out_dir), f"tour_{scenario.scene}_{len(waypoints)}wp", setup.scene, cfg.solver)
     return 0
 
 
