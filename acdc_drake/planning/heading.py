@@ -87,15 +87,35 @@ class _Segments:
     def breakpoints(self) -> np.ndarray:
         return np.array([0.0] + [s[1] for s in self.segments])
 
+    def hermite_times(self, rate_hz: float = 20.0) -> np.ndarray:
+        """Sample times of the exported cubic Hermite form: rate_hz and every
+        segment boundary."""
+        T = self.duration
+        t = np.union1d(np.linspace(0.0, T, max(2, int(math.ceil(T * rate_hz)) + 1)), self.breakpoints())
+        return t[np.r_[True, np.diff(t) > 1e-6]]
+
     def to_piecewise_polynomial(self, rate_hz: float = 20.0):
         """Cubic Hermite PiecewisePolynomial through samples (value and rate)
         at rate_hz and at every segment boundary."""
         from pydrake.trajectories import PiecewisePolynomial
 
-        T = self.duration
-        t = np.union1d(np.linspace(0.0, T, max(2, int(math.ceil(T * rate_hz)) + 1)), self.breakpoints())
-        t = t[np.r_[True, np.diff(t) > 1e-6]]
+        t = self.hermite_times(rate_hz)
         return PiecewisePolynomial.CubicHermite(t, self.evaluate(t, 0)[None, :], self.evaluate(t, 1)[None, :])
+
+    @property
+    def times(self) -> np.ndarray:
+        return self.hermite_times()
+
+    def coefficients(self) -> np.ndarray:
+        """(K, 4) monomial coefficients in local time of the cubic Hermite
+        form (what to_piecewise_polynomial returns), as YawSpline gives."""
+        t = self.hermite_times()
+        y, d = self.evaluate(t, 0), self.evaluate(t, 1)
+        h = np.diff(t)
+        dy = np.diff(y)
+        c2 = (3 * dy / h - 2 * d[:-1] - d[1:]) / h
+        c3 = (d[:-1] + d[1:] - 2 * dy / h) / h**2
+        return np.column_stack([y[:-1], d[:-1], c2, c3])
 
     def peak_rate(self) -> float:
         t = np.linspace(0.0, self.duration, max(2, int(self.duration * 1000) + 1))

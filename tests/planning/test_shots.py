@@ -186,3 +186,21 @@ def test_subject_is_placed_from_the_map_along_the_view(tmap):
     s = place_subject(tmap, p, yaw, pitch=-0.5)
     assert np.linalg.norm(s[:2] - [1.2, 2.2]) < 0.7
     assert s[2] < 1.0
+
+
+def test_heading_exports_as_the_controller_sees_it(flights, tmp_path):
+    import json
+
+    from acdc_drake.planning.export import write_json
+
+    plan = flights["orbit"]
+    pp = plan.yaw_trajectory()
+    t = np.linspace(0, plan.duration, 301)
+    assert np.allclose([pp.value(x)[0, 0] for x in t], plan.yaw.evaluate(t), atol=2e-3)
+    data = json.loads(write_json(tmp_path / "t.json", plan.position, plan.yaw, plan.model).read_text())
+    c = np.array(data["yaw"]["coefficients"])
+    breaks = np.array(data["yaw"]["breaks"])
+    k = np.clip(np.searchsorted(breaks, t, side="right") - 1, 0, len(c) - 1)
+    tau = t - breaks[k]
+    y = c[k, 0] + c[k, 1] * tau + c[k, 2] * tau**2 + c[k, 3] * tau**3
+    assert np.allclose(y, [pp.value(x)[0, 0] for x in t], atol=1e-9)
