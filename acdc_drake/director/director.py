@@ -114,7 +114,10 @@ class OfflineDirectorModel:
         if shot_list.order == "person":
             return chosen, list(range(len(candidates)))
         positions = np.array([cands[i].position for cands, i in zip(candidates, chosen)])
-        return chosen, tour_order(positions, environment)
+        # A tour that films the entrance starts there.
+        first = [k for k, s in enumerate(shot_list.shots)
+                 if environment is not None and (r := environment.room(s.room)) is not None and r.kind == "entrance"]
+        return chosen, tour_order(positions, environment, first[0] if first else None)
 
 
 def choose_distinct(candidates: Sequence[Sequence[Candidate]], min_gap_m: float = 0.5) -> list[int]:
@@ -133,14 +136,18 @@ def choose_distinct(candidates: Sequence[Sequence[Candidate]], min_gap_m: float 
     return chosen
 
 
-def tour_order(positions: np.ndarray, environment: EnvironmentDescription | None) -> list[int]:
-    """Visiting order from the entrance (or the scan's start) along the
-    shortest flyable route: distances on the traversability map when the
-    environment has one, straight lines otherwise."""
+def tour_order(positions: np.ndarray, environment: EnvironmentDescription | None, first: int | None = None) -> list[int]:
+    """Visiting order from the entrance (or the scan's start; or from shot
+    `first`) along the shortest flyable route: distances on the
+    traversability map when the environment has one, straight lines
+    otherwise."""
     n = len(positions)
     if n <= 1:
         return list(range(n))
-    start = environment.entrance_position() if environment is not None else positions[0]
+    if first is not None:
+        start = positions[first]
+    else:
+        start = environment.entrance_position() if environment is not None else positions[0]
     points = np.vstack([np.asarray(start, float)[None, :3], np.asarray(positions, float)[:, :3]])
     D = None
     if environment is not None and environment.flight_map is not None:
@@ -151,6 +158,11 @@ def tour_order(positions: np.ndarray, environment: EnvironmentDescription | None
             D = np.where(np.isfinite(D), D, straight)
     if D is None:
         D = np.linalg.norm(points[:, None, :2] - points[None, :, :2], axis=-1)
+    if first is not None:
+        D[0, first + 1] = D[first + 1, 0] = 0.0  # the route leaves from that shot
+        for j in range(1, n + 1):
+            if j != first + 1:
+                D[0, j] = D[j, 0] = D[first + 1, j] + 1e6
     return [k - 1 for k in shortest_open_path(D, start=0)[1:]]
 
 

@@ -24,7 +24,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from acdc_drake.director.knowledge import OBJECTS, ROOMS, Lexicon
+from acdc_drake.director.knowledge import OBJECTS, ROOMS, Lexicon, usually_in
 
 
 @dataclass
@@ -304,7 +304,9 @@ def describe_scan(
         if len(frames) < config.min_room_frames or area < config.min_room_area_m2:
             continue
         kind = kinds[int(np.argmax(room_z[frames].mean(axis=0)))]
-        scores = found.get(int(lab), {})
+        # An object is listed where such things usually are: frames looking
+        # through a doorway see the next room's furniture.
+        scores = {o: v for o, v in found.get(int(lab), {}).items() if usually_in(o, kind)}
         objs = sorted(scores, key=lambda o: -scores[o])[: config.objects_per_room]
         cells = np.argwhere(labels == lab)
         centre_xy = tmap.origin[:2] + (cells.mean(axis=0) + 0.5) * tmap.resolution
@@ -388,7 +390,7 @@ def describe_frames_without_map(frame_embeddings: np.ndarray, encoder, positions
         frames = np.flatnonzero(best == k)
         if len(frames) < config.min_room_frames:
             continue
-        scores = found.get(int(k), {})
+        scores = {o: v for o, v in found.get(int(k), {}).items() if usually_in(o, kinds[k - 1])}
         objs = sorted(scores, key=lambda o: -scores[o])[: config.objects_per_room]
         centre = np.median(np.asarray(positions, float)[frames], axis=0)
         rooms.append(SeenRoom("", kinds[k - 1], frames.tolist(), objs, 0.0, centre, {o: scores[o] for o in objs}))

@@ -18,7 +18,7 @@ from functools import lru_cache
 
 import numpy as np
 
-from acdc_drake.director.knowledge import ROOM_GROUPS, ROOMS, passages, room_kind
+from acdc_drake.director.knowledge import ROOM_GROUPS, ROOMS, object_kind, passages, room_kind, usually_in
 from acdc_drake.director.parsing import STOPWORDS, Mention, ParsedPrompt, parse
 from acdc_drake.director.shots import HOLD_S, Shot, ShotList, Subject, describe
 from acdc_drake.errors import AcdcInputError
@@ -30,7 +30,7 @@ MEANING_FLOOR = 0.40
 # Rooms within this much of the best match are chosen with it: a role or a
 # mood often fits two rooms about equally ("an inspector": kitchen and
 # storage).
-MEANING_MARGIN = 0.08
+MEANING_MARGIN = 0.06
 MAX_MEANING_ROOMS = 3
 # Under "a tour", a role or activity narrows the rooms when it is at least
 # this similar; a mood alone ("modern") styles the whole tour instead.
@@ -138,14 +138,18 @@ class Grounder:
         rest = [r for r in rooms if r.name not in taken]
         return [rest[0] if rest else rooms[0]]
 
-    def rooms_with_object(self, obj: str) -> list:
-        listed = sorted((r for r in self.env.rooms if obj in r.objects),
-                        key=lambda r: -self.env.object_support(r.name, obj))
-        if listed:
-            return listed
-        # Named by the person: weaker evidence is enough to find it.
-        _, where = self.env.object_evidence.get(obj, (0.0, []))
-        return [r for r in (self.env.room(n) for n in where) if r is not None]
+    def rooms_with_object(self, obj: str, plural: bool = False) -> list:
+        """Rooms that show the object, those where such things usually are
+        first.  Named by the person, weaker evidence is enough to find it;
+        asked for in the plural ("the sinks"), every room of a kind that
+        usually has one counts once the scan shows it somewhere."""
+        listed = [r for r in self.env.rooms if obj in r.objects]
+        sim, where = self.env.object_evidence.get(obj, (0.0, []))
+        found = listed + [r for r in (self.env.room(n) for n in where) if r is not None and r not in listed]
+        if plural and found:
+            found += [r for r in self.env.rooms if r not in found and usually_in(obj, r.kind)
+                      and "*" not in object_kind(obj).rooms]
+        return sorted(found, key=lambda r: (not usually_in(obj, r.kind), r not in listed))
 
     # ---- the shot list -----------------------------------------------------------
     def ground(self, parsed: ParsedPrompt, max_shots: int = 10, num_shots: int = 0) -> ShotList:
@@ -184,7 +188,7 @@ class Grounder:
                     missing.append(m.canonical)
                     continue
             elif m.kind == "object":
-                with_obj = self.rooms_with_object(m.canonical)
+                with_obj = self.rooms_with_object(m.canonical, plural=m.plural)
                 if m.room_context is not None:
                     ctx = self.rooms_of_kind(m.room_context.canonical)
                     ctx = self._pick_instance(m.room_context, ctx, used, previous_room) if ctx else []

@@ -37,7 +37,7 @@ class ObjectKind:
     name: str  # canonical, as the director writes it
     names: tuple[str, ...]
     encoder_phrases: tuple[str, ...]  # object words the encoder was trained on
-    rooms: tuple[str, ...]  # room kinds it is usually found in
+    rooms: tuple[str, ...]  # room kinds it is usually found in ("*": any)
     uses: tuple[str, ...] = ()
 
 
@@ -237,14 +237,13 @@ OBJECTS: tuple[ObjectKind, ...] = (
     ObjectKind("crate", ("crate", "crates", "boxes"), ("crate",), ("storage room",)),
     ObjectKind("stairs", ("stairs", "staircase", "stairway", "stair"), ("stairs",), ("hallway",),
                ("go upstairs",)),
-    ObjectKind("painting", ("painting", "artwork", "picture", "paintings on the wall"), ("painting",),
-               ("living room", "hallway", "dining room", "dining hall")),
-    ObjectKind("plant", ("plant", "houseplant", "greenery", "plants"), ("plant",),
-               ("living room", "dining hall", "open living area")),
-    ObjectKind("mirror", ("mirror",), ("mirror",), ("bathroom", "entrance", "bedroom")),
-    ObjectKind("window", ("window", "windows"), ("window",), ("living room", "dining room", "bedroom")),
-    ObjectKind("lamp", ("lamp", "floor lamp", "reading lamp"), ("lamp", "floor lamp"), ("living room", "bedroom")),
-    ObjectKind("rug", ("rug", "carpet"), ("rug",), ("living room", "bedroom")),
+    # Decoration can be in any room ("*").
+    ObjectKind("painting", ("painting", "artwork", "picture", "paintings on the wall"), ("painting",), ("*",)),
+    ObjectKind("plant", ("plant", "houseplant", "greenery", "plants"), ("plant",), ("*",)),
+    ObjectKind("mirror", ("mirror",), ("mirror",), ("*",)),
+    ObjectKind("window", ("window", "windows"), ("window",), ("*",)),
+    ObjectKind("lamp", ("lamp", "floor lamp", "reading lamp"), ("lamp", "floor lamp"), ("*",)),
+    ObjectKind("rug", ("rug", "carpet"), ("rug",), ("*",)),
     ObjectKind("sideboard", ("sideboard", "buffet", "credenza"), ("sideboard",), ("dining room", "dining hall")),
     ObjectKind("console table", ("console table", "hall table"), ("console table",), ("entrance", "hallway")),
     ObjectKind("dishwasher", ("dishwasher",), ("dishwasher",), ("kitchen",)),
@@ -255,6 +254,20 @@ OBJECTS: tuple[ObjectKind, ...] = (
     ObjectKind("range hood", ("range hood", "extractor", "extractor hood", "hood"), ("range hood",),
                ("kitchen", "commercial kitchen")),
     ObjectKind("office chair", ("office chair", "desk chair"), ("office chair",), ("study",)),
+)
+
+# Roles and activities that span rooms: one sentence supports each room it
+# names ("an inspector" checks the kitchen and where food is stored).
+SHARED: tuple[tuple[str, str, tuple[str, ...]], ...] = (
+    ("a food safety or health inspector checking hygiene, cooking and food storage", "people",
+     ("commercial kitchen", "storage room")),
+    ("kitchen staff fetching ingredients and cooking", "people", ("commercial kitchen", "storage room")),
+    ("customers eating and drinking", "activity", ("dining hall", "bar")),
+    ("guests arriving for dinner and sitting down to eat", "activity", ("entrance", "dining room", "dining hall")),
+    ("an overnight guest staying a few nights", "people", ("bedroom", "bathroom")),
+    ("a family with young children at home", "people", ("living room", "bedroom", "open living area")),
+    ("someone cleaning sinks, taps and tiled surfaces", "people", ("kitchen", "bathroom", "commercial kitchen")),
+    ("a buyer viewing a home for sale", "people", ("living room", "open living area", "kitchen", "bedroom")),
 )
 
 # Places and things a building may have that no room kind above covers:
@@ -310,6 +323,13 @@ def object_kind(name: str) -> ObjectKind:
     raise KeyError(name)
 
 
+def usually_in(obj: str, room_kind_name: str) -> bool:
+    """Whether the object is one a room of this kind usually holds."""
+    rooms = object_kind(obj).rooms
+    return "*" in rooms or room_kind_name in rooms or any(
+        room_kind_name in room_kind(r).stand_ins for r in rooms if r != "*")
+
+
 def encoder_object_phrases() -> dict[str, tuple[str, ...]]:
     return {o.name: o.encoder_phrases for o in OBJECTS}
 
@@ -331,8 +351,12 @@ def passages() -> list[Passage]:
         out += [Passage(r.name, f"a {m} {r.name}", "mood") for m in r.moods]
     for o in OBJECTS:
         for room in o.rooms:
+            if room == "*":
+                continue
             for use in o.uses:
                 out.append(Passage(room, f"{use} at the {o.name} in the {room}", "object"))
+    for text, facet, rooms in SHARED:
+        out += [Passage(room, text, facet) for room in rooms]
     return out
 
 
