@@ -24,12 +24,19 @@ from acdc_drake.errors import AcdcInputError, quote
 RUN_MARKER = ".acdc_run"
 # Files by which a folder of an earlier acdc run (before the marker) is known.
 EARLIER_RUN_FILES = ("summary.json", "map_topdown.png")
+# What other commands write under output_dir (acdc refine, acdc fly, acdc
+# show): kept when a run replaces the folder.
+OTHER_COMMAND_OUTPUTS = ("refinement", "flight", "*_scene.html")
+
+
+def _other_command_outputs(folder: Path) -> list[Path]:
+    return sorted({p for pattern in OTHER_COMMAND_OUTPUTS for p in folder.glob(pattern)})
 TMP_PREFIX = ".tmp_"
 
 
-def check_output_dir(path: Path, what: str) -> None:
-    """Refuse, before any work, an output folder that cannot be written or
-    must not be replaced."""
+def check_output_dir(path: Path, what: str, replacing: bool = False) -> None:
+    """Refuse, before any work, an output folder that cannot be written or,
+    with `replacing` (acdc run replaces it as a whole), must not be replaced."""
     text = str(path)
     if not text.strip():
         raise AcdcInputError(f"{what}: is empty; name a folder")
@@ -41,7 +48,7 @@ def check_output_dir(path: Path, what: str) -> None:
     if resolved.exists() and not resolved.is_dir():
         raise AcdcInputError(f"{what}: {quote(text)} exists and is not a folder; choose another path")
     _check_parent_writable(resolved, what, text)
-    if resolved.is_dir() and not is_run_folder(resolved):
+    if replacing and resolved.is_dir() and not is_run_folder(resolved):
         raise AcdcInputError(
             f"{what}: {quote(text)} already holds files that an acdc run did not write; a run replaces its "
             "output folder as a whole, so choose an empty or new folder"
@@ -49,11 +56,15 @@ def check_output_dir(path: Path, what: str) -> None:
 
 
 def is_run_folder(path: Path) -> bool:
-    """An empty folder, or one an acdc run wrote."""
+    """An empty folder, one an acdc run wrote, or one holding only what
+    other acdc commands write there."""
     path = Path(path)
     if not path.is_dir():
         return False
-    return not any(path.iterdir()) or any((path / n).exists() for n in (RUN_MARKER,) + EARLIER_RUN_FILES)
+    if any((path / n).exists() for n in (RUN_MARKER,) + EARLIER_RUN_FILES):
+        return True
+    others = set(_other_command_outputs(path))
+    return all(p in others for p in path.iterdir())
 
 
 def _check_parent_writable(resolved: Path, what: str, text: str) -> None:
@@ -114,6 +125,7 @@ def run_folder(final: Path):
         ) from None
     tmp = final.parent / f"{TMP_PREFIX}{final.name}_{os.getpid()}_{uuid.uuid4().hex[:8]}"
     try:
+        check_output_dir(final, "output_dir", replacing=True)
         _remove_stale_siblings(final)
         tmp.mkdir()
         (tmp / RUN_MARKER).write_text(f"written by acdc, pid {os.getpid()}\n")
@@ -122,6 +134,9 @@ def run_folder(final: Path):
         if final.exists():
             if not is_run_folder(final):
                 raise AcdcInputError(f"output_dir: {final} now holds files no acdc run wrote; not replacing it")
+            for p in _other_command_outputs(final):
+                if not (tmp / p.name).exists():
+                    os.replace(p, tmp / p.name)  # what acdc refine / fly / show wrote stays
             old = final.parent / f"{TMP_PREFIX}old_{final.name}_{os.getpid()}_{uuid.uuid4().hex[:8]}"
             os.replace(final, old)
         os.replace(tmp, final)

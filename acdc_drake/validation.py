@@ -471,10 +471,21 @@ def validate_scenario_values(scenario) -> None:
             f"director.num_waypoints ({d.num_waypoints}) is above director.max_waypoints ({d.max_waypoints}); "
             "lower the first or raise the second"
         )
-    for path, url in (("director.chat_base_url", d.chat_base_url),
-                      ("refinement.oracle.vlm_base_url", scenario.refinement.oracle.vlm_base_url)):
-        if url and not url.lower().startswith(("http://", "https://")):
+    oracle = scenario.refinement.oracle
+    for path, url in (("director.chat_base_url", d.chat_base_url), ("refinement.oracle.vlm_base_url", oracle.vlm_base_url)):
+        if url and (not url.lower().startswith(("http://", "https://")) or any(c.isspace() for c in url)):
             _fail(path, url, "is not an http:// or https:// URL")
+    # The online backends are made after the scan; what they need is known now.
+    import os
+
+    if d.backend == "chat" and not ((d.chat_base_url or os.environ.get("ACDC_LLM_BASE_URL"))
+                                    and (d.chat_model or os.environ.get("ACDC_LLM_MODEL"))):
+        raise AcdcInputError("director.backend 'chat' needs director.chat_base_url and director.chat_model "
+                             "(or ACDC_LLM_BASE_URL / ACDC_LLM_MODEL), e.g. http://127.0.0.1:11434/v1 and llava")
+    if oracle.kind == "vlm" and not ((oracle.vlm_base_url or os.environ.get("ACDC_VLM_BASE_URL"))
+                                     and (oracle.vlm_model or os.environ.get("ACDC_VLM_MODEL"))):
+        raise AcdcInputError("refinement.oracle.kind 'vlm' needs refinement.oracle.vlm_base_url and vlm_model "
+                             "(or ACDC_VLM_BASE_URL / ACDC_VLM_MODEL), e.g. http://127.0.0.1:11434/v1")
 
     # The planner's A* keeps safety_margin_m plus a voxel diagonal from
     # occupied voxel centres (planning/tour.py); that has to fit through a door.

@@ -64,6 +64,17 @@ def test_a_first_run_that_fails_leaves_no_folder(tmp_path):
     assert not (tmp_path / "out").exists() and not _temporaries(tmp_path)
 
 
+def test_a_run_keeps_what_other_commands_wrote_into_its_folder(tmp_path):
+    final = tmp_path / "out"
+    (final / "refinement").mkdir(parents=True)
+    (final / "refinement" / "refine_sofa.json").write_text("{}")
+    (final / "cottage_scene.html").write_text("<html/>")
+    with run_folder(final) as staged:
+        (staged / "summary.json").write_text("{}")
+    assert sorted(p.name for p in final.iterdir()) == [RUN_MARKER, "cottage_scene.html", "refinement", "summary.json"]
+    assert (final / "refinement" / "refine_sofa.json").exists()
+
+
 def test_staged_files_add_to_a_shared_folder_only_on_success(tmp_path):
     shared = tmp_path / "figures"
     shared.mkdir()

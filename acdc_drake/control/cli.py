@@ -21,19 +21,23 @@ def _reference(name: str):
 
 
 def _cmd_fly(args) -> int:
-    from acdc_drake.control.config import HardwareConfig
-    from acdc_drake.control.figures import plot_flights
-    from acdc_drake.control.flight import fly, tracking_metrics
-    from acdc_drake.control.reference import ReferencePath
     from acdc_drake.control.vehicle import load_vehicle
     from acdc_drake.outputs import check_output_folder, staged_files
     from acdc_drake.scenario import scenario_from_args
+    from acdc_drake.validation import check_vehicle_params
 
     scenario = scenario_from_args(args)
     config = scenario.control
     vehicle = load_vehicle(args.vehicle or config.vehicle.vehicle)
+    check_vehicle_params(vehicle, f"--vehicle {args.vehicle or config.vehicle.vehicle}")
     out_dir = Path(args.out_dir or Path(scenario.output_dir) / "flight")
     check_output_folder(out_dir, "--out_dir")
+    # The flight stack (Drake systems, matplotlib) once the inputs are good.
+    from acdc_drake.control.config import HardwareConfig
+    from acdc_drake.control.figures import plot_flights
+    from acdc_drake.control.flight import fly, tracking_metrics
+    from acdc_drake.control.reference import ReferencePath
+
     scene = None
     if args.trajectory == "scene_orbit" or args.video or args.in_scene:
         from acdc_drake.scene import load_scene
