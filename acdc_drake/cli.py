@@ -114,11 +114,7 @@ def setup_checked(scenario, poses: dict, min_clearance_m: float = 0.1):
 
 
 def _cmd_render(args) -> int:
-    import cv2
-    import numpy as np
-
     from acdc_drake.outputs import check_output_file
-    from acdc_drake.scene.camera import camera_pose
 
     scenario = scenario_from_args(args)
     x, y, z, yaw_deg = _parse_pose(args.pose)
@@ -126,6 +122,11 @@ def _cmd_render(args) -> int:
     out = Path(args.out)
     check_output_file(out, "--out", (".png", ".jpg", ".jpeg"))
     setup = setup_checked(scenario, {"--pose": (x, y, z)})
+    import cv2
+    import numpy as np
+
+    from acdc_drake.scene.camera import camera_pose
+
     from acdc_drake.scene.views import check_free_position
 
     check_free_position(setup.scene, setup.tmap, (x, y, z), what="--pose")
@@ -160,9 +161,6 @@ def _cmd_render(args) -> int:
 def _cmd_show(args) -> int:
     import time
 
-    from acdc_drake.scene.meshcat_view import publish_scene, publish_traversability, start_meshcat, write_static_html
-    from acdc_drake.scene_setup import build_scene
-
     from acdc_drake.outputs import check_output_file
 
     scenario = scenario_from_args(args)
@@ -172,6 +170,9 @@ def _cmd_show(args) -> int:
     html_path = Path(args.html) if args.html else None
     if html_path is not None:
         check_output_file(html_path, "--html", (".html", ".htm"))
+    from acdc_drake.scene.meshcat_view import publish_scene, publish_traversability, start_meshcat, write_static_html
+    from acdc_drake.scene_setup import build_scene
+
     setup = build_scene(scenario)
     meshcat = start_meshcat(args.port)
     publish_scene(meshcat, setup.scene)

@@ -76,12 +76,12 @@ def _training_rules():
 def _cmd_train_encoder(args) -> int:
     from acdc_drake.cli import check_number
     from acdc_drake.outputs import check_output_folder, staged_files
-    from acdc_drake.perception.train import train_heads
 
     cfg = _load_training_config(args)
     check_number("--threads", args.threads, 1, 256, integer=True)
     out_dir = Path(args.out_dir)
     check_output_folder(out_dir, "--out_dir")
+    from acdc_drake.perception.train import train_heads  # torch
     with staged_files(out_dir) as staged:
         metrics = train_heads(cfg, staged, tower_dtype=args.tower_dtype, num_threads=args.threads)
     for key in sorted(k for k in metrics if k.startswith("validation_recall")):
@@ -92,15 +92,9 @@ def _cmd_train_encoder(args) -> int:
 def _cmd_heatmap(args) -> int:
     import numpy as np
 
-    from acdc_drake.perception.encoder import make_encoder
-    from acdc_drake.perception.heatmap import plot_retrieval_heatmap
-    from acdc_drake.perception.retrieval import FrameRetriever
-    from acdc_drake.perception.views import render_scan
-    from acdc_drake.scenario import scenario_from_args
-    from acdc_drake.scene_setup import build_scene
-
     from acdc_drake.errors import quote
     from acdc_drake.outputs import check_output_file
+    from acdc_drake.scenario import scenario_from_args
 
     if not args.description.strip():
         raise AcdcInputError("--description: give a non-empty description such as 'a television on the wall'")
@@ -111,6 +105,12 @@ def _cmd_heatmap(args) -> int:
     out = Path(args.out)
     check_output_file(out, "--out", (".png",))
     scenario = scenario_from_args(args)
+    # Torch and the renderer once the inputs are known good.
+    from acdc_drake.perception.encoder import make_encoder
+    from acdc_drake.perception.heatmap import plot_retrieval_heatmap
+    from acdc_drake.perception.retrieval import FrameRetriever
+    from acdc_drake.perception.views import render_scan
+    from acdc_drake.scene_setup import build_scene
     setup = build_scene(scenario)
     r = scenario.render
     scan = render_scan(setup.scene, setup.tmap, args.frames, scenario.random_seed, r.width, r.height)

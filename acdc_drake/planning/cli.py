@@ -110,8 +110,6 @@ def _write_outputs(plan, out_dir: Path, name: str, scene=None, solver=None) -> N
 
 
 def _cmd_plan_tour(args) -> int:
-    from acdc_drake.planning.tour import plan_tour
-    from acdc_drake.planning.tour_waypoints import tour_waypoints
     from acdc_drake.outputs import check_output_folder
     from acdc_drake.scenario import scenario_from_args
 
@@ -129,6 +127,10 @@ def _cmd_plan_tour(args) -> int:
     # the scene alone, before the traversability map is computed.
     setup = setup_checked(scenario, {f"--waypoints entry {k}": w.position for k, w in enumerate(waypoints or [])},
                           min_clearance_m=0.0)
+    # The planner (Drake's solvers) once the inputs are known good.
+    from acdc_drake.planning.tour import plan_tour
+    from acdc_drake.planning.tour_waypoints import tour_waypoints
+
     cfg = scenario.planning
     if waypoints is None:
         radius = cfg.safety_margin_m + math.sqrt(3.0) * setup.tmap.resolution + 0.05
@@ -136,6 +138,40 @@ def _cmd_plan_tour(args) -> int:
     plan = plan_tour(waypoints, setup.tmap, cfg)
     _write_outputs(plan, Path(args.out_dir), f"tour_{scenario.scene}_{len(waypoints)}wp", setup.scene, cfg.solver)
     return 0
+
+
+def _check_track_numbers(data: dict, where: str) -> None:
+    """Positions are three finite numbers, sizes positive, margins and
+    lengths non-negative: the loader takes them as they come."""
+
+    def vector(value, what):
+        if not isinstance(value, list) or len(value) != 3:
+            raise AcdcInputError(f"{where}: {what} must be a list of three numbers, got {value!r:.80}")
+        for v in value:
+            if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
+                raise AcdcInputError(f"{where}: {what} must hold finite numbers, got {value!r:.80}")
+
+    for state in ("initState", "endState"):
+        if isinstance(data.get(state), dict) and "pos" in data[state]:
+            vector(data[state]["pos"], f"{state}.pos")
+    orders = data.get("orders", [])
+    for name in orders if isinstance(orders, list) else [orders]:
+        gate = data.get(name)
+        if not isinstance(gate, dict):
+            raise AcdcInputError(f"{where}: gate {name!r} must be a mapping of its type, position and size")
+        if "position" in gate:
+            vector(gate["position"], f"{name}.position")
+        if "rpy" in gate:
+            vector(gate["rpy"], f"{name}.rpy")
+        for key, positive in (("width", True), ("height", True), ("radius", True), ("length", False),
+                              ("margin", False), ("marginW", False), ("marginH", False), ("midpoints", False)):
+            if key not in gate:
+                continue
+            v = gate[key]
+            if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v) \
+                    or (v <= 0 if positive else v < 0) or abs(v) > 1000:
+                raise AcdcInputError(f"{where}: {name}.{key} = {v!r:.40} must be a finite number "
+                                     f"{'> 0' if positive else '>= 0'} (m)")
 
 
 def _cmd_plan_race(args) -> int:
@@ -152,8 +188,11 @@ def _cmd_plan_race(args) -> int:
         raise AcdcInputError(f"--solver {args.solver!r}: choose ipopt or snopt")
     # Malformed or non-UTF-8 files get one line here, before the loaders.
     for flag, path in (("--track", args.track), ("--quad", args.quad)):
-        if not isinstance(load_yaml_file(Path(path), flag), dict):
+        data = load_yaml_file(Path(path), flag)
+        if not isinstance(data, dict):
             raise AcdcInputError(f"{flag} {path}: expected a YAML mapping")
+        if flag == "--track":
+            _check_track_numbers(data, f"--track {path}")
     from acdc_drake.errors import quote
 
     try:

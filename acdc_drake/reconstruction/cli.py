@@ -9,11 +9,12 @@ from acdc_drake.errors import AcdcInputError
 
 
 def _cmd_scan(args) -> int:
-    from acdc_drake.reconstruction.scan import load_or_simulate_scan
     from acdc_drake.scenario import scenario_from_args
-    from acdc_drake.scene_setup import build_scene
 
     scenario = scenario_from_args(args)
+    from acdc_drake.reconstruction.scan import load_or_simulate_scan
+    from acdc_drake.scene_setup import build_scene
+
     setup = build_scene(scenario)
     rc = scenario.reconstruction
     seq = load_or_simulate_scan(setup.scene, setup.tmap, rc.scan, rc.odometry, setup.intrinsics)
@@ -24,25 +25,24 @@ def _cmd_scan(args) -> int:
 def _cmd_reconstruct(args) -> int:
     import numpy as np
 
-    from acdc_drake.reconstruction.figures import save_topdown_comparison
+    from acdc_drake.cli import check_number
+    from acdc_drake.outputs import check_output_folder, staged_files
+    from acdc_drake.scenario import read_text_file, scenario_from_args
+
+    scenario = scenario_from_args(args)
+    rc = scenario.reconstruction
+    out_dir = Path(args.out_dir)
+    check_output_folder(out_dir, "--out_dir")
+    check_number("--focal_px", args.focal_px, 0, 100000, lo_open=True)
+    check_number("--rate_hz", args.rate_hz, 0, 1000, lo_open=True)
+    # The reconstruction stack (pycolmap, GTSAM, Open3D) once the flags are good.
     from acdc_drake.reconstruction.geometry import ate_rmse
     from acdc_drake.reconstruction.mapping import map_iou
     from acdc_drake.reconstruction.pipeline import reconstruct
     from acdc_drake.reconstruction.sequence import load_image_sequence, read_open3d_log
     from acdc_drake.reconstruction.system import check_render_source, reconstruct_scene_scan
-    from acdc_drake.scenario import scenario_from_args
 
-    from acdc_drake.cli import check_number
-    from acdc_drake.outputs import check_output_folder, staged_files
-    from acdc_drake.scenario import read_text_file
-
-    scenario = scenario_from_args(args)
-    rc = scenario.reconstruction
     check_render_source(rc)
-    out_dir = Path(args.out_dir)
-    check_output_folder(out_dir, "--out_dir")
-    check_number("--focal_px", args.focal_px, 0, 100000, lo_open=True)
-    check_number("--rate_hz", args.rate_hz, 0, 1000, lo_open=True)
     summary = {}
     if args.images:
         if not args.trajectory:
