@@ -237,7 +237,7 @@ def test_keys_are_in_no_file_a_run_writes(tmp_path):
     key_a, key_b, key_env = "sk-scenario-key-111aaa", "sk-oracle-key-222bbb", "sk-env-key-333ccc"
     out = tmp_path / "run"
     overrides = (
-        "{output_dir: '%s', refinement: {iterations: 3, oracle: {vlm_api_key: %s}}, render: {width: 320, height: 240},"
+        "{output_dir: '%s', refinement: {iterations: 3, oracle: {vlm_api_key: %s}},"
         " director: {chat_api_key: %s}, execution: {footage_fps: 10.0}, visualization: {show_traversability: false}}"
         % (out, key_b, key_a)
     )
