@@ -12,9 +12,9 @@ labels are evaluation only).  With --fly each plan is also flown by the
 MPCC on the ideal plant and the flown camera path is judged instead.
 
 Part 1, shot types: for each type a subject class the scene has; the
-waypoint is the scan frame the encoder retrieves for "a close view of the
-<class>" (rooms: "a wide view of the <room>"), without refinement, so the
-planner's shot is what is measured.  Reported per flight:
+waypoint is the first the director (grounding + retrieval, as in a run)
+chooses for "Show me the <class or room>", without refinement, and the
+shot type is set by the bench, so the planner's shot is what is measured.  Reported per flight:
 subject_screen_time, orbit in_frame_fraction, blocked_view_time_s, 1 kHz
 violations, minimum clearance (ground-truth signed distance along the flown
 path), measured speed on slow shots, planner solve time.
@@ -152,44 +152,50 @@ class SceneBench:
 
 
 # ---- part 1 -------------------------------------------------------------------
-def instances_of(scene, classes):
-    from acdc_drake.control.footage_metrics import object_instances
-
-    inst = object_instances(scene)
-    for c in classes:
-        hits = [i for i in inst if i[0] == c]
-        if hits:
-            return c, hits
-    return None, []
-
-
-def rooms_of(scene, types):
-    for t in types:
-        rooms = [r for r in scene.rooms if r.room_type == t or r.name == t]
-        if rooms:
-            return rooms[0]
-    return None
-
-
 def shot_flight(sb: SceneBench, shot_type: str, args) -> dict:
     from acdc_drake.control.footage_metrics import ShotTruth, TruthSubject, footage_metrics
+    from acdc_drake.director.system import direct_scan
+    from acdc_drake.errors import AcdcInputError
     from acdc_drake.planning.shots import PACE_HOLD_S, ShotPlan
     from acdc_drake.planning.tour import plan_tour
     from acdc_drake.planning.waypoint import Waypoint
 
     classes, room_types = SUBJECTS[shot_type]
     pace = PACE.get(shot_type, "normal")
+    from acdc_drake.control.footage_metrics import object_instances
+
+    inst = object_instances(sb.scene)
+    # Candidate subjects the scene has, in order of preference.  The
+    # director grounds each in its room and picks the frame, as a run does;
+    # a subject whose waypoint the director puts in another room (a
+    # perception miss, judged by the labels) is listed and the next tried,
+    # so that the planner's shot is what is measured.
     if classes:
-        cls, hits = instances_of(sb.scene, classes)
-        if cls is None:
-            return {"shot_type": shot_type, "skipped": f"the {sb.kind} has none of {classes}"}
-        text = f"a close view of the {cls.replace('_', ' ')}"
+        options = [(c, None) for c in classes if any(i[0] == c for i in inst)]
     else:
-        room = rooms_of(sb.scene, room_types)
-        if room is None:
-            return {"shot_type": shot_type, "skipped": f"the {sb.kind} has none of {room_types}"}
-        text = f"a wide view of the {room.room_type.replace('_', ' ')}"
-    p, yaw, frame = sb.retrieve_pose(text)
+        options = [(None, r) for t in room_types for r in sb.scene.rooms if r.room_type == t][:3]
+    if not options:
+        return {"shot_type": shot_type, "skipped": f"the {sb.kind} has none of {classes or room_types}"}
+    misses = []
+    for cls, room in options:
+        ask = f"Show me the {cls.replace('_', ' ')}" if cls else f"Show me the {room.room_type.replace('_', ' ')}"
+        try:
+            initial, _, directed = direct_scan(ask, sb.scan, sb.encoder, sb.scenario.director,
+                                               sb.scenario.perception.top_k, log=lambda m: None)
+        except AcdcInputError as e:  # the director does not find it in the scan
+            misses.append(f"{ask!r}: {e}")
+            continue
+        first = initial[0]
+        p = np.array([first.x, first.y, first.z])
+        at = getattr(sb.scene.room_at(p), "name", None)
+        hits = [i for i in inst if i[0] == cls and i[1] == at] if cls else []
+        if (cls and hits) or (room is not None and at == room.name):
+            break
+        misses.append(f"{ask!r}: waypoint in the {at}")
+    else:
+        return {"shot_type": shot_type, "skipped": "the director put every candidate subject's waypoint in another "
+                "room", "director_misses": misses}
+    yaw, frame, text = first.yaw, directed[0].frame_index, first.description
     wp = Waypoint(p, yaw, text, shot=ShotPlan(shot_type, pace, PACE_HOLD_S[pace]))
     t0 = time.process_time()
     plan = plan_tour([wp], sb.tmap, sb.scenario.planning)
@@ -207,7 +213,8 @@ def shot_flight(sb: SceneBench, shot_type: str, args) -> dict:
     in_shot = (s["t"] >= rec["t_start"]) & (s["t"] <= rec["t_end"])
     out = {
         "scene": sb.kind, "shot_type": shot_type, "flown_type": rec["flown_type"], "pace": pace,
-        "retrieval_text": text, "scan_frame": int(frame), "subject_truth": truth.text(),
+        "asked": ask, "waypoint_description": text, "scan_frame": int(frame), "subject_truth": truth.text(),
+        "waypoint_room_truth": at, "director_misses": misses,
         "subject_screen_time": m["shots"][0]["subject_screen_time"],
         "blocked_view_time_s": m["blocked_view_time_s"],
         "violations_1khz": float(s["violation_ratio"]), "planned_min_clearance_m": float(
@@ -366,7 +373,12 @@ def main() -> None:
         if 2 in parts:
             for item in prompts:
                 if item["scene"] == kind:
-                    result["prompts"].append(prompt_flights(sb, item, args))
+                    try:
+                        result["prompts"].append(prompt_flights(sb, item, args))
+                    except Exception as e:  # recorded with the prompt, not hidden
+                        result["prompts"].append({"id": item["id"], "scene": kind, "prompt": item["prompt"],
+                                                  "error": f"{type(e).__name__}: {e}", "beats_baselines": False})
+                        log(f"{item['id']}: {e}")
                     args.out.write_text(json.dumps(result, indent=1))
     result["summary"] = summarize(result)
     result["finished"] = time.strftime("%Y-%m-%d %H:%M:%S")
@@ -398,7 +410,7 @@ def summarize(result) -> dict:
                                       if f["flown_type"] != f["shot_type"]]
     if result["prompts"]:
         s["beats_baselines"] = {p["id"]: p["beats_baselines"] for p in result["prompts"]}
-        s["prompt_alignment"] = {p["id"]: {k: p[k].get("prompt_alignment") for k in
+        s["prompt_alignment"] = {p["id"]: {k: p.get(k, {}).get("prompt_alignment") for k in
                                            ("acdc", "baseline_tour", "baseline_unrefined")} for p in result["prompts"]}
     return s
 
