@@ -59,7 +59,7 @@ def run_scenario(name: str, args, log) -> dict:
     from acdc_drake.perception.encoder import make_encoder, set_torch_threads
     from acdc_drake.reconstruction.system import ReconstructionFrontEnd
     from acdc_drake.refinement.refiner import make_oracle, make_space, make_views, refine_pose, validate_config
-    from acdc_drake.refinement.system import waypoint_to_row
+    from acdc_drake.refinement.system import shot_type_of, waypoint_to_row
     from acdc_drake.scenario import load_scenario
     from acdc_drake.scene.camera import CameraIntrinsics, pose_from_transform
     from acdc_drake.scene.renderer import SceneRenderer
@@ -77,8 +77,11 @@ def run_scenario(name: str, args, log) -> dict:
     set_torch_threads(1)
     encoder = make_encoder(scenario.perception)
     scan = frontend.exploration_scan
+    t0 = time.perf_counter()
     initial, _, directed = direct_scan(scenario.prompt, scan, encoder, scenario.director,
-                                       scenario.perception.top_k, log=lambda m: None)
+                                       scenario.perception.top_k, log=lambda m: None,
+                                       tmap=frontend.result.traversability)
+    log(f"[part 3] {name}: direction {time.perf_counter() - t0:.0f} s, {len(initial)} waypoints")
     space = make_space(rc)
     w = rc.render_width or setup.intrinsics.width
     h = rc.render_height or setup.intrinsics.height
@@ -93,7 +96,10 @@ def run_scenario(name: str, args, log) -> dict:
             if i != d.frame_index:
                 x, y, z, yaw, _, _ = pose_from_transform(scan.X_WC[i])
                 alternatives.append(np.array([x, y, z, yaw]))
-        shot_type = getattr(wp, "shot_type", "") or rc.oracle.default_shot_type
+        # The shot list's type, as the director hands it over (its shot, or
+        # the waypoint's field); none: the oracle's default.
+        shot = getattr(d, "shot", None)
+        shot_type = getattr(shot, "shot_type", "") or shot_type_of(wp) or rc.oracle.default_shot_type
         row = waypoint_to_row(wp, rc.six_dof)
         c0 = time.process_time()
         res = refine_pose(row, wp.description, views, oracle, rc, frontend.result.traversability,

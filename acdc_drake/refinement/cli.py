@@ -29,6 +29,8 @@ def register(subparsers) -> None:
     )
     p.add_argument("--target_pose", default=None, help="reference_view oracle: target pose x,y,z,yaw_deg")
     p.add_argument("--iterations", type=int, default=None, help="comparisons (default: refinement.iterations)")
+    p.add_argument("--shot_type", default="", help="description oracle: shot type for the cinematic priors "
+                   "(e.g. establishing, close, top_down; default: refinement.oracle.default_shot_type)")
     p.add_argument("--name", default="waypoint", help="name used in output file names")
     p.set_defaults(handler=cmd_refine)
 
@@ -100,7 +102,8 @@ def cmd_refine(args) -> int:
         embedder = make_reference_embedder(config.oracle, num_threads=scenario.perception.num_threads or None)
         reference = views.render(np.array([tx, ty, tz, math.radians(tyaw)])).color
     oracle = make_oracle(config, encoder=encoder, reference_image=reference, embedder=embedder)
-    result = refine_pose(initial, args.description, views, oracle, config, setup.tmap, label=args.name)
+    result = refine_pose(initial, args.description, views, oracle, config, setup.tmap, label=args.name,
+                         shot_type=args.shot_type)
 
     r = result.refined
     summary = {
@@ -109,7 +112,10 @@ def cmd_refine(args) -> int:
         "oracle": config.oracle.kind,
         "initial_pose": {"x": x, "y": y, "z": z, "yaw_deg": yaw_deg},
         "refined_pose": {"x": r[0], "y": r[1], "z": r[2], "yaw_deg": math.degrees(r[3])},
+        "shot_type": args.shot_type or config.oracle.default_shot_type,
         "comparisons": len(result.trace.duels),
+        "stop_reason": result.trace.stop_reason,
+        "wall_s": result.wall_s,
         "challenger_wins": int(sum(d.challenger_won for d in result.trace.duels)),
         "incumbents": [p.tolist() for p in result.trace.incumbents],
     }

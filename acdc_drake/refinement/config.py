@@ -135,20 +135,29 @@ class OracleConfig:
 
 @dataclass
 class LocalSearchConfig:
-    """The local end game (our addition to Algorithm 1; refinement/dts.py).
+    """The local end game (our addition to Algorithm 1, off by default;
+    refinement/dts.py).
 
-    Every `every`-th iteration the challenger is drawn near the incumbent
-    instead of over the whole trust region, at `scales` times a step that
-    adapts like TuRBO's trust region: doubled after `wins_to_grow` local wins
-    in a row, halved after `losses_to_shrink` local losses in a row, within
-    [min, max].  The global trust region itself stays fixed, so a start that
-    still faces away keeps its wide draw."""
+    Some iterations draw the challenger near the incumbent instead of over
+    the whole trust region, at `scales` times a step that adapts like
+    TuRBO's trust region: doubled after `wins_to_grow` local wins in a row,
+    halved after `losses_to_shrink` local losses in a row, within [min,
+    max].  The global trust region itself stays fixed, so a start that
+    still faces away keeps its wide draw.
+
+    Off by default: in bench_refinement part 1 (lose_shift, every 2) it
+    reaches cos 0.95 within 9-20 iterations from the easier starts, but
+    from starts facing 100-180 deg away the local steps climb a view that
+    resembles the target from 0.5-1.7 m off it, and fewer runs reach 0.95
+    than with the global draw alone (analysis/bench_refinement_variants/,
+    local_*.json)."""
 
     # Which iterations are local: "lose_shift" (keep the kind of draw that
     # just won, switch after a lost duel) or "every" (every `every`-th).
     schedule: str = "lose_shift"
-    # 0 turns the local iterations off (Algorithm 1's candidate rule).
-    every: int = 2
+    # 0 turns the local iterations off (Algorithm 1's candidate rule); 2
+    # with "lose_shift" is the setting measured.
+    every: int = 0
     candidates: int = 64
     # Initial step: the size of the basin where the reference-view
     # similarity stays above 0.95 (about 0.25 m and 5 deg around T* in
@@ -179,7 +188,11 @@ class RefinementConfig:
     iterations: int = 100
     # Stop once the incumbent has survived this many duels in a row
     # (0: always run all iterations).  The trace records why it stopped.
-    stop_after_unchanged: int = 20
+    # The global draw's last step from cos 0.9 to 0.95 in bench_refinement
+    # part 1 has streaks of up to 28 lost duels: replayed on the committed
+    # runs' similarity curves, 20 would have cut 3 of the 7 seed-0 runs
+    # short of 0.95, 25 one and 30 none.
+    stop_after_unchanged: int = 30
     # Duel the retrieval's other candidates for the waypoint (when the
     # director passes them) against the retrieved pose first, one
     # comparison each, and refine the winner.
@@ -240,8 +253,8 @@ class RefinementConfig:
     render_height: int = 224
     # Views are rendered at this multiple of that size and averaged down
     # (anti-aliasing; see RendererViews).  A render costs about in
-    # proportion to its pixels (576 x 448: 0.24 s, 288 x 224: 0.08 s on one
-    # loaded core).
+    # proportion to its pixels (640 x 480: 0.26 s, 576 x 448: 0.24 s,
+    # 288 x 224: 0.08 s on one loaded core).
     render_supersample: int = 2
     seed: int = 0
     # Show a progress bar per waypoint on stderr.

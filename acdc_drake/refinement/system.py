@@ -10,6 +10,7 @@ on stderr.
 
 from __future__ import annotations
 
+import re
 import sys
 from dataclasses import dataclass, field
 
@@ -84,6 +85,18 @@ def row_to_waypoint(row: np.ndarray, source: InitialWaypoint, six_dof: bool, res
     )
 
 
+_NAMED_SHOT = re.compile(r"^wp\d+_(?P<shot>[a-z_]+?)_frame\d+$")
+
+
+def shot_type_of(wp: InitialWaypoint) -> str:
+    """The waypoint's shot type: its field, else the one the director puts
+    in its name ("wp3_close_frame120"; "view" means none), else ""."""
+    if wp.shot_type:
+        return wp.shot_type
+    m = _NAMED_SHOT.match(wp.name or "")
+    return "" if m is None or m["shot"] == "view" else m["shot"]
+
+
 def refine_waypoints(
     waypoints: list[InitialWaypoint], views, oracle, config: RefinementConfig, tmap=None
 ) -> list[RefinedWaypoint]:
@@ -99,7 +112,7 @@ def refine_waypoints(
         alternatives = [waypoint_to_row(InitialWaypoint(wp.description, *a[:4]), config.six_dof)
                         for a in (wp.alternatives or [])]
         result = refine_pose(row, wp.description, views, oracle, config, tmap, rng, label=label,
-                             alternatives=alternatives, shot_type=wp.shot_type)
+                             alternatives=alternatives, shot_type=shot_type_of(wp))
         out.append(row_to_waypoint(result.refined, wp, config.six_dof, result))
         if config.progress:
             print(f"[refinement] {label}: {out[-1].challenger_wins}/{out[-1].comparisons} challengers kept, stopped: "

@@ -42,7 +42,9 @@ class NeverOracle:
 
 
 def config(**kw):
+    """The defaults with the local end game on (lose-shift, as measured)."""
     c = RefinementConfig(iterations=60, progress=False)
+    c.local.every = 2
     for k, v in kw.items():
         setattr(c, k, v)
     return c
@@ -188,6 +190,7 @@ def test_alternatives_are_dueled_first_and_the_better_one_is_refined(box_map):
 
 
 def test_make_local_step_follows_the_config():
+    assert make_local_step(RefinementConfig()) is None  # off by default
     assert make_local_step(config(algorithm="algorithm1")) is None
     c = config()
     c.local.every = 0

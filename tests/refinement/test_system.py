@@ -72,3 +72,13 @@ def test_waypoint_in_collision_is_reported(box_map):
     diagram.get_input_port(0).FixValue(context, [InitialWaypoint("the window", 2.0, 2.0, 1.0, 0.0, name="window")])
     with pytest.raises(AcdcInputError, match="window initial pose .* in collision"):
         diagram.get_output_port(0).Eval(context)
+
+
+def test_shot_type_from_the_field_or_the_directors_name():
+    from acdc_drake.refinement.system import InitialWaypoint, shot_type_of
+
+    assert shot_type_of(InitialWaypoint("d", 0, 0, 1, 0, name="wp3_close_frame120")) == "close"
+    assert shot_type_of(InitialWaypoint("d", 0, 0, 1, 0, name="wp0_top_down_frame7")) == "top_down"
+    assert shot_type_of(InitialWaypoint("d", 0, 0, 1, 0, name="wp1_view_frame7")) == ""
+    assert shot_type_of(InitialWaypoint("d", 0, 0, 1, 0, name="kitchen")) == ""
+    assert shot_type_of(InitialWaypoint("d", 0, 0, 1, 0, name="wp3_close_frame1", shot_type="establishing")) == "establishing"
