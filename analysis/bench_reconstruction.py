@@ -1,4 +1,4 @@
-"""Benchmark of the reconstruction front end (issue 3).
+"""Benchmark of the reconstruction front end.
 
 For the ICL-NUIM living room (real images, ../shared/data/icl_livingroom)
 and a simulated scan of `cottage`, runs SfM + pose-graph fusion + map
@@ -9,6 +9,12 @@ cottage scan itself is cached) and writes
 
 plus diagnostics, to --out as JSON, and the top-down figures to
 analysis/figures/reconstruction/.
+
+The `doorways` section takes the scans of the three scenes at their
+default seed and at one held-out seed (fused trajectories from the cache)
+and measures every cased doorway of each scene in the fused map against
+its true geometry: free width at flight height and passability at the
+planner's clearance, with the map's IoU and occupied recall.
 
     .venv/bin/python analysis/bench_reconstruction.py --out bench_reconstruction.json
 """
@@ -58,6 +64,15 @@ TARGETS = {
     "icl_livingroom": {"registered_fraction": 0.95, "ate_rmse_m": 0.015, "seconds": 120.0},
     "cottage": {"registered_fraction": 0.95, "ate_rmse_m": 0.05, "map_iou": 0.85},
 }
+# The doorways section: every scene's default seed and one held-out seed.
+DOORWAY_SCANS = [("cottage", 0), ("restaurant", 0), ("luxury", 0), ("cottage", 1000), ("restaurant", 1000),
+                 ("luxury", 1000)]
+DOORWAY_TARGETS = {"doorways_passable_fraction": 1.0, "median_free_width_error_m": 0.05, "map_iou": 0.85,
+                   "occupied_recall_walls": 0.95, "occupied_recall_furniture": 0.95}
+# Obstacle classes of the occupied-recall figures: the building's walls
+# (with door casings and windows) and its furniture (everything else but
+# floors and ceilings).
+WALL_CLASSES = {"wall", "door", "doorway", "window"}
 
 
 def _passes(name: str, row: dict) -> dict:
@@ -204,10 +219,109 @@ def bench_cottage(config: ReconstructionConfig) -> dict:
     return row
 
 
+def bench_doorways(config: ReconstructionConfig, scans) -> dict:
+    """Per scan (cached scan and fused trajectory; the maps are fused again
+    whenever the map settings or the fusion change): every cased doorway
+    of the scene against its true geometry, the map's IoU and occupied
+    recall, the trajectory's ATE and the front end's connectivity check."""
+    import math
+
+    from scipy import ndimage
+
+    from acdc_drake.reconstruction.doorways import FLIGHT_BAND_M, band_free_width, passable, scene_doorways, walked_through
+    from acdc_drake.reconstruction.pipeline import GridSpec, reconstruct
+    from acdc_drake.reconstruction.scan import load_or_simulate_scan
+    from acdc_drake.reconstruction.system import check_connectivity, planner_graph_clearance
+    from acdc_drake.planning.config import PlannerConfig
+    from acdc_drake.scene import load_scene
+    from acdc_drake.scene.traversability import load_or_compute_traversability, rasterise
+
+    margin = PlannerConfig().safety_margin_m
+    out = {
+        "load_average_at_start": os.getloadavg(),
+        "definitions": {
+            "free_width_m": "median over the voxel layers with centres "
+            f"{FLIGHT_BAND_M[0]}-{FLIGHT_BAND_M[1]} m above the floor of the distance between the first occupied "
+            "voxel centres on either side of the opening's middle, along the opening, on the narrowest voxel row "
+            "across the casing (reconstruction/doorways.py)",
+            "passable": "the voxels with at least the planner's A* clearance (safety_margin_m + sqrt(3) x voxel) "
+            "connect the two sides of the doorway within 1 m of it",
+            "walked_through": "the scan's true camera path crosses the opening",
+            "doorways_passable_fraction": "passable doorways among those walked through",
+            "median_free_width_error_m": "median |free width - true width| over the doorways walked through",
+            "occupied_recall": "fraction of the reference map's occupied voxels of walls (wall, door casing, "
+            "window) or furniture (every other obstacle but floors and ceilings) that touch its free space and "
+            "that the fused map also calls occupied",
+            "doorways": "the scene's cased openings between two rooms (doors, doorways); plain wall gaps and the "
+            "closed front door are not listed",
+        },
+        "scans": {},
+    }
+    for name, seed in scans:
+        scene = load_scene(name, seed)
+        gt = load_or_compute_traversability(scene, config.map.voxel_size_m)
+        seq = load_or_simulate_scan(scene, gt, config.scan, config.odometry)
+        t0 = time.perf_counter()
+        result = reconstruct(seq, config, grid=GridSpec(origin=[float(v) for v in gt.origin], shape=[int(v) for v in gt.shape]))
+        tmap = result.traversability
+        clearance = planner_graph_clearance(margin, tmap.resolution)
+        regions = check_connectivity(result, clearance, room_of=lambda p: getattr(scene.room_at(p), "name", None))
+        true_path = seq.reference_T_WC[:, :3, 3]
+        doors = []
+        for d in scene_doorways(scene):
+            w = band_free_width(tmap, d)
+            doors.append({
+                "name": d.name, "rooms": list(d.rooms), "true_width_m": round(d.width, 4), "free_width_m": round(w, 4),
+                "error_m": round(w - d.width, 4), "passable": passable(tmap, d, clearance),
+                "walked_through": walked_through(d, true_path),
+                "reference_map_free_width_m": round(band_free_width(gt, d), 4),
+                "reference_map_passable": passable(gt, d, clearance),
+            })
+        walked = [d for d in doors if d["walked_through"]]
+        touches_free = ndimage.binary_dilation(gt.free, structure=np.ones((3, 3, 3)))
+        recall = {}
+        for group, pick in (("walls", lambda o: o.object_class in WALL_CLASSES),
+                            ("furniture", lambda o: o.object_class not in WALL_CLASSES | {"floor", "ceiling"})):
+            ref = rasterise([o for o in scene.obstacles() if pick(o)], gt.origin, gt.shape, gt.resolution) & touches_free
+            recall[group] = float(tmap.occupied[ref].mean())
+        row = {
+            "scene": name, "seed": seed,
+            "ate_rmse_m": ate_rmse(result.T_WC[:, :3, 3], true_path),
+            "registered_fraction": result.registered_fraction,
+            "map_iou": map_iou(tmap, gt),
+            "occupied_recall_walls": recall["walls"],
+            "occupied_recall_furniture": recall["furniture"],
+            "doorways_walked_through": len(walked),
+            "doorways_passable_fraction": float(np.mean([d["passable"] for d in walked])) if walked else None,
+            "median_free_width_error_m": float(np.median([abs(d["error_m"]) for d in walked])) if walked else None,
+            "planner_clearance_m": clearance,
+            "unreachable_visited_rooms": [r.as_dict() for r in regions],
+            "map_seconds": result.stats.get("map_seconds"),
+            "seconds": time.perf_counter() - t0,
+            "doorways": doors,
+        }
+        row["passes"] = {
+            k: (row[k] is not None and (row[k] <= t if k == "median_free_width_error_m" else row[k] >= t))
+            for k, t in DOORWAY_TARGETS.items()
+        }
+        out["scans"][f"{name}_{seed}"] = row
+        print(json.dumps({f"{name}_{seed}": {k: v for k, v in row.items() if k != "doorways"}}, indent=1, default=float),
+              flush=True)
+        for d in doors:
+            print(f"  {d['name']:28s} {'/'.join(d['rooms']):32s} true {d['true_width_m']:.3f} free {d['free_width_m']:.3f} "
+                  f"passable {d['passable']} walked {d['walked_through']}", flush=True)
+    rows = list(out["scans"].values())
+    out["all_pass"] = all(all(r["passes"].values()) for r in rows)
+    return out
+
+
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--out", required=True, help="JSON file to write")
-    parser.add_argument("--only", choices=["icl_livingroom", "cottage"], help="run one case")
+    parser.add_argument("--only", choices=["icl_livingroom", "cottage", "doorways"],
+                        help="run one case; the other sections of an existing --out file are kept")
+    parser.add_argument("--scans", help="doorways section: comma-separated scene:seed list (default: "
+                        + ",".join(f"{n}:{s}" for n, s in DOORWAY_SCANS) + ")")
     parser.add_argument("--icl-max-stride", type=int, default=4, help="most frames between SfM keyframes (ICL)")
     parser.add_argument("--icl-key-translation", type=float, default=0.04, help="keyframe translation (m, ICL)")
     parser.add_argument("--icl-key-rotation", type=float, default=4.0, help="keyframe rotation (deg, ICL)")
@@ -229,8 +343,19 @@ def main() -> int:
         config = ReconstructionConfig()  # defaults: the simulated-scan keyframes
         out["cottage"] = bench_cottage(config)
         print(json.dumps({"cottage": out["cottage"]}, indent=1, default=float), flush=True)
-    Path(args.out).parent.mkdir(parents=True, exist_ok=True)
-    Path(args.out).write_text(json.dumps(out, indent=1, default=float))
+    if args.only in (None, "doorways"):
+        scans = DOORWAY_SCANS
+        if args.scans:
+            scans = [(item.split(":")[0], int(item.split(":")[1])) for item in args.scans.split(",")]
+        out["doorways"] = bench_doorways(ReconstructionConfig(), scans)
+        print(json.dumps({"doorways_all_pass": out["doorways"]["all_pass"]}), flush=True)
+    path = Path(args.out)
+    if args.only and path.exists():
+        previous = json.loads(path.read_text())
+        previous.update({k: v for k, v in out.items() if k == args.only})
+        out = previous
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(json.dumps(out, indent=1, default=float))
     return 0
 
 

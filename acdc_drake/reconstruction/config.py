@@ -279,18 +279,32 @@ class MapConfig:
     # moved through them).
     trajectory_free_radius_m: float = 0.2
     # A depth point occupies the voxel it falls in only when it lies within
-    # this many voxel edges of the voxel's centre: 0.5 is the reference
-    # map's rule (an obstacle within half a voxel of the centre), which
-    # keeps doorways their true width; sqrt(3)/2 = 0.87 counts the whole
-    # cube and narrows every opening by up to a voxel on each side.
-    surface_hit_radius_voxels: float = 0.5
+    # this many voxel edges of the voxel's centre.  0.87 (more than
+    # sqrt(3)/2) counts the whole cube; 0.5 would be the reference map's own
+    # rule (an obstacle within half a voxel of the centre) and keeps
+    # doorways their width with exact poses, but with the fused poses'
+    # few-centimetre error it loses thin furniture (bench_reconstruction's
+    # doorways section: occupied recall below its 0.95 target).
+    surface_hit_radius_voxels: float = 0.87
     # A voxel is occupied when it holds at least this many such points.
     min_surface_hits: int = 2
-    # ... unless at least this many times as many views saw through its
-    # centre as put a point near it (free observations overrule a few
-    # noisy hits, e.g. a jamb's points moved into the opening by pose
-    # error); 0 disables.
-    free_to_hit_ratio: float = 0.0
+    # ... unless at least this many times as many views saw clearly through
+    # its centre as put a point in it: free observations overrule a few
+    # noisy hits, such as a door jamb's points that pose error moved a few
+    # centimetres into the opening, which would narrow a 1 m doorway by a
+    # voxel per side and close it to the planner.  0 disables.
+    free_to_hit_ratio: float = 2.0
+    # A view sees clearly through a voxel's centre when the surface it
+    # measures lies at least this far (m) behind the centre: a ray that
+    # grazes a surface voxel rarely goes on that far, a ray through a
+    # doorway does.
+    free_overrule_margin_m: float = 0.3
+    # Free observations overrule hits only within this horizontal distance
+    # (m) of the scanner's path, where a person walked and so passed the
+    # doorways (a path through a 1 m door's middle passes its jambs at about
+    # 0.5 m); elsewhere, thin furniture that rays graze keeps its voxels.
+    # 0: everywhere.
+    free_overrule_path_radius_m: float = 0.6
     # TSDF mesh for rendering: voxel size (m) and truncation (m).
     tsdf_voxel_m: float = 0.03
     tsdf_truncation_m: float = 0.12

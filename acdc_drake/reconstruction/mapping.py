@@ -1,21 +1,19 @@
 """Maps from fused poses and depth: a voxel traversability map and a
 coloured TSDF mesh.
 
-Traversability by voxel fusion, with the reference rasteriser's own rule
-(a voxel is occupied when an obstacle lies within half a voxel of its
-centre, `scene.traversability`): a depth point occupies a voxel only when it
-lies within `surface_hit_radius_voxels` of the voxel's centre, not anywhere
-in its cube, so a surface that grazes a corner (up to sqrt(3)/2 voxel away)
-does not shrink a doorway by a voxel on each side.  A voxel is *free* when
-some depth image saw through it (its centre projects onto a valid depth
-reading that lies more than `free_margin_m` behind it) and it is not a
-surface voxel; a voxel with a few stray hits that many more views saw
-through is free too (`free_to_hit_ratio`: pose error moves a jamb's points
-a few centimetres into the opening).  Every other voxel (surface, solid
-interior, never observed) is occupied, the conservative choice for a flying
-vehicle.  The space the scanner itself moved through is carved free.  The
-grid can be given (to compare with a ground-truth map cell by cell) or is
-fitted to the observed points.
+Traversability by voxel fusion: a voxel is *free* when some depth image saw
+through it (its centre projects onto a valid depth reading that lies more
+than `free_margin_m` behind it) and it is not a surface voxel.  A surface
+voxel holds at least `min_surface_hits` depth points (within
+`surface_hit_radius_voxels` of its centre), unless, near the path the
+scanner walked, at least `free_to_hit_ratio` times as many views saw
+clearly through its centre (the surface `free_overrule_margin_m` or more
+behind it) as put a point in it: free observations overrule a few noisy
+hits, such as a door jamb's points that pose error moved into the opening.
+Every other voxel (surface, solid interior, never observed) is occupied,
+the conservative choice for a flying vehicle.  The space the scanner itself
+moved through is carved free.  The grid can be given (to compare with a
+ground-truth map cell by cell) or is fitted to the observed points.
 """
 
 from __future__ import annotations
@@ -94,6 +92,9 @@ def fuse_depth_views(
     hits = np.zeros(shape, dtype=np.int32)  # depth points near the voxel centre
     hit_views = np.zeros(shape, dtype=np.int32)  # views with such a point
     free_count = np.zeros(shape, dtype=np.int32)  # views that saw through the centre
+    # ... with the surface at least `free_overrule_margin_m` behind it: a
+    # ray that grazes a surface voxel's centre rarely goes on that far.
+    clear_count = np.zeros(shape, dtype=np.int32)
     hit_radius = config.surface_hit_radius_voxels
     for depth, K, T in views:
         H, W = depth.shape
@@ -127,10 +128,17 @@ def fuse_depth_views(
         seen_through = np.isfinite(measured) & (measured > 0) & (z[sel] < measured - config.free_margin_m)
         seen = idx[sel[seen_through]]
         free_count[seen[:, 0], seen[:, 1], seen[:, 2]] += 1
+        if config.free_to_hit_ratio > 0:
+            clear = idx[sel[seen_through & (z[sel] < measured - config.free_overrule_margin_m)]]
+            clear_count[clear[:, 0], clear[:, 1], clear[:, 2]] += 1
     surface = hits >= config.min_surface_hits
     if config.free_to_hit_ratio > 0:
-        # Free observations overrule a few noisy hits.
-        surface &= free_count < config.free_to_hit_ratio * hit_views
+        # Free observations overrule a few noisy hits, near the path the
+        # scanner walked (where doorways are passed through).
+        overruled = clear_count >= config.free_to_hit_ratio * hit_views
+        if config.free_overrule_path_radius_m > 0:
+            overruled &= _near_path_columns(path_points, origin, res, shape, config.free_overrule_path_radius_m)
+        surface &= ~overruled
     free = (free_count >= config.min_free_observations) & ~surface
     # The space the scanner itself moved through is free.
     if config.trajectory_free_radius_m > 0:
@@ -147,6 +155,19 @@ def fuse_depth_views(
     occupied[:, :, [0, -1]] = True
     distance = ndimage.distance_transform_edt(~occupied).astype(np.float32) * res
     return TraversabilityMap(origin=origin, resolution=float(res), occupied=occupied, distance_m=distance)
+
+
+def _near_path_columns(path_points, origin, res, shape, radius) -> np.ndarray:
+    """Bool grid: voxels whose column lies within `radius` (horizontal) of
+    a path point."""
+    cols = np.zeros(shape[:2], dtype=bool)
+    ij = np.floor((np.asarray(path_points)[:, :2] - origin[:2]) / res).astype(int)
+    ok = np.all((ij >= 0) & (ij < np.array(shape[:2])), axis=1)
+    cols[tuple(ij[ok].T)] = True
+    r = int(np.ceil(radius / res))
+    disc = np.linalg.norm(np.mgrid[-r : r + 1, -r : r + 1], axis=0) * res <= radius
+    cols = ndimage.binary_dilation(cols, structure=disc)
+    return np.broadcast_to(cols[:, :, None], shape)
 
 
 def _frustum_block(depth, K, T, max_depth, origin, res, shape):
