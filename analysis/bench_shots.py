@@ -101,10 +101,43 @@ class SceneBench:
         self.tmap = self.frontend.result.traversability
         self.judge = SceneRenderer(self.setup.scene, CameraIntrinsics(*EVAL_SIZE, self.setup.intrinsics.fov_x_deg))
         self._retriever = None
+        self._directed = {}
+        self.subject_prompt = ""
 
     @property
     def scene(self):
         return self.setup.scene
+
+    def direct(self, prompt: str):
+        """The director's (initial waypoints, directed waypoints) for a
+        prompt, once per prompt (each call embeds and describes the scan)."""
+        from acdc_drake.director.system import direct_scan
+
+        if prompt not in self._directed:
+            t0 = time.perf_counter()
+            initial, _, directed = direct_scan(prompt, self.scan, self.encoder, self.scenario.director,
+                                               self.scenario.perception.top_k, log=lambda m: None, tmap=self.tmap)
+            self._directed[prompt] = (initial, directed)
+            log(f"{self.kind}: direction of {prompt[:50]!r} {time.perf_counter() - t0:.0f} s")
+        return self._directed[prompt]
+
+    def subject_waypoints(self):
+        """One director call for every shot type's subject candidates the
+        scene has: 'Show me the living room, the fridge, ...'."""
+        from acdc_drake.control.footage_metrics import object_instances
+
+        have = {i[0] for i in object_instances(self.scene)}
+        names = []
+        for classes, room_types in SUBJECTS.values():
+            for c in classes or []:
+                if c in have and c not in names:
+                    names.append(c)
+            for t in room_types or []:
+                if any(r.room_type == t for r in self.scene.rooms) and t not in names:
+                    names.append(t)
+        prompt = "Show me " + ", ".join(f"the {n.replace('_', ' ')}" for n in names) + "."
+        self.subject_prompt = prompt
+        return self.direct(prompt)
 
     def retriever(self):
         from acdc_drake.perception.retrieval import FrameRetriever
@@ -154,8 +187,6 @@ class SceneBench:
 # ---- part 1 -------------------------------------------------------------------
 def shot_flight(sb: SceneBench, shot_type: str, args) -> dict:
     from acdc_drake.control.footage_metrics import ShotTruth, TruthSubject, footage_metrics
-    from acdc_drake.director.system import direct_scan
-    from acdc_drake.errors import AcdcInputError
     from acdc_drake.planning.shots import PACE_HOLD_S, ShotPlan
     from acdc_drake.planning.tour import plan_tour
     from acdc_drake.planning.waypoint import Waypoint
@@ -177,25 +208,25 @@ def shot_flight(sb: SceneBench, shot_type: str, args) -> dict:
     if not options:
         return {"shot_type": shot_type, "skipped": f"the {sb.kind} has none of {classes or room_types}"}
     misses = []
+    first = d = None
     for cls, room in options:
-        ask = f"Show me the {cls.replace('_', ' ')}" if cls else f"Show me the {room.room_type.replace('_', ' ')}"
-        try:
-            initial, _, directed = direct_scan(ask, sb.scan, sb.encoder, sb.scenario.director,
-                                               sb.scenario.perception.top_k, log=lambda m: None)
-        except AcdcInputError as e:  # the director does not find it in the scan
-            misses.append(f"{ask!r}: {e}")
+        words = (cls or room.room_type).replace("_", " ")
+        pick = [(w, dd) for w, dd in zip(*sb.subject_waypoints()) if words in w.description]
+        if not pick:
+            misses.append(f"{words!r}: no waypoint of the director's subject tour describes it")
             continue
-        first = initial[0]
+        first, d = pick[0]
         p = np.array([first.x, first.y, first.z])
         at = getattr(sb.scene.room_at(p), "name", None)
         hits = [i for i in inst if i[0] == cls and i[1] == at] if cls else []
         if (cls and hits) or (room is not None and at == room.name):
+            ask = f"the {words}"
             break
-        misses.append(f"{ask!r}: waypoint in the {at}")
+        misses.append(f"{words!r}: waypoint in the {at}")
     else:
-        return {"shot_type": shot_type, "skipped": "the director put every candidate subject's waypoint in another "
-                "room", "director_misses": misses}
-    yaw, frame, text = first.yaw, directed[0].frame_index, first.description
+        return {"scene": sb.kind, "shot_type": shot_type, "skipped": "no director waypoint in the subject's room",
+                "director_misses": misses}
+    yaw, frame, text = first.yaw, d.frame_index, first.description
     wp = Waypoint(p, yaw, text, shot=ShotPlan(shot_type, pace, PACE_HOLD_S[pace]))
     t0 = time.process_time()
     plan = plan_tour([wp], sb.tmap, sb.scenario.planning)
@@ -213,7 +244,7 @@ def shot_flight(sb: SceneBench, shot_type: str, args) -> dict:
     in_shot = (s["t"] >= rec["t_start"]) & (s["t"] <= rec["t_end"])
     out = {
         "scene": sb.kind, "shot_type": shot_type, "flown_type": rec["flown_type"], "pace": pace,
-        "asked": ask, "waypoint_description": text, "scan_frame": int(frame), "subject_truth": truth.text(),
+        "asked": ask, "director_prompt": sb.subject_prompt, "waypoint_description": text, "scan_frame": int(frame), "subject_truth": truth.text(),
         "waypoint_room_truth": at, "director_misses": misses,
         "subject_screen_time": m["shots"][0]["subject_screen_time"],
         "blocked_view_time_s": m["blocked_view_time_s"],
@@ -283,7 +314,6 @@ def plan_waypoints(sb: SceneBench, waypoints, shots: bool):
 
 def prompt_flights(sb: SceneBench, item, args) -> dict:
     from acdc_drake.control.footage_metrics import footage_metrics, truth_subject_of_shot, ShotTruth
-    from acdc_drake.director.system import direct_scan
     from acdc_drake.refinement.refiner import make_oracle, make_space, make_views
     from acdc_drake.refinement.system import refine_waypoints
 
@@ -291,8 +321,7 @@ def prompt_flights(sb: SceneBench, item, args) -> dict:
     expect = item.get("expect", {})
     asked = rooms_of_types(sb.scene, expect.get("include"))
     excluded = rooms_of_types(sb.scene, expect.get("exclude"))
-    quiet = lambda m: None  # noqa: E731
-    initial, _, _ = direct_scan(item["prompt"], sb.scan, sb.encoder, sc.director, sc.perception.top_k, log=quiet)
+    initial, directed = sb.direct(item["prompt"])
     rc = sc.refinement
     if args.iterations:
         rc.iterations = args.iterations
@@ -302,7 +331,12 @@ def prompt_flights(sb: SceneBench, item, args) -> dict:
     t0 = time.perf_counter()
     refined = refine_waypoints(initial, views, make_oracle(rc, encoder=sb.encoder), rc, sb.tmap)
     refine_s = time.perf_counter() - t0
-    tour, _, _ = direct_scan(TOUR_PROMPT, sb.scan, sb.encoder, sc.director, sc.perception.top_k, log=quiet)
+    # The director's shots ride on the refined waypoints to the planner.
+    for w, d in zip(refined, directed):
+        shot = getattr(d, "shot", None)
+        if shot is not None:
+            w.shot_type, w.pace, w.hold_s = shot.shot_type, shot.pace, float(shot.hold_s)
+    tour, _ = sb.direct(TOUR_PROMPT)
     out = {"id": item["id"], "scene": sb.kind, "prompt": item["prompt"], "asked_rooms": asked,
            "excluded_rooms": excluded, "refinement_iterations": rc.iterations, "refinement_s": refine_s}
     for name, wps, shots in (("acdc", refined, True), ("baseline_tour", tour, False),
