@@ -86,6 +86,10 @@ class PlannerWaypoints(LeafSystem):
     the waypoint before it (two descriptions of one shot: the planner needs
     two voxels between consecutive waypoints)."""
 
+    # The director's shots, one per refined waypoint in order (a callable
+    # returning them, or None: each waypoint's own shot type, if any).
+    shot_source = None
+
     def __init__(self, tmap=None, clearance_m: float = 0.0, room_of=None):
         super().__init__()
         from acdc_drake.planning.waypoint import Waypoint
@@ -126,12 +130,16 @@ class PlannerWaypoints(LeafSystem):
                 )
         if self._tmap is not None and len(keep) > 1:
             keep = self._drop_repeated_spots(refined, keep, 2.0 * self._tmap.resolution)
-        from acdc_drake.planning.shots import shot_from_refined
+        from acdc_drake.planning.shots import shot_from_director, shot_from_refined
 
+        shots = list(self.shot_source()) if self.shot_source is not None else []
+        if len(shots) != len(refined):
+            shots = [None] * len(refined)  # not one per waypoint: use the waypoints' own
         output.set_value([
             self._Waypoint(np.array([refined[k].x, refined[k].y, refined[k].z]), float(refined[k].yaw),
                            refined[k].description, extra={"pitch": float(getattr(refined[k], "pitch", 0.0))},
-                           shot=shot_from_refined(refined[k]))
+                           shot=shot_from_director(shots[k], refined[k].description) if shots[k] is not None
+                           else shot_from_refined(refined[k]))
             for k in keep
         ])
 
@@ -271,6 +279,7 @@ def run_mission(scenario, setup, out_dir: Path, meshcat=None) -> MissionResult:
     to_planner = builder.AddNamedSystem("planner_waypoints", PlannerWaypoints(
         tmap, astar_clearance, room_of=lambda p: getattr(setup.scene.room_at(p), "name", None)))
     builder.Connect(refiner.GetOutputPort("refined_waypoints"), to_planner.get_input_port())
+    to_planner.shot_source = lambda: [getattr(d, "shot", None) for d in (director.directed or [])]
     planner = builder.AddNamedSystem("trajectory_planner", TrajectoryPlanner(tmap, planning_with_asked_length(
         scenario.planning, scenario.prompt)))
     builder.Connect(to_planner.get_output_port(), planner.GetInputPort("waypoints"))
