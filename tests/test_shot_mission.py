@@ -28,3 +28,24 @@ def test_refined_waypoint_shot():
     wp.pace, wp.hold_s = "slow", 4.0
     shot = shot_from_refined(wp)
     assert (shot.pace, shot.hold_s) == ("slow", 4.0)
+
+
+def test_planner_waypoints_carry_the_directors_shots():
+    from types import SimpleNamespace
+
+    from acdc_drake.mission import PlannerWaypoints
+    from acdc_drake.refinement.system import InitialWaypoint
+
+    refined = [InitialWaypoint("a wide view of the kitchen", 1.0, 1.0, 1.4, 0.0),
+               InitialWaypoint("a close view of the sofa", 3.0, 1.0, 1.4, 1.0)]
+    system = PlannerWaypoints()
+    system.shot_source = lambda: [None, SimpleNamespace(shot_type="orbit", pace="slow", hold_s=2.0)]
+    ctx = system.CreateDefaultContext()
+    system.get_input_port().FixValue(ctx, refined)
+    wps = system.get_output_port().Eval(ctx)
+    assert wps[0].shot is None
+    assert (wps[1].shot.shot_type, wps[1].shot.pace, wps[1].shot.hold_s) == ("orbit", "slow", 2.0)
+    system.shot_source = lambda: [None]  # not one per waypoint: ignored
+    ctx = system.CreateDefaultContext()
+    system.get_input_port().FixValue(ctx, refined)
+    assert all(w.shot is None for w in system.get_output_port().Eval(ctx))
