@@ -146,9 +146,14 @@ class Grounder:
         listed = [r for r in self.env.rooms if obj in r.objects]
         sim, where = self.env.object_evidence.get(obj, (0.0, []))
         found = listed + [r for r in (self.env.room(n) for n in where) if r is not None and r not in listed]
-        if plural and found:
-            found += [r for r in self.env.rooms if r not in found and usually_in(obj, r.kind)
-                      and "*" not in object_kind(obj).rooms]
+        if found and "*" not in object_kind(obj).rooms:
+            # Seen somewhere: the rooms where such things usually are hold
+            # it too (the frames that see a dining table best may be taken
+            # from the doorway of the dining room).
+            found += [r for r in self.env.rooms if r not in found and usually_in(obj, r.kind)]
+            if not plural:
+                usual = [r for r in found if usually_in(obj, r.kind)]
+                found = usual or found
         return sorted(found, key=lambda r: (not usually_in(obj, r.kind), r not in listed))
 
     # ---- the shot list -----------------------------------------------------------
@@ -204,7 +209,8 @@ class Grounder:
                         continue
                 elif with_obj:
                     # The room named just before it in the sentence, if it has one.
-                    near = [r for r in with_obj if previous_room is not None and r.name == previous_room.name]
+                    near = [r for r in with_obj if previous_room is not None and r.name == previous_room.name
+                            and usually_in(m.canonical, r.kind)]
                     rooms = with_obj if (m.plural or m.negated) else (near or with_obj)[:1]
                     obj = m.canonical
                 else:

@@ -326,8 +326,7 @@ def object_kind(name: str) -> ObjectKind:
 def usually_in(obj: str, room_kind_name: str) -> bool:
     """Whether the object is one a room of this kind usually holds."""
     rooms = object_kind(obj).rooms
-    return "*" in rooms or room_kind_name in rooms or any(
-        room_kind_name in room_kind(r).stand_ins for r in rooms if r != "*")
+    return "*" in rooms or room_kind_name in rooms
 
 
 def encoder_object_phrases() -> dict[str, tuple[str, ...]]:
