@@ -38,6 +38,10 @@ ROLE_FLOOR = 0.45
 # A clause beside named subjects adds a room by meaning only when it clearly
 # says what happens there ("then where they'd sleep").
 CLAUSE_ROLE_FLOOR = 0.5
+# An object named in a room that usually holds it ("the bathroom with the
+# tub") is filmed there when its best frames reach this similarity; the
+# environment's own threshold for objects named alone is stricter.
+CONTEXT_OBJECT_MIN = 0.30
 # Total video lengths (s) that set the pace when no pace word does.
 QUICK_BELOW_S, SLOW_ABOVE_S = 45.0, 90.0
 # Style words the encoder's captions use; passed through to descriptions.
@@ -171,6 +175,7 @@ class Grounder:
         used: dict[str, list[str]] = {}
         previous_room = None
         everything_excluded = False
+        said: dict[str, str] = {}  # the person's words for a missing place ("hot tub", not "sauna")
         for i, m in enumerate(mentions):
             if m.kind == "building":
                 if m.negated and m.canonical in ("rooms", "spaces"):
@@ -178,6 +183,7 @@ class Grounder:
                 continue
             if m.kind == "absent":
                 missing.append(m.canonical)
+                said.setdefault(m.canonical, m.text)
                 continue
             rooms: list = []
             obj = ""
@@ -198,8 +204,11 @@ class Grounder:
                     ctx = self.rooms_of_kind(m.room_context.canonical)
                     ctx = self._pick_instance(m.room_context, ctx, used, previous_room) if ctx else []
                     inside = [r for r in ctx if r in with_obj]
-                    if inside:
-                        rooms, obj = inside, m.canonical
+                    # Named in a room that usually holds it, faint evidence will do.
+                    sim, _ = self.env.object_evidence.get(m.canonical, (0.0, []))
+                    usual = [r for r in ctx if usually_in(m.canonical, r.kind) and sim >= CONTEXT_OBJECT_MIN]
+                    if inside or usual:
+                        rooms, obj = inside or usual, m.canonical
                     elif ctx:
                         warnings.append(f"prompt: the scan shows no {m.canonical} in the {ctx[0].name}; "
                                         f"filming the {ctx[0].name}")
@@ -294,7 +303,8 @@ class Grounder:
                     picks.append(_Pick(Subject(r.name), None, len(mentions)))
 
         if missing:
-            names = list(dict.fromkeys(missing))
+            # One name per missing thing: "swimming pool" and "pool" are one.
+            names = [said.get(n, n) for n in dict.fromkeys(missing)]
             if not picks:
                 raise AcdcInputError(
                     f"prompt: this building has no {_and(names)}; the scan shows {self.has_list()}: ask for one of those"

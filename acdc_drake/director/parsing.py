@@ -342,6 +342,10 @@ def parse(prompt: str) -> ParsedPrompt:
     for m in mentions:
         if merged and m.kind == "object" and merged[-1].kind == "room" and text[merged[-1].end:m.start].strip() == "":
             m.room_context = merged.pop()
+        elif merged and m.kind == "object" and merged[-1].kind == "room" and re.fullmatch(
+                r"\s+(?:with|and its|showing|featuring)\s+(?:the\s+|a\s+|an\s+|its\s+)?", text[merged[-1].end:m.start]):
+            # "the bathroom with the tub": the room, and the object in it.
+            m.room_context = merged[-1]
         elif merged and m.kind == "room" and merged[-1].kind == "object" and re.fullmatch(
                 r"\s+(?:in|inside|of|at|from|by|near)\s+(?:the\s+|a\s+|its\s+|our\s+|this\s+)?", text[merged[-1].end:m.start]):
             merged[-1].room_context = m
