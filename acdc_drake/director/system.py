@@ -63,7 +63,8 @@ def initial_waypoints(plan) -> list[InitialWaypoint]:
     type for the stages that do not read the shot list yet."""
     return [
         InitialWaypoint(d.description, float(d.position[0]), float(d.position[1]), float(d.position[2]), d.yaw,
-                        name=f"wp{k}_{d.shot.shot_type if d.shot else 'view'}_frame{d.frame_index}")
+                        name=f"wp{k}_{d.shot.shot_type if d.shot else 'view'}_frame{d.frame_index}",
+                        shot_type=d.shot.shot_type if d.shot else "")
         for k, d in enumerate(plan.waypoints)
     ]
 
