@@ -22,16 +22,16 @@ from acdc_drake.director.knowledge import ROOMS, Lexicon, passages
 # ---- the closed classes ------------------------------------------------------
 # Each entry: regular expression (on the normalised text) -> meaning.
 SHOT_CUES: tuple[tuple[str, str], ...] = (
-    (r"circle (?:slowly |gently )?(?:around|round)|circling|orbit(?:ing|s)?|go (?:all the way )?around|"
+    (r"circle (?:slowly |gently )?(?:around|round)|circl(?:e|es|ing)|orbit(?:ing|s)?|spiral(?:ling)? around|revolve around|go (?:all the way )?around|"
      r"fly (?:a|in a) circle around|360(?: degrees)?(?: around)?|full circle|spin around|loop around|"
      r"hotpoint|walk around|move around", "orbit"),
     (r"pull(?:ing)? (?:back|away|out)|reveal(?:ing|s)?|back away|dronie|zoom(?:ing)? out|backs? out", "reveal"),
     (r"from above|look(?:ing)? down(?: on| at| over)?|bird s eye|birds eye|overhead|top down|top view|"
-     r"straight down|aerial view|from the ceiling|plan view", "top_down"),
+     r"straight down|aerial view|from the ceiling|plan view|tilt(?:ing)? down", "top_down"),
     (r"pan(?:ning|s)? (?:across|over|along|around|through)|pan\b|sweep(?:ing)? (?:across|over|the)|"
      r"turn(?:ing)? (?:around )?on the spot|look(?:ing)? around|panorama|panoramic|scan across", "pan"),
     (r"rise(?:s)? (?:up)?|rising|ris(?:e|ing) above|ascend(?:ing)?|crane up|climb(?:ing)?(?: up)?|"
-     r"go(?:ing)? up|fly up|float up|elevate|boom up|pedestal up", "rise"),
+     r"go(?:ing)? up|fly up|float up|elevate|boom up|pedestal up|crane shot", "rise"),
     (r"push(?:ing)? in|dolly(?:ing)? in|dolly|fly(?:ing)? (?:through|into|in to|down)|move(?:s)? (?:in )?towards?|"
      r"approach(?:ing)?|go(?:ing)? forward|glide (?:into|through|towards?)|track(?:ing)? in|creep(?:ing)? in|"
      r"zoom(?:ing)? in on|head(?:ing)? into", "dolly_in"),
@@ -43,7 +43,7 @@ SHOT_CUES: tuple[tuple[str, str], ...] = (
 PACE_CUES: tuple[tuple[str, str], ...] = (
     (r"not too fast|take (?:your|our|my|its) time|slow(?:ly|er)?|leisurely|unhurried|gently|gentle|"
      r"linger(?:ing)?|lingers|dwell(?:ing)?|savou?r|languid|relaxed pace|easy pace|steady|calmly|no rush|"
-     r"at a crawl|meander(?:ing)?", "slow"),
+     r"at a crawl|meander(?:ing)?|snail s pace|in slow motion|slow motion", "slow"),
     (r"not too slow|quick(?:ly)?|fast|rapid(?:ly)?|brisk(?:ly)?|hurr(?:y|ied|ying)|zip(?:ping)? (?:through|past)|"
      r"zip|rush(?:ing)?|speedy|swift(?:ly)?|snappy|whizz|whiz|race through|short on time|in a hurry|"
      r"not much time|not have (?:much|a lot of) time|no time|fly by|breeze through|dash", "quick"),
@@ -52,7 +52,8 @@ PACE_CUES: tuple[tuple[str, str], ...] = (
 )
 
 NEGATION_CUES = (
-    r"except(?: for)?|excluding|exclude|but not|not|no|never|skip(?:ping)?|without|avoid(?:ing)?|minus|"
+    r"except(?: for)?|excluding|exclude|but not|not(?! only| just)|no|never|skip(?:ping)?|without|avoid(?:ing)?|minus|"
+    r"rather than|instead of|"
     r"apart from|other than|leave out|leaving out|omit(?:ting)?|ignore|save for|keep out of|"
     r"stay out of|stay away from|steer clear of|nor|forget"
 )
@@ -202,6 +203,9 @@ def normalise(text: str) -> str:
     t = re.sub(r"(?<=[a-z])-(?=[a-z0-9])|(?<=[0-9])-(?=[a-z])", " ", t)
     t = re.sub(r"[\"`*_~#<>\[\]{}|\\/]", " ", t)
     t = re.sub(r"[ \t]+", " ", t)
+    # "everything but the kitchen" excludes; "the kitchen, but quickly" does not.
+    t = re.sub(r"\b(everything|every room|all the rooms|all rooms|anything|the whole (?:house|place|home|building))"
+               r" but\b", r"\1 except", t)
     return t.strip()
 
 

@@ -73,6 +73,10 @@ def test_negation_and_exclusivity():
                    "don't go into the kitchen", "leave out the kitchen"):
         assert parse(prompt).mentions[0].negated, prompt
     assert not parse("show the kitchen").mentions[0].negated
+    p = parse("tour everything but the corridor")
+    assert p.strong_tour and p.mentions[0].negated
+    assert [m.negated for m in parse("not only the kitchen but also the bar").mentions] == [False, False]
+    assert [m.negated for m in parse("rather than the kitchen, show the bar").mentions] == [True, False]
     assert parse("only the kitchen, nothing else").exclusive
     assert not parse("the storage, only then the kitchen").exclusive
 
