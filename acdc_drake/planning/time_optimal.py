@@ -631,14 +631,15 @@ class TimeOptimalPlanner:
         T = dist / v
         T = np.where(acc_caps > 0, np.maximum(T, 2.0 * np.sqrt(dist / np.where(acc_caps > 0, acc_caps, 1.0))), T)
         T = np.maximum(T, 0.05)
-        # Holds and turns on the spot have their own lower bounds; start there
+        # Holds and turns on the spot (shot flights, which give per-piece
+        # lower bounds) start at their bounds, and so do their legs' turns,
         # rather than slowing the whole flight down to meet them.
         if problem.min_durations is not None:
             T = np.maximum(T, problem.min_durations)
-        for pieces, seconds in problem.leg_min_durations:
-            total = T[list(pieces)].sum()
-            if 0 < total < seconds:
-                T[list(pieces)] *= seconds / total
+            for pieces, seconds in problem.leg_min_durations:
+                total = T[list(pieces)].sum()
+                if 0 < total < seconds:
+                    T[list(pieces)] *= seconds / total
         knots = self.warm_start_qp(problem, T)
         base = PiecewiseHermite(knots, T)
         # Slowest scale the time bounds require.
