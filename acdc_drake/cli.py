@@ -253,7 +253,11 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+_signal_received: list[str] = []
+
+
 def _raise_interrupt(signum, frame):
+    _signal_received.append(signal.Signals(signum).name)
     raise AcdcInterrupted(signal.Signals(signum).name)
 
 
@@ -279,6 +283,19 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
     debug = getattr(args, "debug", False) or getattr(args, "debug_top", False)
     try:
+        return _main(args, debug)
+    except Exception:
+        # An interrupt raised inside an import or a C extension can surface
+        # as another exception (ImportError: initialization failed).
+        if _signal_received:
+            print(f"\nacdc {args.command}: interrupted ({_signal_received[0]}); nothing was kept of this run",
+                  file=sys.stderr)
+            return 130
+        raise
+
+
+def _main(args, debug: bool) -> int:
+    try:
         from acdc_drake.outputs import sweep_stale_cache_entries
 
         # scene.traversability.cache_dir(), without importing scipy for it.
@@ -299,6 +316,8 @@ def main(argv: list[str] | None = None) -> int:
     except (OSError, UnicodeError, MemoryError) as e:
         # The file system or the machine refused (disk full, permissions, a
         # path under a file): the user can act on it.
+        if _signal_received:
+            raise
         if debug:
             import traceback
 
@@ -309,6 +328,8 @@ def main(argv: list[str] | None = None) -> int:
               file=sys.stderr)
         return 2
     except Exception as e:  # a bug: one line, the traceback only with --debug
+        if _signal_received:
+            raise  # an interrupt in disguise; main() reports it
         if debug:
             import traceback
 

@@ -113,9 +113,12 @@ def run_folder(final: Path):
     second process asking for the same `final` while one holds it gets an
     AcdcInputError."""
     final = Path(final).expanduser().absolute()
-    final.parent.mkdir(parents=True, exist_ok=True)
     lock_file = _lock_path(final)
-    fd = os.open(lock_file, os.O_RDWR | os.O_CREAT, 0o644)
+    try:
+        final.parent.mkdir(parents=True, exist_ok=True)
+        fd = os.open(lock_file, os.O_RDWR | os.O_CREAT, 0o644)
+    except OSError as e:
+        raise AcdcInputError(f"output_dir: cannot write beside {final} ({e.strerror}); choose another folder") from None
     try:
         fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
     except BlockingIOError:

@@ -14,7 +14,8 @@ cache that already holds the scene's scan, and are timed apart.
 Reported: tracebacks (stderr or stdout holding a Python traceback),
 exit codes by probe class and by category, probes whose exit code or message
 differ from what they expect, max_seconds_to_input_error over the cold
-probes, hangs (probes killed at `--timeout`), partial_outputs (a failed probe
+probes, hangs (probes still running at `--timeout`, then sent SIGTERM and
+after 30 s SIGKILL), partial_outputs (a failed probe
 that left a file in its folder, other than its inputs and the lock file
 beside an output folder, or a `.tmp_` entry in its cache), secret leaks
 (a probe's key found in any output or message), and messages longer than one
@@ -101,9 +102,15 @@ def run_probe(probe: dict, timeout_s: float, scan_cache: Path | None, scan_timeo
     try:
         stdout, stderr = proc.communicate(timeout=timeout_s)
     except subprocess.TimeoutExpired:
+        # SIGTERM first, as a person or a scheduler would: the run must
+        # clean up after itself; SIGKILL only if it does not end.
         hang = True
-        os.killpg(proc.pid, signal.SIGKILL)
-        stdout, stderr = proc.communicate()
+        os.killpg(proc.pid, signal.SIGTERM)
+        try:
+            stdout, stderr = proc.communicate(timeout=30)
+        except subprocess.TimeoutExpired:
+            os.killpg(proc.pid, signal.SIGKILL)
+            stdout, stderr = proc.communicate()
     seconds = time.monotonic() - t0
     code = proc.returncode
     left = _left_behind(probe_dir, inputs) if code != 0 else []
@@ -181,8 +188,9 @@ def summarize(results: list[dict], timeout_s: float) -> dict:
         "slowest_input_errors": [{"id": r["id"], "seconds": r["seconds"]} for r in slowest],
         "seconds_to_prompt_subject_error_with_scan_cached": [{"id": r["id"], "seconds": r["seconds"],
                                                               "exit_code": r["exit_code"]} for r in scan_probes],
-        "hangs": sum(r["hang"] for r in ran),
-        "hang_ids": [r["id"] for r in ran if r["hang"]],
+        "hangs": sum(r["hang"] for r in ran if r["class"] != "needs_scan"),
+        "hang_ids": [r["id"] for r in ran if r["hang"] and r["class"] != "needs_scan"],
+        "needs_scan_past_timeout": [r["id"] for r in ran if r["hang"] and r["class"] == "needs_scan"],
         "timeout_s": timeout_s,
         "hang_rule": "a cold probe still running at timeout_s; a needs_scan probe at --scan-timeout",
         "partial_outputs": sum(bool(r["partial_outputs"] or r["tmp_cache_entries"]) for r in ran),

@@ -283,7 +283,7 @@ def string_probes() -> list[dict]:
     # Output folders are refused by every command; one holding someone
     # else's files only by `run`, which replaces its folder as a whole.
     return [scenario_probe(f"string.{i}", "string_path", t, stderr_has=h, files=files,
-                           command=["run", "--no_meshcat"] if "mine" in t else None)
+                           command=["run", "--no_meshcat"] if "mine" in t or "/proc" in t else None)
             for i, (t, h) in enumerate(cases)]
 
 
