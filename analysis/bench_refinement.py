@@ -1172,11 +1172,11 @@ def main(argv=None) -> int:
     Path(args.out).parent.mkdir(parents=True, exist_ok=True)
     Path(args.out).write_text(json.dumps(out, indent=1))
     summary = {}
-    if "part1" in out:
+    if "1" in parts:
         summary["part1"] = {t: {arm: {k: v for k, v in e.items() if k not in ("per_refinement_seed", "final_cos")}
                                 for arm, e in entry.items() if isinstance(e, dict) and "runs" in e}
                             for t, entry in out["part1"]["study"].items()}
-    if "part2" in out:
+    if "2" in parts:
         p2 = out["part2"]
         summary["part2"] = {
             "final_regret_median": {k: v["final_regret_median"] for k, v in p2["problems"].items()},
@@ -1184,7 +1184,7 @@ def main(argv=None) -> int:
             "overhead_cpu_ms_per_iter": {k: v["overhead_cpu_ms_per_iter"] for k, v in p2["problems"].items()},
             **{k: p2[k] for k in ("fit_ms", "overhead_ms_by_comparisons", "targets")},
         }
-    if "part3" in out:
+    if "3" in parts:
         summary["part3"] = out["part3"]["summary"]
     print(json.dumps(summary, indent=1))
     return 0
