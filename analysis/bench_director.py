@@ -105,6 +105,33 @@ class Scan:
         return out
 
 
+class QuickScan(Scan):
+    """Every `stride`-th pose of the scene's scan trajectory rendered here,
+    placed by its true pose on the ground-truth map (no SfM): for scenes
+    whose reconstructed scan is not available."""
+
+    def __init__(self, scene, stride: int, encoder):
+        from acdc_drake.perception.retrieval import FrameRetriever
+        from acdc_drake.reconstruction.config import ReconstructionConfig
+        from acdc_drake.reconstruction.scan import scan_trajectory
+        from acdc_drake.scene.camera import CameraIntrinsics
+        from acdc_drake.scene.renderer import SceneRenderer
+        from acdc_drake.scene.traversability import load_or_compute_traversability
+        from pydrake.math import RigidTransform
+
+        config = ReconstructionConfig()
+        self.scene, self.result = scene, None
+        self.tmap = load_or_compute_traversability(scene, config.map.voxel_size_m)
+        self.true_T_WC = scan_trajectory(scene, self.tmap, config.scan)[::stride]
+        renderer = SceneRenderer(scene, CameraIntrinsics())
+        self.X_WC = [RigidTransform(T) for T in self.true_T_WC]
+        self.frames = [renderer.render_color(X) for X in self.X_WC]
+        self.fused_positions = self.true_positions = self.true_T_WC[:, :3, 3]
+        t = time.perf_counter()
+        self.retriever = FrameRetriever(encoder, self.frames, self.X_WC)
+        self.embed_s = time.perf_counter() - t
+
+
 # ---- judging -----------------------------------------------------------------
 class Judge:
     """Ground-truth facts of scan frames (evaluation only)."""
@@ -269,6 +296,49 @@ def description_scores(environment, scene, true_positions) -> dict:
     }
 
 
+def quick_descriptions(scenes, seeds, stride: int, encoder) -> dict:
+    """Description scores on held-out seeds without reconstructing them:
+    every `stride`-th pose of the scan trajectory is rendered, the frames
+    are embedded, and they are placed with their true poses on the
+    ground-truth traversability map.  Scores perception (room kinds,
+    objects) on unseen variations, not the reconstruction."""
+    from acdc_drake.director.environment import describe_scan
+    from acdc_drake.reconstruction.config import ReconstructionConfig
+    from acdc_drake.reconstruction.scan import scan_trajectory
+    from acdc_drake.scene.camera import CameraIntrinsics
+    from acdc_drake.scene.generator import generate_scene
+    from acdc_drake.scene.renderer import SceneRenderer
+    from acdc_drake.scene.traversability import load_or_compute_traversability
+    from pydrake.math import RigidTransform
+
+    config = ReconstructionConfig()
+    out = {}
+    for seed in seeds:
+        for kind in scenes:
+            t = time.perf_counter()
+            scene = generate_scene(kind, seed)
+            tmap = load_or_compute_traversability(scene, config.map.voxel_size_m)
+            T = scan_trajectory(scene, tmap, config.scan)[::stride]
+            renderer = SceneRenderer(scene, CameraIntrinsics())
+            frames = [renderer.render_color(RigidTransform(X)) for X in T]
+            emb = encoder.embed_images(frames)
+            env = describe_scan(emb, encoder, T[:, :3, 3], tmap)
+            out[f"{kind}_{seed}"] = {**description_scores(env, scene, T[:, :3, 3]), "frames": len(frames),
+                                     "environment": env.text(), "seconds": round(time.perf_counter() - t, 1)}
+            log(f"quick description {kind} {seed}: {out[f'{kind}_{seed}']['room_precision']:.2f} "
+                f"{out[f'{kind}_{seed}']['room_recall']:.2f} {out[f'{kind}_{seed}']['object_precision']}")
+    scored = list(out.values())
+    pairs = [v for v in scored if v["object_precision"] is not None]
+    return {
+        "stride": stride, "poses": "true", "map": "ground truth",
+        "room_precision": float(np.mean([v["room_precision"] for v in scored])),
+        "room_recall": float(np.mean([v["room_recall"] for v in scored])),
+        "object_precision": float(np.mean([v["object_precision"] for v in pairs])) if pairs else None,
+        "object_recall": float(np.mean([v["object_recall"] for v in scored])),
+        "scans": out,
+    }
+
+
 # ---- main --------------------------------------------------------------------------
 def run_prompts(prompts, environment, scan: Scan, judge: Judge, label: str) -> list[dict]:
     from acdc_drake.director.director import OfflineDirectorModel, direct
@@ -321,6 +391,12 @@ def main() -> None:
     ap.add_argument("--seed", type=int, default=0, help="scene seed of the suite's runs")
     ap.add_argument("--description-seeds", default="1000", help="held-out seeds for the description scores")
     ap.add_argument("--cached-only", action="store_true", help="skip scenes whose scan is not cached")
+    ap.add_argument("--quick-scan-stride", type=int, default=0,
+                    help="run the suite of a scene whose scan is not cached on every N-th pose of its scan "
+                         "trajectory, rendered here, with true poses and the ground-truth map")
+    ap.add_argument("--quick-description-stride", type=int, default=0,
+                    help="also score the description on held-out seeds from every N-th frame of their scan "
+                         "trajectory, rendered here, with true poses and the ground-truth map (no SfM)")
     args = ap.parse_args()
 
     from acdc_drake.director.environment import describe_scan, ground_truth_environment
@@ -341,29 +417,37 @@ def main() -> None:
     for kind in scenes:
         prompts = [p for p in suite if p["scene"] == kind]
         scene, result = load_scan(kind, args.seed, args.cached_only)
-        if result is None:
+        if result is None and args.quick_scan_stride > 0:
+            log(f"{kind}: scan not cached; rendering every {args.quick_scan_stride}-th pose with true poses")
+            scan = QuickScan(scene, args.quick_scan_stride, encoder)
+            source = "quick_scan"
+        elif result is None:
             log(f"{kind}: scan not cached, skipped")
             report["scenes"][kind] = {"skipped": "scan not cached"}
             continue
-        scan = Scan(scene, result, encoder)
+        else:
+            scan = Scan(scene, result, encoder)
+            source = "real_scan"
         judge = Judge(scene, scan.true_T_WC)
         t = time.perf_counter()
         env_real = describe_scan(scan.retriever.frame_embeddings, encoder, scan.fused_positions, scan.tmap)
         describe_s = time.perf_counter() - t
         env_gt = ground_truth_environment(scene, scan.true_positions, scan.tmap)
         log(f"{kind}: {env_real.text()}")
-        rows_real = run_prompts(prompts, env_real, scan, judge, "real_scan")
-        rows_gt = run_prompts(prompts, env_gt, scan, judge, "ground_truth")
-        all_rows["real_scan"] += rows_real
+        rows_real = run_prompts(prompts, env_real, scan, judge, source)
+        rows_gt = run_prompts(prompts, env_gt, scan, judge, f"ground_truth ({source} frames)")
+        all_rows.setdefault(source, []).extend(rows_real)
         all_rows["ground_truth"] += rows_gt
         report["scenes"][kind] = {
-            "frames": len(scan.frames), "embed_s": round(scan.embed_s, 1), "describe_s": round(describe_s, 2),
-            "environment": env_real.text(),
+            "source": source, "frames": len(scan.frames), "embed_s": round(scan.embed_s, 1),
+            "describe_s": round(describe_s, 2), "environment": env_real.text(),
             "description_same_seed": description_scores(env_real, scene, scan.true_positions),
-            "real_scan": summarise(rows_real), "ground_truth": summarise(rows_gt),
+            source: summarise(rows_real), "ground_truth": summarise(rows_gt),
         }
-    report["real_scan"] = summarise(all_rows["real_scan"])
-    report["ground_truth"] = summarise(all_rows["ground_truth"])
+    for source, rows in all_rows.items():
+        report[source] = summarise(rows)
+    if all_rows.get("quick_scan") is not None and all_rows.get("real_scan"):
+        report["real_or_quick_scan"] = summarise(all_rows["real_scan"] + all_rows["quick_scan"])
     held = {}
     for seed in [int(s) for s in args.description_seeds.split(",") if s]:
         for kind in scenes:
@@ -386,10 +470,16 @@ def main() -> None:
             "object_recall": float(np.mean([v["object_recall"] for v in scored])),
         }
     report["description_held_out_scans"] = held
+    if args.quick_description_stride > 0:
+        report["description_held_out_quick"] = quick_descriptions(
+            scenes, [int(s) for s in args.description_seeds.split(",") if s], args.quick_description_stride, encoder)
     report["rows"] = all_rows
     Path(args.out).write_text(json.dumps(report, indent=1, default=str))
-    brief = {k: report[k] for k in ("real_scan", "ground_truth") if k in report}
+    brief = {k: report[k] for k in ("real_scan", "quick_scan", "real_or_quick_scan", "ground_truth") if k in report}
     brief["description_held_out"] = report.get("description_held_out")
+    if "description_held_out_quick" in report:
+        brief["description_held_out_quick"] = {k: v for k, v in report["description_held_out_quick"].items()
+                                               if k != "scans"}
     print(json.dumps(brief, indent=1))
     print(f"wrote {args.out}")
 
