@@ -90,7 +90,7 @@ def check_prompt_is_understood(prompt: str) -> None:
         if default_meaning_model().room_scores([" ".join(words)], kinds).max() >= MEANING_FLOOR:
             return
     raise AcdcInputError(
-        f"prompt: {prompt.strip()!r} names no room, object or part of a building and asks for no tour"
+        f"prompt: {prompt.strip()!r} names no room, object or part of this building and asks for no tour"
         + (f" (words not understood: {', '.join(dict.fromkeys(words))})" if words else "")
         + "; describe the video you want, e.g. 'a tour of the house' or 'show the kitchen'"
     )
