@@ -183,7 +183,7 @@ def test_cli_reports_an_unknown_solver_in_one_line(capsys):
     code = main(["fly", "--trajectory", "hover", "--scenario_text", "{control: {solver: nope}}"])
     assert code == 2
     err = capsys.readouterr().err.strip().splitlines()
-    assert len(err) == 1 and "controller.solver 'nope'" in err[0] and "ipopt_nlp" in err[0]
+    assert len(err) == 1 and "control.solver" in err[0] and "'nope'" in err[0] and "ipopt_nlp" in err[0]
 
 
 def test_non_finite_state_fails_the_step_without_calling_ipopt(vehicle):
