@@ -232,13 +232,15 @@ def test_sigterm_during_the_scan_removes_its_cache_entry(tmp_path):
 def test_keys_are_in_no_file_a_run_writes(tmp_path):
     """A whole run (fewer refinement iterations, smaller footage) with keys
     set in the scenario and the environment: no file it writes, and nothing
-    it prints, holds them.  Uses the default scan, so with ACDC_CACHE_DIR
-    pointing at a cache that holds it this takes minutes, not the scan's."""
+    it prints, holds them.  Uses the reduced scan and render size of the
+    end-to-end test in test_pipeline_slow.py, so the two share one cached
+    scan."""
     key_a, key_b, key_env = "sk-scenario-key-111aaa", "sk-oracle-key-222bbb", "sk-env-key-333ccc"
     out = tmp_path / "run"
     overrides = (
         "{output_dir: '%s', refinement: {iterations: 3, oracle: {vlm_api_key: %s}},"
-        " director: {chat_api_key: %s}, execution: {footage_fps: 10.0}, visualization: {show_traversability: false}}"
+        " director: {chat_api_key: %s}, render: {width: 320, height: 240}, reconstruction: {scan: {rate_hz: 3.0}},"
+        " execution: {footage_fps: 10.0}, visualization: {show_traversability: false}}"
         % (out, key_b, key_a)
     )
     env = dict(os.environ, ACDC_LLM_API_KEY=key_env, ACDC_VLM_API_KEY=key_env)
