@@ -86,24 +86,30 @@ def near_fraction(depth: np.ndarray | None, near_distance_m: float) -> float:
     return float(np.mean(np.isfinite(d) & (d < near_distance_m)))
 
 
+def _camera_relative_points(view: View, stride: int) -> np.ndarray | None:
+    """(3, M) world-frame offsets from the camera of the pixels with a valid
+    depth, on a `stride` lattice; None without depth, intrinsics or attitude."""
+    if view.depth is None or view.K is None or view.R_WC is None:
+        return None
+    d = np.asarray(view.depth, dtype=float)[::stride, ::stride]
+    v, u = np.mgrid[0 : view.depth.shape[0] : stride, 0 : view.depth.shape[1] : stride]
+    ok = np.isfinite(d) & (d > 0)
+    K = np.asarray(view.K, dtype=float)
+    z = d[ok]
+    p_C = np.stack([(u[ok] - K[0, 2]) * z / K[0, 0], (v[ok] - K[1, 2]) * z / K[1, 1], z])
+    return np.asarray(view.R_WC, dtype=float) @ p_C
+
+
 def height_above_floor(view: View, percentile: float = 99.0, stride: int = 4) -> float | None:
     """The camera's height above the lowest surface in view: the
     `percentile` of the pixels' drop below the camera along world -z (the
     floor is the lowest thing a room shows; the percentile ignores a few
     stray pixels).  None without depth, intrinsics or attitude, or when no
     pixel has a depth."""
-    if view.depth is None or view.K is None or view.R_WC is None:
+    p_W = _camera_relative_points(view, stride)
+    if p_W is None or p_W.shape[1] == 0:
         return None
-    d = np.asarray(view.depth, dtype=float)[::stride, ::stride]
-    v, u = np.mgrid[0 : view.depth.shape[0] : stride, 0 : view.depth.shape[1] : stride]
-    ok = np.isfinite(d) & (d > 0)
-    if not ok.any():
-        return None
-    K = np.asarray(view.K, dtype=float)
-    z = d[ok]
-    p_C = np.stack([(u[ok] - K[0, 2]) * z / K[0, 0], (v[ok] - K[1, 2]) * z / K[1, 1], z])
-    drop = -(np.asarray(view.R_WC, dtype=float) @ p_C)[2]
-    return float(np.percentile(drop, percentile))
+    return float(np.percentile(-p_W[2], percentile))
 
 
 def height_outside_band(height_m: float | None, low_m: float, high_m: float) -> float:
@@ -119,18 +125,11 @@ def floor_points(view: View, tolerance_m: float = 0.1, stride: int = 2) -> np.nd
     `tolerance_m` of the camera's height above the floor
     (`height_above_floor`).  From the depth image and the camera's attitude
     only; None without them."""
-    if view.depth is None or view.K is None or view.R_WC is None:
+    p_W = _camera_relative_points(view, stride)
+    if p_W is None:
         return None
-    d = np.asarray(view.depth, dtype=float)[::stride, ::stride]
-    v, u = np.mgrid[0 : view.depth.shape[0] : stride, 0 : view.depth.shape[1] : stride]
-    ok = np.isfinite(d) & (d > 0)
-    if not ok.any():
+    if p_W.shape[1] == 0:
         return np.zeros((0, 2))
-    K = np.asarray(view.K, dtype=float)
-    z = d[ok]
-    p_W = np.asarray(view.R_WC, dtype=float) @ np.stack(
-        [(u[ok] - K[0, 2]) * z / K[0, 0], (v[ok] - K[1, 2]) * z / K[1, 1], z]
-    )
     drop = -p_W[2]
     h = float(np.percentile(drop, 99.0))
     return p_W[:2, drop >= h - tolerance_m].T
