@@ -85,9 +85,9 @@ def _run_into(scenario: Scenario, staged: Path, serve_meshcat: bool) -> RunOutpu
     samples = result.plan.samples(1000.0)  # 1 kHz check, shared by the outputs and the summary
     out.files.update(_write_mission_outputs(scenario, setup, result, samples, out.output_dir, meshcat))
     if scenario.visualization.meshcat and scenario.visualization.write_html:
-        from acdc_drake.scene.meshcat_view import write_static_html
+        from acdc_drake.scene.meshcat_replay import write_mission_replay
 
-        out.files["meshcat_html"] = write_static_html(meshcat, out.output_dir / "meshcat.html")
+        out.files["meshcat_html"] = write_mission_replay(meshcat, out.output_dir / "meshcat.html", setup.scene, result)
     from acdc_drake.outputs import final_path
 
     out.files["summary"] = path = out.output_dir / "summary.json"

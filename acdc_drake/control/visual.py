@@ -135,20 +135,36 @@ class _ReplayState(LeafSystem):
         output.SetFromVector(x)
 
 
+def record_vehicle_animation(meshcat: Meshcat, times: np.ndarray, states: np.ndarray, fps: float = 30.0) -> None:
+    """Record the shipped vehicle model flying the logged `states` (rows at
+    `times`, position then quaternion first) as Meshcat's animation."""
+    builder = DiagramBuilder()
+    scene_graph = builder.AddSystem(SceneGraph())
+    replay = builder.AddSystem(_ReplayState(np.asarray(times, float), np.asarray(states, float)))
+    add_quadrotor_geometry(builder, scene_graph, replay.get_output_port())
+    visualizer = MeshcatVisualizer.AddToBuilder(builder, scene_graph, meshcat)
+    diagram = builder.Build()
+    context = diagram.CreateDefaultContext()
+    meshcat.StartRecording(frames_per_second=fps, set_visualizations_while_recording=False)
+    for t in np.arange(0.0, times[-1], 1.0 / fps):
+        context.SetTime(float(t))
+        diagram.ForcedPublish(context)
+    meshcat.StopRecording()
+    meshcat.PublishRecording()
+    del visualizer
+
+
 def record_flight_html(flight, path: Path, scene=None, fps: float = 30.0, meshcat: Meshcat | None = None,
                        extra_flights=()) -> Path:
     """Replay `flight` (a FlightResult) in Meshcat with the vehicle model, the
-    plan (black) and the flown paths, record it and write the static HTML."""
+    plan (black) and the flown paths, record it and write the static HTML
+    (framed on the building when `scene` is given)."""
     if meshcat is None:
         meshcat = Meshcat(MeshcatParams(host="localhost"))
     meshcat.Delete()
     if scene is not None:
         from acdc_drake.scene.meshcat_view import publish_scene
-        from acdc_drake.scene.traversability import cache_dir
 
-        # publish_scene writes tinted textures into this folder before it
-        # creates it (reported to the lead); make sure it exists.
-        (cache_dir() / "meshcat_meshes" / f"{scene.name}_{scene.content_hash()}").mkdir(parents=True, exist_ok=True)
         publish_scene(meshcat, scene)
     ref = flight.reference
     plan = ref.position(np.linspace(ref.t_start, ref.t_end, 600)).T
@@ -156,21 +172,12 @@ def record_flight_html(flight, path: Path, scene=None, fps: float = 30.0, meshca
     colours = {"ideal": Rgba(0.1, 0.3, 0.9, 1), "hardware": Rgba(0.9, 0.1, 0.1, 1)}
     for f in (flight, *extra_flights):
         meshcat.SetLine(f"/paths/{f.label}", f.positions[::2].T.copy(), 2.0, colours.get(f.label, Rgba(0.2, 0.7, 0.2, 1)))
-    builder = DiagramBuilder()
-    scene_graph = builder.AddSystem(SceneGraph())
-    replay = builder.AddSystem(_ReplayState(flight.times, flight.states))
-    add_quadrotor_geometry(builder, scene_graph, replay.get_output_port())
-    visualizer = MeshcatVisualizer.AddToBuilder(builder, scene_graph, meshcat)
-    diagram = builder.Build()
-    context = diagram.CreateDefaultContext()
-    meshcat.StartRecording(frames_per_second=fps, set_visualizations_while_recording=False)
-    for t in np.arange(0.0, flight.times[-1], 1.0 / fps):
-        context.SetTime(float(t))
-        diagram.ForcedPublish(context)
-    meshcat.StopRecording()
-    meshcat.PublishRecording()
+    record_vehicle_animation(meshcat, flight.times, flight.states, fps)
+    if scene is not None:
+        from acdc_drake.scene.meshcat_replay import write_replay_html
+
+        return write_replay_html(meshcat, path, scene)
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     path.write_text(meshcat.StaticHtml())
-    del visualizer
     return path
