@@ -54,6 +54,7 @@ class MeaningModel:
 
     def __init__(self, embed=None):
         self._embed = embed  # texts -> (N, D) unit rows; None: all-MiniLM-L6-v2
+        self._uses_shipped_encoder = embed is None
         self.passages = passages()
         self._P = None
 
@@ -65,7 +66,13 @@ class MeaningModel:
     @property
     def passage_embeddings(self) -> np.ndarray:
         if self._P is None:
-            self._P = self.embed([p.text for p in self.passages])
+            texts = [p.text for p in self.passages]
+            if self._uses_shipped_encoder:
+                from acdc_drake.director.knowledge_embeddings import knowledge_embeddings
+
+                self._P = knowledge_embeddings(texts, self.embed)
+            else:
+                self._P = self.embed(texts)
         return self._P
 
     def room_scores(self, texts: list[str], kinds: list[str], facets: tuple[str, ...] | None = None) -> np.ndarray:
@@ -81,11 +88,12 @@ class MeaningModel:
         return out
 
 
-@lru_cache(maxsize=1)
 def _shared_tower():
-    from acdc_drake.perception.lit import MiniLmTower
+    # The NumPy forward pass: no sentence-transformers import, so a prompt
+    # is read in a fraction of a second from a cold start.
+    from acdc_drake.perception.minilm import shared_encoder
 
-    return MiniLmTower()
+    return shared_encoder()
 
 
 @lru_cache(maxsize=1)
