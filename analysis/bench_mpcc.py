@@ -30,7 +30,6 @@ import argparse  # noqa: E402
 import dataclasses  # noqa: E402
 import json  # noqa: E402
 import platform  # noqa: E402
-import subprocess  # noqa: E402
 import sys  # noqa: E402
 import time  # noqa: E402
 from pathlib import Path  # noqa: E402
@@ -39,6 +38,7 @@ import numpy as np  # noqa: E402
 
 REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO))
+sys.path.insert(0, str(REPO / "analysis"))
 
 from acdc_drake.control import reference as refs  # noqa: E402
 from acdc_drake.control.config import ControllerConfig, HardwareConfig  # noqa: E402
@@ -46,6 +46,7 @@ from acdc_drake.control.figures import plot_flights, plot_hil_summary  # noqa: E
 from acdc_drake.control.flight import fly, tracking_metrics  # noqa: E402
 from acdc_drake.control.reference import ReferencePath  # noqa: E402
 from acdc_drake.control.vehicle import load_vehicle  # noqa: E402
+from provenance import finish, start  # noqa: E402
 
 RACING_OVERRIDES = {"weights.schedule": 2000.0, "osqp_polish": True}
 TARGETS = {"solve_ms_median": 10.0, "solve_ms_p99": 25.0, "indoor_hardware_rmse_m": 0.05, "indoor_hardware_max_err_m": 0.15}
@@ -96,15 +97,6 @@ def pct(values, q):
     return float(np.percentile(values, q)) if values else float("nan")
 
 
-def provenance() -> dict:
-    try:
-        commit = subprocess.run(["git", "-C", str(REPO), "rev-parse", "--short", "HEAD"], capture_output=True,
-                                text=True, check=True).stdout.strip()
-    except (OSError, subprocess.CalledProcessError):
-        commit = None
-    return {"measured_at_utc": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()), "git_commit": commit}
-
-
 def ipopt_section(args, hw: HardwareConfig, write) -> dict:
     """The full nonlinear MPCC (IPOPT) on the analytic indoor trajectories,
     ideal and hardware-like; `write(section)` is called after each one."""
@@ -112,7 +104,6 @@ def ipopt_section(args, hw: HardwareConfig, write) -> dict:
     base = ControllerConfig(solver="ipopt_nlp", control_period_s=period, ipopt_max_iter=args.ipopt_max_iter,
                             ipopt_max_wall_time_s=args.ipopt_max_wall_time)
     section = {
-        **provenance(),
         "controller": {"solver": "ipopt_nlp: one MathematicalProgram (RK4 multiple shooting, exact tracking cost) "
                                  "solved by pydrake IpoptSolver (L-BFGS Hessian, SPRAL), warm-started",
                        "control_period_s": period, "horizon_steps": base.horizon_steps,
@@ -189,6 +180,7 @@ def main(argv=None) -> int:
                     help="IPOPT wall-time limit per period, s (default 0: none, so that a busy machine does not "
                          "change the flights; the iteration cap bounds each solve)")
     args = ap.parse_args(argv)
+    prov = start()
     try:
         os.sched_setaffinity(0, {sorted(os.sched_getaffinity(0))[0]})
     except (AttributeError, OSError):
@@ -201,6 +193,7 @@ def main(argv=None) -> int:
         def write(section):
             merged = dict(previous)
             merged["ipopt_nlp"] = section
+            section["provenance"] = finish(prov)
             out.write_text(json.dumps(merged, indent=2, default=float))
 
         section = ipopt_section(args, hw, write)
@@ -276,7 +269,6 @@ def main(argv=None) -> int:
 
     indoor_hw = [r["hardware"] for r in rows if r["kind"].startswith("indoor")]
     result = {
-        **provenance(),
         "machine": {"platform": platform.platform(), "cpu_affinity": sorted(os.sched_getaffinity(0)),
                     "load_average_before": load_before, "load_average_after": os.getloadavg(),
                     "note": "wall-clock times include waiting for the core when other processes share it; "
@@ -314,6 +306,7 @@ def main(argv=None) -> int:
     }
     if "ipopt_nlp" in previous:
         result["ipopt_nlp"] = previous["ipopt_nlp"]
+    result["provenance"] = finish(prov)
     out.write_text(json.dumps(result, indent=2, default=float))
     print(json.dumps({k: result[k] for k in ("solve_ms_median", "solve_ms_p99", "solve_cpu_ms_median", "solve_cpu_ms_p99",
                                              "step_ms_median", "step_ms_p99", "step_cpu_ms_median", "step_cpu_ms_p99",

@@ -1,4 +1,4 @@
-"""Benchmark of the trajectory planner (issue 6).
+"""Benchmark of the trajectory planner.
 
 Cases: the TOGT race tracks race_uzh_7g_multiprisma and race_uzh_19wp with
 the CPC quadrotor's limits, five indoor tours of 6-12 waypoints across the
@@ -7,6 +7,10 @@ waypoints).  Every number is measured on the trajectory the planner returns,
 sampled at 1 kHz.
 
     .venv/bin/python analysis/bench_planner.py --out bench_planner.json
+
+The race cases read the TOGT tracks from ../shared/benchmarks/togt
+(`--togt DIR` elsewhere); without them the bench stops with exit code 2
+unless `--cases` leaves the races out.
 
 Writes the JSON summary, one PNG per case under analysis/figures/planner/,
 and per case a 1 kHz CSV and a JSON of the polynomial pieces next to the
@@ -28,6 +32,7 @@ import numpy as np
 
 REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO))
+sys.path.insert(0, str(REPO / "analysis"))
 
 from acdc_drake.planning.config import PlannerConfig  # noqa: E402
 from acdc_drake.planning.export import write_csv, write_json  # noqa: E402
@@ -38,6 +43,7 @@ from acdc_drake.planning.racetrack import load_race_track  # noqa: E402
 from acdc_drake.planning.time_optimal import DynamicLimits  # noqa: E402
 from acdc_drake.planning.tour import plan_tour  # noqa: E402
 from acdc_drake.planning.tour_waypoints import tour_waypoints  # noqa: E402
+from provenance import finish, require, start  # noqa: E402
 
 TOGT = REPO / ".." / "shared" / "benchmarks" / "togt"
 FIGURES = REPO / "analysis" / "figures" / "planner"
@@ -85,9 +91,9 @@ def _write(case: str, plan, samples, files: Path, scene=None) -> dict:
     return {"csv": str(csv), "polynomials_json": str(js), "figure": str(png)}
 
 
-def race_case(name: str, files: Path) -> dict:
-    track = load_race_track(TOGT / f"{name}.yaml")
-    model, lim = load_cpc_quadrotor(TOGT / "cpc_quad.yaml")
+def race_case(name: str, files: Path, togt: Path = TOGT) -> dict:
+    track = load_race_track(togt / f"{name}.yaml")
+    model, lim = load_cpc_quadrotor(togt / "cpc_quad.yaml")
     limits = DynamicLimits(lim["thrust_min_N"], lim["thrust_max_N"], lim["omega_max"][0], lim["omega_max"][2])
     plan = plan_race(track, model, limits, RACE_SOLVER)
     samples = plan.samples(1000.0)
@@ -153,7 +159,9 @@ def main(argv=None) -> int:
     ap.add_argument("--out", required=True, help="summary JSON to write")
     ap.add_argument("--cases", nargs="*", default=None,
                     help="subset: race names, 'indoor', 'growth' (default: all)")
+    ap.add_argument("--togt", type=Path, default=TOGT, help="folder of the TOGT race tracks and quadrotor model")
     args = ap.parse_args(argv)
+    prov = start()
     logging.basicConfig(level=logging.WARNING)
     os.environ.setdefault("OMP_NUM_THREADS", "1")
     out_path = Path(args.out)
@@ -164,13 +172,15 @@ def main(argv=None) -> int:
     # process's CPU time; the load averages say how busy the machine was.
     result = {"machine": f"{os.cpu_count()} CPU cores", "load_average_at_start": os.getloadavg(), "cases": {}}
     t_all = time.perf_counter()
-    if not TOGT.exists():
-        print(f"TOGT benchmark data not found at {TOGT}; skipping race cases", file=sys.stderr)
-    for name in RACES:
-        if TOGT.exists() and (wanted is None or name in wanted):
-            result["cases"][name] = race_case(name, files)
-            print(name, json.dumps({k: result["cases"][name][k] for k in ("lap_s", "solve_s", "solve_cpu_s", "violation_ratio",
-                                                                              "nlp_converged")}))
+    races = [name for name in RACES if wanted is None or name in wanted]
+    for name in races:
+        require(args.togt / f"{name}.yaml", f"TOGT race track {name}")
+    if races:
+        require(args.togt / "cpc_quad.yaml", "TOGT quadrotor model")
+    for name in races:
+        result["cases"][name] = race_case(name, files, args.togt)
+        print(name, json.dumps({k: result["cases"][name][k] for k in ("lap_s", "solve_s", "solve_cpu_s", "violation_ratio",
+                                                                          "nlp_converged")}))
     config = PlannerConfig()
     if wanted is None or "indoor" in wanted:
         for scene_name, n in TOURS:
@@ -199,8 +209,9 @@ def main(argv=None) -> int:
         result["all_targets_met"] = bool(all(c["target_met"] for c in result["cases"].values()))
     result["bench_wall_s"] = time.perf_counter() - t_all
     result["load_average_at_end"] = os.getloadavg()
+    result["provenance"] = finish(prov)
     out_path.write_text(json.dumps(result, indent=1, default=float))
-    print(json.dumps({k: v for k, v in result.items() if k != "cases" and k != "growth_detail"}, default=float))
+    print(json.dumps({k: v for k, v in result.items() if k not in ("cases", "growth_detail", "provenance")}, default=float))
     return 0
 
 

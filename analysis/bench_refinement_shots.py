@@ -1,5 +1,5 @@
-"""Part 3 of bench_refinement: the refined waypoints of the three scenes'
-default scenarios (scenarios/default.yaml: default, restaurant, luxury).
+"""Benchmark of the refined waypoints of the three scenes' default
+scenarios (scenarios/default.yaml: default, restaurant, luxury).
 
 For each scenario: the reconstruction front end (cached scan), direction
 (the offline director and retrieval, as `acdc run` does them), then each
@@ -12,17 +12,23 @@ labels): the share of the waypoint's room's floor in view (0.1 m cells
 covered by pixels of that room's floor or a rug on it), and the camera's
 height above the room's floor.
 
-    python analysis/bench_refinement.py --parts 3
+    OMP_NUM_THREADS=1 python analysis/bench_refinement_shots.py
+    python analysis/bench_refinement_shots.py --scenarios default --out /tmp/shots.json
 """
 
 from __future__ import annotations
 
+import argparse
+import json
+import sys
 import time
 from pathlib import Path
 
 import numpy as np
 
 REPO = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(REPO))
+sys.path.insert(0, str(REPO / "analysis"))
 SCENARIOS = ("default", "restaurant", "luxury")
 FLOOR_CLASSES = ("floor", "rug")
 FLOOR_CELL_M = 0.1
@@ -138,8 +144,8 @@ def run_scenario(name: str, args, log) -> dict:
     return {"prompt": scenario.prompt, "scene": scenario.scene, "waypoints": out}
 
 
-def part3(args, log=print) -> dict:
-    scenarios = {name: run_scenario(name, args, log) for name in args.shot_scenarios.split(",")}
+def refined_waypoints(args, log=print) -> dict:
+    scenarios = {name: run_scenario(name, args, log) for name in args.scenarios.split(",")}
     wps = [w for s in scenarios.values() for w in s["waypoints"]]
     est = [w for w in wps if w["shot_type"] == "establishing"]
     with_floor = [w for w in wps if "floor_fraction_refined" in w]
@@ -168,3 +174,24 @@ def part3(args, log=print) -> dict:
         "seconds_per_waypoint_median_le_5": summary["seconds_per_waypoint_median"] <= 5.0,
     }
     return {"scenarios": scenarios, "summary": summary}
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--out", default=str(REPO / "analysis" / "bench_refinement_shots.json"), help="JSON file for the results")
+    ap.add_argument("--scenarios", default=",".join(SCENARIOS),
+                    help="comma-separated scenarios of scenarios/default.yaml whose waypoints are refined")
+    args = ap.parse_args(argv)
+    from provenance import finish, start
+
+    prov = start()
+    out = refined_waypoints(args, log=lambda m: print(m, flush=True))
+    out["provenance"] = finish(prov)
+    Path(args.out).parent.mkdir(parents=True, exist_ok=True)
+    Path(args.out).write_text(json.dumps(out, indent=1))
+    print(json.dumps(out["summary"], indent=1))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

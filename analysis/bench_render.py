@@ -29,6 +29,9 @@ def main() -> int:
     parser.add_argument("--batches", type=int, default=5)
     parser.add_argument("--no-reference", action="store_true", help="skip the per-material reference renderer")
     args = parser.parse_args()
+    from provenance import finish, start
+
+    prov = start()
 
     # Must happen before VTK creates its GL context.
     os.environ["LP_NUM_THREADS"] = str(args.cores)
@@ -107,6 +110,7 @@ def main() -> int:
         "batches": args.batches,
         "statistic": "median over batches",
         **reference,
+        "provenance": finish(prov),
     }
     with open(args.out, "w") as f:
         json.dump(result, f, indent=2)

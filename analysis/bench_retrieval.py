@@ -31,12 +31,16 @@ import numpy as np
 
 REPO_ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO_ROOT))
+sys.path.insert(0, str(REPO_ROOT / "analysis"))
 os.environ.setdefault("HF_HUB_OFFLINE", "1")
 
 from acdc_drake.perception.captions import MIN_VISIBLE_FRACTION, STRUCTURAL_CLASSES, article, words  # noqa: E402
 from acdc_drake.perception.config import PerceptionConfig  # noqa: E402
 from acdc_drake.perception.encoder import make_encoder  # noqa: E402
 from acdc_drake.perception.retrieval import cosine_similarities, top_k_indices  # noqa: E402
+from provenance import finish, require, start  # noqa: E402
+
+ICL_ROOT = (REPO_ROOT / ".." / "shared" / "data" / "icl_livingroom").resolve()
 
 FIGURES = REPO_ROOT / "analysis" / "figures" / "perception"
 # "a photo of ..." is a phrasing the training captions never use.
@@ -154,10 +158,8 @@ def bench_icl(encoder) -> dict:
 
     from acdc_drake.perception.heatmap import plot_top_frames
 
-    root = (REPO_ROOT / ".." / "shared" / "data" / "icl_livingroom").resolve()
+    root = ICL_ROOT
     paths = sorted((root / "image").glob("*.jpg"))
-    if not paths:
-        return {"skipped": f"no frames under {root}"}
     frames = [iio.imread(p) for p in paths]
     emb = encoder.embed_images(frames)
     sims = cosine_similarities(encoder.embed_texts(list(ICL_QUERIES)), emb)
@@ -182,6 +184,9 @@ def main() -> int:
     ap.add_argument("--heads_dir", default=PerceptionConfig.lit_heads_dir, help="trained LiT heads")
     ap.add_argument("--skip_icl", action="store_true", help="skip the ICL living-room check")
     args = ap.parse_args()
+    prov = start()
+    if not args.skip_icl and not any((ICL_ROOT / "image").glob("*.jpg")):
+        require(ICL_ROOT / "image" / "00000.jpg", "the ICL-NUIM living-room frames (or pass --skip_icl)")
 
     from acdc_drake.scene import HELD_OUT_SEED_START
 
@@ -239,6 +244,7 @@ def main() -> int:
         "scenes": scenes,
     }
     result["icl_livingroom"] = {"skipped": "--skip_icl"} if args.skip_icl else bench_icl(encoder)
+    result["provenance"] = finish(prov)
     Path(args.out).parent.mkdir(parents=True, exist_ok=True)
     Path(args.out).write_text(json.dumps(result, indent=2) + "\n")
     summary = {k: result[k] for k in ("recall_at_3_room", "recall_at_3_object", "random_recall_at_3_room",

@@ -381,6 +381,9 @@ def main() -> None:
                          "(about 10x slower than real time on a shared core); default: the plan's camera path")
     args = ap.parse_args()
     parts = {int(p) for p in args.parts.split(",") if p}
+    from provenance import finish, start
+
+    prov = start()
     result = {"command": " ".join(sys.argv), "started": time.strftime("%Y-%m-%d %H:%M:%S"),
               "load_average_at_start": list(os.getloadavg()), "cpu_count": os.cpu_count(), "skipped_scenes": {},
               "shot_flights": [], "prompts": []}
@@ -417,6 +420,7 @@ def main() -> None:
     result["summary"] = summarize(result)
     result["finished"] = time.strftime("%Y-%m-%d %H:%M:%S")
     result["load_average_at_end"] = list(os.getloadavg())
+    result["provenance"] = finish(prov)
     args.out.write_text(json.dumps(result, indent=1))
     print(json.dumps(result["summary"], indent=1))
 

@@ -30,7 +30,7 @@ per-cell cosine.
   early stages still score views of the target's room (its walls, floor,
   furniture materials) above views into other rooms, so together with the
   head it widens the basin a trust-region search can climb.  Measured in
-  analysis/bench_refinement.py, part 1 (landscape and runs).
+  analysis/bench_refinement_robustness.py (landscape and runs).
 """
 
 from __future__ import annotations

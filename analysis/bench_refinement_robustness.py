@@ -1,51 +1,34 @@
-"""Benchmark of pose refinement.  With no flags it runs all three parts
-and writes analysis/bench_refinement.json.
+"""Robustness study of pose refinement with the reference-view oracle.
 
-Part 1 (`--parts 1`): the paper's robustness study on our scenes.  For each
-target pose T* in the cottage's living room (`--targets`: "open", far from
-the room centre looking at it, and "overview", the room's levelled corner
-pose), 7 initial poses within 1 m of it with arbitrary yaw are refined with
-the reference-view oracle (cosine similarity of image embeddings to the
-target view), over 3 refinement seeds, by the refinement defaults ("ours")
-and by the paper's Algorithm 1 ("algorithm1": 64 candidates uniform in a
-fixed 1 m / +-30 deg trust region, a Thompson duel per iteration, all
-iterations) on the same starts and views.  Every run is a record in
-`part1.runs` (final cosine, iteration of first cos >= 0.95, final position /
-yaw error, comparisons made and why the loop stopped, wall time);
-`part1.study[T*][arm]` summarises 21 runs with the targets: all reach cos
-0.95, median iterations to 0.95 <= 35, median final error <= 0.2 m and <= 10
-deg.  Writes a PNG per T* with the seed-0 curves and before/after
-thumbnails.  `--landscape` adds a similarity probe around T* (cosine vs yaw
-and on a position grid, for the study's embedding and baselines);
-`--endgame-probe` scores all candidates of the late iterations.
+For each target pose T* in the cottage's living room (`--targets`: "open",
+far from the room centre looking at it, and "overview", the room's levelled
+corner pose), 7 initial poses within 1 m of it with arbitrary yaw are
+refined with the reference-view oracle (cosine similarity of image
+embeddings to the target view), over 3 refinement seeds, by the refinement
+defaults ("ours") and by the paper's Algorithm 1 ("algorithm1": 64
+candidates uniform in a fixed 1 m / +-30 deg trust region, a Thompson duel
+per iteration, all iterations) on the same starts and views.  Every run is
+a record in `runs` (final cosine, iteration of first cos >= 0.95, final
+position / yaw error, comparisons made and why the loop stopped, wall
+time); `study[T*][arm]` summarises the 21 runs against the targets: all
+reach cos 0.95, median iterations to 0.95 <= 35, median final error <= 0.2
+m and <= 10 deg.  Writes a PNG per T* with the seed-0 curves and
+before/after thumbnails.  `--landscape` adds a similarity probe around T*
+(cosine vs yaw and on a position grid, for the study's embedding and
+baselines); `--endgame-probe` scores all candidates of the late iterations.
+Flags override refinement settings one at a time; analysis/
+refinement_variants.md tabulates which setting gave which outcome.
 
-Part 2 (`--parts 2`): our numpy preference GP against BoTorch's PairwiseGP
-(PairwiseLogitLikelihood), with the same trust-region candidates and the
-same incumbent-vs-Thompson-sample duel, on a 4-D pose utility and on
-Hartmann-6 with logistic comparison noise calibrated to 20% wrong answers
-near the optimum; regret per comparison, per-iteration overhead at fixed
-hyperparameters, evidence-fit time, and overhead against the number of
-comparisons.
-
-Part 3 (`--parts 3`, bench_refinement_shots.py): the refined waypoints of
-the three scenes' default scenarios: establishing shots' heights, the share
-of the room's floor in view before and after (ground truth, evaluation
-only), seconds per waypoint.
-
-    OMP_NUM_THREADS=1 python analysis/bench_refinement.py
-    python analysis/bench_refinement.py --parts 1 --targets open --refine-seeds 1 --out /tmp/quick.json
+    OMP_NUM_THREADS=1 python analysis/bench_refinement_robustness.py
+    python analysis/bench_refinement_robustness.py --targets open --refine-seeds 1 --out /tmp/quick.json
 """
 
 from __future__ import annotations
 
 import argparse
-import contextlib
-import copy
-import gc
 import json
 import os
 import sys
-import time
 from pathlib import Path
 
 
@@ -68,475 +51,10 @@ sys.path.insert(0, str(REPO))
 sys.path.insert(0, str(REPO / "analysis"))
 
 from acdc_drake.refinement.config import OracleConfig  # noqa: E402
-from acdc_drake.refinement.dts import choose_challenger, dueling_thompson_refine  # noqa: E402
-from acdc_drake.refinement.gp import KernelParams, PreferenceGP, ProductKernel  # noqa: E402
-from acdc_drake.refinement.spaces import EuclideanSpace, YawPoseSpace, wrap_angle  # noqa: E402
-from acdc_drake.refinement.trust_region import TrustRegionSampler  # noqa: E402
+from acdc_drake.refinement.spaces import YawPoseSpace, wrap_angle  # noqa: E402
+from provenance import finish, start  # noqa: E402
 
 FIGURES = REPO / "analysis" / "figures" / "refinement"
-
-
-@contextlib.contextmanager
-def no_gc_pauses():
-    """Timed sections run with the cyclic garbage collector off (as timeit
-    does): with torch and BoTorch loaded, a collection pauses ~10 ms at
-    random and would land on whichever side happened to be running."""
-    gc.collect()
-    gc.disable()
-    try:
-        yield
-    finally:
-        gc.enable()
-
-
-# ---------------------------------------------------------------------------
-# Part 2: synthetic problems
-# ---------------------------------------------------------------------------
-
-HARTMANN_A = np.array(
-    [[10, 3, 17, 3.5, 1.7, 8], [0.05, 10, 17, 0.1, 8, 14], [3, 3.5, 1.7, 10, 17, 8], [17, 8, 0.05, 10, 0.1, 14]]
-)
-HARTMANN_P = 1e-4 * np.array(
-    [
-        [1312, 1696, 5569, 124, 8283, 5886],
-        [2329, 4135, 8307, 3736, 1004, 9991],
-        [2348, 1451, 3522, 2883, 3047, 6650],
-        [4047, 8828, 8732, 5743, 1091, 381],
-    ]
-)
-HARTMANN_ALPHA = np.array([1.0, 1.2, 3.0, 3.2])
-HARTMANN_OPT = np.array([0.20169, 0.150011, 0.476874, 0.275332, 0.311652, 0.6573])
-
-
-def hartmann6(x: np.ndarray) -> float:
-    x = np.asarray(x).reshape(6)
-    return float(HARTMANN_ALPHA @ np.exp(-(HARTMANN_A * (x - HARTMANN_P) ** 2).sum(axis=1)))
-
-
-POSE_TARGET = np.array([2.0, 1.0, 1.3, 0.7])
-POSE_DISTRACTOR = np.array([2.8, 0.4, 1.0, -2.0])
-
-
-def pose_utility(p: np.ndarray) -> float:
-    """A 4-D view utility: a peak at the target pose (Gaussian in position
-    times a raised cosine in yaw that never drops to zero, so position is
-    informative even when facing away) plus a weaker local optimum."""
-
-    def bump(c, sigma_m):
-        d2 = float(np.sum((p[:3] - c[:3]) ** 2))
-        return np.exp(-d2 / (2 * sigma_m**2)) * (0.25 + 0.75 * (0.5 + 0.5 * np.cos(p[3] - c[3])))
-
-    return float(bump(POSE_TARGET, 1.0) + 0.4 * bump(POSE_DISTRACTOR, 0.4))
-
-
-def make_problem(name: str):
-    if name == "pose4d":
-        space = YawPoseSpace()
-        sampler_kw = dict(radius=1.0, rot_radius=np.radians(30.0), lower=[-np.inf, -np.inf, 0.4], upper=[np.inf, np.inf, 2.3])
-        params = KernelParams(0.4, 0.35, 4.0, 1e-6)
-        f, f_opt, x_opt = pose_utility, pose_utility(POSE_TARGET), POSE_TARGET
-
-        def initial(rng):
-            u = rng.standard_normal(3)
-            u /= np.linalg.norm(u)
-            p = POSE_TARGET[:3] + rng.uniform(0.3, 1.0) * u
-            p[2] = np.clip(p[2], 0.4, 2.3)
-            return np.array([*p, rng.uniform(-np.pi, np.pi)])
-
-        def features(X):  # BoTorch gets the same embedding our kernel uses
-            X = np.atleast_2d(X)
-            return np.column_stack([X[:, :3], np.cos(X[:, 3]), np.sin(X[:, 3])])
-
-        lengthscales = [params.trans_lengthscale] * 3 + [params.rot_lengthscale] * 2
-    elif name == "hartmann6":
-        space = EuclideanSpace(6)
-        sampler_kw = dict(radius=0.2, rot_radius=0.0, lower=np.zeros(6), upper=np.ones(6))
-        params = KernelParams(0.2, 1.0, 4.0, 1e-6)
-        f, f_opt, x_opt = hartmann6, hartmann6(HARTMANN_OPT), HARTMANN_OPT
-
-        def initial(rng):
-            return rng.uniform(0.0, 1.0, 6)
-
-        def features(X):
-            return np.atleast_2d(X)
-
-        lengthscales = [params.trans_lengthscale] * 6
-    else:
-        raise ValueError(name)
-    return dict(
-        name=name, space=space, sampler_kw=sampler_kw, params=params, f=f, f_opt=f_opt,
-        x_opt=x_opt, initial=initial, features=features, lengthscales=lengthscales,
-    )
-
-
-def calibrate_noise(problem, wrong_rate: float = 0.2, pairs: int = 4000, seed: int = 123) -> float:
-    """Temperature tau of P(b beats a) = sigmoid((f(b) - f(a)) / tau) such
-    that comparisons of the optimum against trust-region candidates around
-    it are answered wrongly `wrong_rate` of the time."""
-    rng = np.random.default_rng(seed)
-    sampler = TrustRegionSampler(problem["space"], **problem["sampler_kw"])
-    x_opt = problem["x_opt"]
-    cands = sampler.sample(x_opt, pairs, rng)
-    gaps = np.abs(np.array([problem["f"](c) for c in cands]) - problem["f"](x_opt))
-    lo, hi = 1e-6, 1e3
-    for _ in range(100):
-        tau = np.sqrt(lo * hi)
-        rate = np.mean(1.0 / (1.0 + np.exp(gaps / tau)))
-        lo, hi = (tau, hi) if rate < wrong_rate else (lo, tau)
-    return float(tau)
-
-
-class NoisyJudge:
-    """b beats a with probability sigmoid((f(b) - f(a)) / tau); seeded."""
-
-    def __init__(self, f, tau: float, seed: int):
-        self.f, self.tau = f, tau
-        self.rng = np.random.default_rng([seed, 1])
-
-    def __call__(self, a, b) -> bool:
-        z = (self.f(b) - self.f(a)) / self.tau
-        return bool(self.rng.uniform() < 1.0 / (1.0 + np.exp(-z)))
-
-
-class BotorchDuel:
-    """BoTorch PairwiseGP (logit likelihood) driven through the same loop."""
-
-    def __init__(self, problem, params: KernelParams | None, seed: int):
-        from botorch.models.likelihoods.pairwise import PairwiseLogitLikelihood
-
-        self.problem = problem
-        self.params = params
-        self.likelihood = PairwiseLogitLikelihood()
-        # Same standard-normal stream as ours (common random numbers): with
-        # the same model both pick the same challengers until rounding
-        # differences flip an argmax.
-        self.draw_rng = np.random.default_rng([seed, 2])
-        self.points: list[np.ndarray] = []
-        self.comparisons: list[tuple[int, int]] = []
-        self.model = None
-
-    def _index(self, x) -> int:
-        for k, p in enumerate(self.points):
-            if np.max(np.abs(p - x)) <= 1e-9:
-                return k
-        self.points.append(np.array(x, dtype=float))
-        return len(self.points) - 1
-
-    def _covar(self):
-        from gpytorch.kernels import RBFKernel, ScaleKernel
-
-        import torch
-
-        d = len(self.problem["lengthscales"])
-        k = ScaleKernel(RBFKernel(ard_num_dims=d)).to(torch.float64)
-        k.base_kernel.lengthscale = torch.tensor(self.problem["lengthscales"], dtype=torch.float64)
-        k.outputscale = torch.tensor(self.params.outputscale, dtype=torch.float64)
-        for prm in k.parameters():
-            prm.requires_grad_(False)  # held fixed
-        return k
-
-    def tensors(self):
-        import torch
-
-        X = torch.tensor(self.problem["features"](np.array(self.points)), dtype=torch.float64)
-        C = torch.tensor(self.comparisons, dtype=torch.long)
-        return X, C
-
-    def add_comparison(self, winner, loser) -> None:
-        self.comparisons.append((self._index(winner), self._index(loser)))
-
-    def update(self) -> None:
-        from botorch.models import PairwiseGP
-
-        X, C = self.tensors()
-        if self.model is None:
-            self.model = PairwiseGP(X, C, likelihood=self.likelihood, covar_module=self._covar())
-        else:
-            self.model.set_train_data(X, C, update_model=True)
-
-    def choose(self, incumbent, candidates) -> int:
-        import torch
-
-        Xs = torch.tensor(self.problem["features"](np.vstack([incumbent[None], candidates])), dtype=torch.float64)
-        z = torch.from_numpy(self.draw_rng.standard_normal(len(Xs)))
-        with torch.no_grad():
-            if self.model is None:
-                mean, cov = torch.zeros(len(Xs), dtype=torch.float64), self._covar()(Xs).to_dense()
-            else:
-                self.model.eval()
-                mvn = self.model.posterior(Xs).distribution
-                mean, cov = mvn.mean, mvn.covariance_matrix
-            cov = 0.5 * (cov + cov.T)
-            jitter = 1e-6 * max(1e-12, float(torch.diagonal(cov).mean()))  # as ours
-            L, info = torch.linalg.cholesky_ex(cov + jitter * torch.eye(len(Xs), dtype=torch.float64))
-            if info != 0:
-                L = torch.linalg.cholesky(cov + 1e-6 * torch.eye(len(Xs), dtype=torch.float64))
-            draw = mean + L @ z
-        a = draw[1:] - draw[0]
-        return int(torch.argmax(a))
-
-
-def run_ours(problem, seed: int, iterations: int, tau: float):
-    rng = np.random.default_rng([seed, 0])
-    init = problem["initial"](np.random.default_rng([seed, 9]))
-    gp = PreferenceGP(ProductKernel(problem["space"], problem["params"]))
-    sampler = TrustRegionSampler(problem["space"], **problem["sampler_kw"])
-    trace = dueling_thompson_refine(
-        init, NoisyJudge(problem["f"], tau, seed), gp, sampler, iterations, 64, rng,
-        draw_rng=np.random.default_rng([seed, 2]),
-    )
-    regret = [problem["f_opt"] - problem["f"](x) for x in trace.incumbents[1:]]
-    return regret, trace.overhead_ms, trace.overhead_cpu_ms
-
-
-def run_botorch(problem, seed: int, iterations: int, tau: float):
-    rng = np.random.default_rng([seed, 0])
-    init = problem["initial"](np.random.default_rng([seed, 9]))
-    duel = BotorchDuel(problem, problem["params"], seed)
-    sampler = TrustRegionSampler(problem["space"], **problem["sampler_kw"])
-    judge = NoisyJudge(problem["f"], tau, seed)
-    incumbent = init.copy()
-    regret, overhead, overhead_cpu = [], [], []
-    for _ in range(iterations):
-        cands = sampler.sample(incumbent, 64, rng)
-        t1, c1 = time.perf_counter(), time.process_time()
-        challenger = cands[duel.choose(incumbent, cands)]
-        t2, c2 = time.perf_counter(), time.process_time()
-        won = judge(incumbent, challenger)
-        t3, c3 = time.perf_counter(), time.process_time()
-        if won:
-            duel.add_comparison(challenger, incumbent)
-        else:
-            duel.add_comparison(incumbent, challenger)
-        duel.update()
-        t4, c4 = time.perf_counter(), time.process_time()
-        overhead.append(1e3 * ((t2 - t1) + (t4 - t3)))
-        overhead_cpu.append(1e3 * ((c2 - c1) + (c4 - c3)))
-        if won:
-            incumbent = challenger.copy()
-        regret.append(problem["f_opt"] - problem["f"](incumbent))
-    return regret, overhead, overhead_cpu
-
-
-def comparison_chain(problem, n: int, tau: float, seed: int):
-    """n comparisons of a DTS-like chain (incumbent vs trust-region
-    challenger, noisy answers), without a model in the loop."""
-    rng = np.random.default_rng([seed, 5])
-    sampler = TrustRegionSampler(problem["space"], **problem["sampler_kw"])
-    judge = NoisyJudge(problem["f"], tau, seed)
-    inc = problem["initial"](rng)
-    pairs = []
-    for _ in range(n):
-        ch = sampler.sample(inc, 1, rng)[0]
-        if judge(inc, ch):
-            pairs.append((ch, inc))
-            inc = ch
-        else:
-            pairs.append((inc, ch))
-    return pairs, inc
-
-
-class Timer:
-    """Wall-clock and process CPU time of a block, in ms."""
-
-    def __enter__(self):
-        gc.collect()
-        gc.disable()
-        self.t, self.c = time.perf_counter(), time.process_time()
-        return self
-
-    def __exit__(self, *exc):
-        self.wall_ms = 1e3 * (time.perf_counter() - self.t)
-        self.cpu_ms = 1e3 * (time.process_time() - self.c)
-        gc.enable()
-
-
-def overhead_by_comparisons(problem, counts, tau: float, repeats: int = 7):
-    """ms for one iteration (add the n-th comparison, Laplace update, joint
-    draw over incumbent + 64 candidates) with n-1 comparisons already in."""
-    import torch
-
-    out = {}
-    for n in counts:
-        pairs, inc = comparison_chain(problem, n, tau, seed=n)
-        cands = TrustRegionSampler(problem["space"], **problem["sampler_kw"]).sample(inc, 64, np.random.default_rng(n))
-        ours_gp = PreferenceGP(ProductKernel(problem["space"], problem["params"]))
-        bo = BotorchDuel(problem, problem["params"], seed=n)
-        for w, l in pairs[:-1]:
-            ours_gp.add_comparison(w, l)
-            bo.add_comparison(w, l)
-        ours_gp.update()
-        bo.update()
-        t_ours, t_bo = [], []
-        for r in range(repeats):
-            g = copy.deepcopy(ours_gp)
-            rng = np.random.default_rng(r)
-            with Timer() as t:
-                g.add_comparison(*pairs[-1])
-                g.update()
-                choose_challenger(g, inc, cands, rng)
-            t_ours.append(t)
-            b = copy.deepcopy(bo)
-            with Timer() as t:
-                b.add_comparison(*pairs[-1])
-                b.update()
-                b.choose(inc, cands)
-            t_bo.append(t)
-        out[str(n)] = {
-            "ours": float(np.median([t.wall_ms for t in t_ours])),
-            "botorch": float(np.median([t.wall_ms for t in t_bo])),
-            "ours_cpu": float(np.median([t.cpu_ms for t in t_ours])),
-            "botorch_cpu": float(np.median([t.cpu_ms for t in t_bo])),
-        }
-        e = out[str(n)]
-        print(f"  overhead at {n} comparisons: ours {e['ours']:.2f} ms (cpu {e['ours_cpu']:.2f}), "
-              f"botorch {e['botorch']:.2f} ms (cpu {e['botorch_cpu']:.2f})", flush=True)
-    del torch
-    return out
-
-
-def fit_times(problem, n: int, tau: float, seeds):
-    """Evidence fit on n comparisons: ours (L-BFGS-B on the Laplace evidence
-    with analytic gradients) against BoTorch's fit_gpytorch_mll on
-    PairwiseLaplaceMarginalLogLikelihood (its default covariance and priors)."""
-    import torch
-    from botorch.fit import fit_gpytorch_mll
-    from botorch.models import PairwiseGP
-    from botorch.models.likelihoods.pairwise import PairwiseLogitLikelihood
-    from botorch.models.pairwise_gp import PairwiseLaplaceMarginalLogLikelihood
-
-    ours, theirs = [], []
-    for seed in seeds:
-        pairs, _ = comparison_chain(problem, n, tau, seed=1000 + seed)
-        gp = PreferenceGP(ProductKernel(problem["space"], problem["params"]))
-        bo = BotorchDuel(problem, problem["params"], seed)
-        for w, l in pairs:
-            gp.add_comparison(w, l)
-            bo.add_comparison(w, l)
-        gp.update()
-        with Timer() as t:
-            gp.fit_hyperparameters()
-        ours.append(t)
-        X, C = bo.tensors()
-        with Timer() as t:
-            model = PairwiseGP(X, C, likelihood=PairwiseLogitLikelihood())
-            mll = PairwiseLaplaceMarginalLogLikelihood(model.likelihood, model)
-            fit_gpytorch_mll(mll)
-        theirs.append(t)
-        print(f"  fit at {n} comparisons (seed {seed}): ours {ours[-1].wall_ms:.1f} ms (cpu {ours[-1].cpu_ms:.1f}), "
-              f"botorch {theirs[-1].wall_ms:.1f} ms (cpu {theirs[-1].cpu_ms:.1f})", flush=True)
-    del torch
-    return {
-        "ours": float(np.median([t.wall_ms for t in ours])),
-        "botorch": float(np.median([t.wall_ms for t in theirs])),
-        "ours_cpu": float(np.median([t.cpu_ms for t in ours])),
-        "botorch_cpu": float(np.median([t.cpu_ms for t in theirs])),
-        "seeds": len(seeds),
-    }
-
-
-def part2(args) -> dict:
-    import torch
-    import warnings
-
-    torch.set_num_threads(args.threads)
-    warnings.filterwarnings("ignore")  # BoTorch's input-scaling advisories
-    result = {"threads": args.threads, "seeds": args.seeds, "comparisons": args.iterations, "problems": {}}
-    for name in ("pose4d", "hartmann6"):
-        problem = make_problem(name)
-        tau = calibrate_noise(problem)
-        print(f"[part 2] {name}: noise temperature {tau:.4g} (20% wrong near the optimum)", flush=True)
-        R_ours, R_bo, O_ours, O_bo, C_ours, C_bo = [], [], [], [], [], []
-        for seed in range(args.seeds):
-            with no_gc_pauses():
-                r1, o1, c1 = run_ours(problem, seed, args.iterations, tau)
-            with no_gc_pauses():
-                r2, o2, c2 = run_botorch(problem, seed, args.iterations, tau)
-            R_ours.append(r1), R_bo.append(r2), O_ours.append(o1), O_bo.append(o2)
-            C_ours.append(c1), C_bo.append(c2)
-            print(f"  seed {seed}: final regret ours {r1[-1]:.4f} botorch {r2[-1]:.4f}; "
-                  f"overhead at last iter ours {o1[-1]:.2f} ms botorch {o2[-1]:.2f} ms", flush=True)
-        R_ours, R_bo, O_ours, O_bo, C_ours, C_bo = map(np.array, (R_ours, R_bo, O_ours, O_bo, C_ours, C_bo))
-        # Overhead "at 100 comparisons": iterations 91-100 of every seed.
-        tail = slice(max(0, args.iterations - 10), args.iterations)
-        entry = {
-            "noise_temperature": tau,
-            "regret_median": {"ours": np.median(R_ours, axis=0).tolist(), "botorch": np.median(R_bo, axis=0).tolist()},
-            "final_regret_median": {"ours": float(np.median(R_ours[:, -1])), "botorch": float(np.median(R_bo[:, -1]))},
-            "final_regret_per_seed": {"ours": R_ours[:, -1].tolist(), "botorch": R_bo[:, -1].tolist()},
-            "overhead_ms_per_iter": {
-                "ours_median_all": float(np.median(O_ours)),
-                "botorch_median_all": float(np.median(O_bo)),
-                "ours_median_last10": float(np.median(O_ours[:, tail])),
-                "botorch_median_last10": float(np.median(O_bo[:, tail])),
-            },
-            "overhead_cpu_ms_per_iter": {
-                "ours_median_all": float(np.median(C_ours)),
-                "botorch_median_all": float(np.median(C_bo)),
-                "ours_median_last10": float(np.median(C_ours[:, tail])),
-                "botorch_median_last10": float(np.median(C_bo[:, tail])),
-            },
-            "regret_mean_final": {"ours": float(np.mean(R_ours[:, -1])), "botorch": float(np.mean(R_bo[:, -1]))},
-        }
-        result["problems"][name] = entry
-        print(f"  {name}: final regret median ours {entry['final_regret_median']['ours']:.4f} "
-              f"botorch {entry['final_regret_median']['botorch']:.4f}; overhead last 10 iters median "
-              f"ours {entry['overhead_ms_per_iter']['ours_median_last10']:.2f} ms "
-              f"botorch {entry['overhead_ms_per_iter']['botorch_median_last10']:.2f} ms", flush=True)
-    pose = make_problem("pose4d")
-    tau = result["problems"]["pose4d"]["noise_temperature"]
-    print("[part 2] overhead by number of comparisons (pose4d)", flush=True)
-    result["overhead_ms_by_comparisons"] = overhead_by_comparisons(pose, args.by_comparisons, tau)
-    print("[part 2] evidence fit times (pose4d)", flush=True)
-    result["fit_ms"] = {
-        "100": fit_times(pose, 100, tau, range(args.fit_seeds)),
-        "200": fit_times(pose, 200, tau, range(max(1, args.fit_seeds // 2))),
-    }
-    _plot_regret(result)
-    o = result["problems"]["pose4d"]["overhead_ms_per_iter"]
-    oc = result["problems"]["pose4d"]["overhead_cpu_ms_per_iter"]
-    fit = result["fit_ms"]["100"]
-    result["targets"] = {
-        "final_regret_no_worse": {
-            k: v["final_regret_median"]["ours"] <= v["final_regret_median"]["botorch"] for k, v in result["problems"].items()
-        },
-        "overhead_at_most_one_fifth": o["ours_median_last10"] <= 0.2 * o["botorch_median_last10"],
-        "overhead_under_5ms_at_100": o["ours_median_last10"] < 5.0,
-        "fit_10x_faster": fit["ours"] * 10.0 <= fit["botorch"],
-        "cpu_time": {
-            "overhead_at_most_one_fifth": oc["ours_median_last10"] <= 0.2 * oc["botorch_median_last10"],
-            "overhead_under_5ms_at_100": oc["ours_median_last10"] < 5.0,
-            "fit_10x_faster": fit["ours_cpu"] * 10.0 <= fit["botorch_cpu"],
-        },
-    }
-    return result
-
-
-def _plot_regret(result) -> None:
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    FIGURES.mkdir(parents=True, exist_ok=True)
-    fig, axes = plt.subplots(1, 2, figsize=(10, 3.8))
-    for ax, (name, entry) in zip(axes, result["problems"].items()):
-        for who, style in (("ours", "-"), ("botorch", "--")):
-            r = entry["regret_median"][who]
-            ax.plot(np.arange(1, len(r) + 1), r, style, label=who)
-        ax.set_yscale("log")
-        ax.set_xlabel("comparison")
-        ax.set_ylabel("regret (median over seeds)")
-        ax.set_title(name)
-        ax.legend()
-    fig.tight_layout()
-    fig.savefig(FIGURES / "regret_vs_botorch.png", dpi=120)
-    plt.close(fig)
-
-
-# ---------------------------------------------------------------------------
-# Part 1: robustness study with the reference-view oracle
-# ---------------------------------------------------------------------------
 
 
 def pick_target_pose(scene, tmap, room_name: str, height_m: float = 1.3, min_clearance_m: float = 1.0):
@@ -911,7 +429,7 @@ def describe_config(config) -> dict:
     }
 
 
-def part1(args) -> dict:
+def robustness_study(args) -> dict:
     import torch
 
     from acdc_drake.refinement.embedding import EfficientNetImageEmbedder
@@ -966,7 +484,7 @@ def part1(args) -> dict:
         base = ReferenceViewOracle(embedder, target_img)
         rng = np.random.default_rng(args.seed)
         initials = sample_initial_poses(target, tmap, args.runs, rng, configs["ours"])
-        print(f"[part 1] {args.scene}/{args.room} {target_rule} T* = {np.round(target, 3).tolist()}, "
+        print(f"{args.scene}/{args.room} {target_rule} T* = {np.round(target, 3).tolist()}, "
               f"{args.runs} starts x {args.refine_seeds} seeds, at most {args.iterations} iterations at "
               f"{width}x{height}", flush=True)
         entry = {"target_pose": target.tolist(),
@@ -1023,7 +541,7 @@ def part1(args) -> dict:
             if args.endgame_probe:
                 entry[arm]["endgame_probe"] = summarize_endgame([r for r in runs if "endgame" in r])
             e = entry[arm]
-            print(f"[part 1] {target_rule} {arm}: {e['reach_cos_0_95']}/{e['runs']} reach 0.95, median iters "
+            print(f"{target_rule} {arm}: {e['reach_cos_0_95']}/{e['runs']} reach 0.95, median iters "
                   f"{e['median_iters_to_0_95']}, pos {e['median_final_pos_err_m']:.3f} m, yaw "
                   f"{e['median_final_yaw_err_deg']:.2f} deg, median {e['median_comparisons']:.0f} comparisons, "
                   f"{e['median_wall_s']:.1f} s per run", flush=True)
@@ -1079,113 +597,74 @@ def _plot_robustness(runs, target_img, args, target_rule: str) -> None:
 
 
 def main(argv=None) -> int:
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--out", default=str(REPO / "analysis" / "bench_refinement.json"), help="JSON file for the results")
-    ap.add_argument("--parts", default="1,2,3", help="comma-separated parts to run (1, 2, 3)")
-    ap.add_argument("--keep-other-parts", action="store_true",
-                    help="update only the parts run in an existing --out file and keep its other parts")
-    ap.add_argument("--shot-scenarios", default="default,restaurant,luxury",
-                    help="part 3: scenarios of scenarios/default.yaml whose waypoints are refined")
-    ap.add_argument("--threads", type=int, default=1, help="BLAS/torch threads for both GPs")
-    ap.add_argument("--seeds", type=int, default=10)
-    ap.add_argument("--iterations", type=int, default=100)
-    ap.add_argument("--fit-seeds", type=int, default=4)
-    ap.add_argument("--by-comparisons", type=int, nargs="+", default=[25, 50, 100, 200, 400])
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--out", default=str(REPO / "analysis" / "bench_refinement_robustness.json"),
+                    help="JSON file for the results")
+    ap.add_argument("--threads", type=int, default=1, help="BLAS threads for the GP")
+    ap.add_argument("--iterations", type=int, default=100, help="refinement iterations per run")
     ap.add_argument("--scene", default="cottage")
     ap.add_argument("--room", default="living_room")
     ap.add_argument("--targets", default="open,overview",
-                    help="part 1: comma-separated T* rules: far from the room centre with 1 m clearance, looking "
+                    help="comma-separated T* rules: far from the room centre with 1 m clearance, looking "
                     "at the centre (open), and the room's levelled overview pose from a corner (overview)")
-    ap.add_argument("--no-algorithm1", action="store_true", help="part 1: skip the paper's Algorithm 1 arm")
+    ap.add_argument("--no-algorithm1", action="store_true", help="skip the paper's Algorithm 1 arm")
     ap.add_argument("--algorithm1-seeds", type=int, default=0,
-                    help="part 1: refinement seeds of the Algorithm 1 arm (0: as --refine-seeds)")
-    ap.add_argument("--fit-every", type=int, default=0, help="part 1: refit kernel hyperparameters every N comparisons (0: fixed)")
-    ap.add_argument("--trans-lengthscale", type=float, default=0.0, help="part 1: kernel translation lengthscale (m; 0: config default)")
-    ap.add_argument("--rot-lengthscale-deg", type=float, default=0.0, help="part 1: kernel yaw lengthscale (deg; 0: config default)")
-    ap.add_argument("--outputscale", type=float, default=0.0, help="part 1: kernel outputscale (0: config default)")
-    ap.add_argument("--supersample", type=int, default=0, help="part 1: render supersampling factor (0: config default)")
+                    help="refinement seeds of the Algorithm 1 arm (0: as --refine-seeds)")
+    ap.add_argument("--fit-every", type=int, default=0, help="refit kernel hyperparameters every N comparisons (0: fixed)")
+    ap.add_argument("--trans-lengthscale", type=float, default=0.0, help="kernel translation lengthscale (m; 0: config default)")
+    ap.add_argument("--rot-lengthscale-deg", type=float, default=0.0, help="kernel yaw lengthscale (deg; 0: config default)")
+    ap.add_argument("--outputscale", type=float, default=0.0, help="kernel outputscale (0: config default)")
+    ap.add_argument("--supersample", type=int, default=0, help="render supersampling factor (0: config default)")
     ap.add_argument("--max-offset", type=float, default=-1.0,
-                    help="part 1: refinement.max_offset_m, candidates' bound around the start (0: unbounded; "
+                    help="refinement.max_offset_m, candidates' bound around the start (0: unbounded; "
                     "negative: config default)")
-    ap.add_argument("--trust-rot-deg", type=float, default=0.0, help="part 1: yaw half-width of the trust region (deg; 0: config default)")
-    ap.add_argument("--trust-radius", type=float, default=0.0, help="part 1: translation radius of the trust region (m; 0: config default)")
+    ap.add_argument("--trust-rot-deg", type=float, default=0.0, help="yaw half-width of the trust region (deg; 0: config default)")
+    ap.add_argument("--trust-radius", type=float, default=0.0, help="translation radius of the trust region (m; 0: config default)")
     ap.add_argument("--trust-shrink", type=float, default=0.0,
-                    help="part 1: refinement.trust_shrink_per_win, the trust region's contraction after each won "
+                    help="refinement.trust_shrink_per_win, the trust region's contraction after each won "
                     "duel (1: fixed; 0: config default)")
     ap.add_argument("--trust-radius-min", type=float, default=0.0,
-                    help="part 1: smallest translation radius under contraction (m; 0: config default)")
+                    help="smallest translation radius under contraction (m; 0: config default)")
     ap.add_argument("--trust-rot-min-deg", type=float, default=0.0,
-                    help="part 1: smallest yaw half-width under contraction (deg; 0: config default)")
-    ap.add_argument("--candidates", type=int, default=0, help="part 1: global candidates per iteration (0: config default)")
+                    help="smallest yaw half-width under contraction (deg; 0: config default)")
+    ap.add_argument("--candidates", type=int, default=0, help="global candidates per iteration (0: config default)")
     ap.add_argument("--stop-after", type=int, default=-1,
-                    help="part 1: refinement.stop_after_unchanged (0: never stop early; negative: config default)")
+                    help="refinement.stop_after_unchanged (0: never stop early; negative: config default)")
     ap.add_argument("--local-every", type=int, default=-1,
-                    help="part 1: refinement.local.every (0: no local iterations; negative: config default)")
-    ap.add_argument("--local-radius", type=float, default=0.0, help="part 1: refinement.local.radius_m (0: default)")
-    ap.add_argument("--local-rot-deg", type=float, default=0.0, help="part 1: refinement.local.rot_deg (0: default)")
-    ap.add_argument("--local-candidates", type=int, default=0, help="part 1: refinement.local.candidates (0: default)")
-    ap.add_argument("--local-min-radius", type=float, default=0.0, help="part 1: refinement.local.min_radius_m (0: default)")
-    ap.add_argument("--local-min-rot-deg", type=float, default=0.0, help="part 1: refinement.local.min_rot_deg (0: default)")
-    ap.add_argument("--local-schedule", default="", help="part 1: refinement.local.schedule (empty: default)")
-    ap.add_argument("--local-scales", default="", help="part 1: refinement.local.scales, comma-separated (empty: default)")
-    ap.add_argument("--seed", type=int, default=0, help="part 1: initial poses and refinement seed")
-    ap.add_argument("--torch-threads", type=int, default=1, help="part 1: threads for the image embedding")
+                    help="refinement.local.every (0: no local iterations; negative: config default)")
+    ap.add_argument("--local-radius", type=float, default=0.0, help="refinement.local.radius_m (0: default)")
+    ap.add_argument("--local-rot-deg", type=float, default=0.0, help="refinement.local.rot_deg (0: default)")
+    ap.add_argument("--local-candidates", type=int, default=0, help="refinement.local.candidates (0: default)")
+    ap.add_argument("--local-min-radius", type=float, default=0.0, help="refinement.local.min_radius_m (0: default)")
+    ap.add_argument("--local-min-rot-deg", type=float, default=0.0, help="refinement.local.min_rot_deg (0: default)")
+    ap.add_argument("--local-schedule", default="", help="refinement.local.schedule (empty: default)")
+    ap.add_argument("--local-scales", default="", help="refinement.local.scales, comma-separated (empty: default)")
+    ap.add_argument("--seed", type=int, default=0, help="initial poses and refinement seed")
+    ap.add_argument("--torch-threads", type=int, default=1, help="threads for the image embedding")
     ap.add_argument("--embedding-grids", default=",".join(map(str, OracleConfig().reference_embedding_grids)),
-                    help="part 1: pooling grids of the EfficientNet-Lite0 feature map for the reference-view "
+                    help="pooling grids of the EfficientNet-Lite0 feature map for the reference-view "
                     "embedding (1: the globally pooled 1280-d vector; default %(default)s)")
     ap.add_argument("--embedding-stages", default=",".join(OracleConfig().reference_embedding_stages),
-                    help="part 1: EfficientNet-Lite0 feature maps pooled for the reference-view embedding "
+                    help="EfficientNet-Lite0 feature maps pooled for the reference-view embedding "
                     "(stage1..stage7, head; default %(default)s)")
-    ap.add_argument("--landscape", action="store_true", help="part 1: probe the similarity landscape around each T*")
+    ap.add_argument("--landscape", action="store_true", help="probe the similarity landscape around each T*")
     ap.add_argument("--endgame-probe", action="store_true",
-                    help="part 1: after each refinement-seed-0 run, score every candidate of the iterations whose "
+                    help="after each refinement-seed-0 run, score every candidate of the iterations whose "
                     "incumbent scored 0.85-0.95 (extra renders): did the draw pick a better one?")
-    ap.add_argument("--runs", type=int, default=7, help="part 1: initial poses per T*")
+    ap.add_argument("--runs", type=int, default=7, help="initial poses per T*")
     ap.add_argument("--refine-seeds", type=int, default=3,
-                    help="part 1: repeat each study with refinement seeds 0..N-1 (same starts)")
-    ap.add_argument("--width", type=int, default=0, help="part 1: view width (0: refinement.render_width)")
-    ap.add_argument("--height", type=int, default=0, help="part 1: view height (0: refinement.render_height)")
+                    help="repeat each study with refinement seeds 0..N-1 (same starts)")
+    ap.add_argument("--width", type=int, default=0, help="view width (0: refinement.render_width)")
+    ap.add_argument("--height", type=int, default=0, help="view height (0: refinement.render_height)")
     args = ap.parse_args(argv)
-    parts = {p.strip() for p in args.parts.split(",")}
-    out = {}
-    t0 = time.perf_counter()
-    if "1" in parts:
-        out["part1"] = part1(args)
-    if "2" in parts:
-        out["part2"] = part2(args)
-    if "3" in parts:
-        from bench_refinement_shots import part3
-
-        out["part3"] = part3(args, log=lambda m: print(m, flush=True))
-    out["wall_s"] = time.perf_counter() - t0
-    # Timings on a shared machine depend on what else runs: record it.
-    out["load_average_1_5_15_min"] = list(os.getloadavg())
-    out["cpu_count"] = os.cpu_count()
-    if args.keep_other_parts and Path(args.out).exists():
-        # Each part records its own wall time and load; the others stay as they were.
-        old = json.loads(Path(args.out).read_text())
-        for p in parts:
-            old[f"part{p}"] = out[f"part{p}"]
-            old[f"part{p}"]["wall_s"] = out["wall_s"]
-            old[f"part{p}"]["load_average_1_5_15_min"] = out["load_average_1_5_15_min"]
-        out = old
+    prov = start()
+    out = robustness_study(args)
+    out["provenance"] = finish(prov)
     Path(args.out).parent.mkdir(parents=True, exist_ok=True)
     Path(args.out).write_text(json.dumps(out, indent=1))
-    summary = {}
-    if "1" in parts:
-        summary["part1"] = {t: {arm: {k: v for k, v in e.items() if k not in ("per_refinement_seed", "final_cos")}
-                                for arm, e in entry.items() if isinstance(e, dict) and "runs" in e}
-                            for t, entry in out["part1"]["study"].items()}
-    if "2" in parts:
-        p2 = out["part2"]
-        summary["part2"] = {
-            "final_regret_median": {k: v["final_regret_median"] for k, v in p2["problems"].items()},
-            "overhead_ms_per_iter": {k: v["overhead_ms_per_iter"] for k, v in p2["problems"].items()},
-            "overhead_cpu_ms_per_iter": {k: v["overhead_cpu_ms_per_iter"] for k, v in p2["problems"].items()},
-            **{k: p2[k] for k in ("fit_ms", "overhead_ms_by_comparisons", "targets")},
-        }
-    if "3" in parts:
-        summary["part3"] = out["part3"]["summary"]
+    summary = {t: {arm: {k: v for k, v in e.items() if k not in ("per_refinement_seed", "final_cos")}
+                   for arm, e in entry.items() if isinstance(e, dict) and "runs" in e}
+               for t, entry in out["study"].items()}
     print(json.dumps(summary, indent=1))
     return 0
 
