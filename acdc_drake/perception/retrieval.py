@@ -20,6 +20,7 @@ import numpy as np
 
 from acdc_drake.errors import AcdcInputError
 from acdc_drake.perception.encoder import ImageTextEncoder, check_images, check_texts
+from acdc_drake.progress import heartbeat
 from acdc_drake.scene.traversability import cache_dir
 
 
@@ -83,7 +84,8 @@ def embed_frames_cached(
         except Exception:
             pass
         path.unlink(missing_ok=True)  # unreadable or stale entry
-    emb = np.asarray(encoder.embed_images(frames), dtype=np.float32)
+    with heartbeat("perception", f"embedding {len(frames)} scan frames"):
+        emb = np.asarray(encoder.embed_images(frames), dtype=np.float32)
     root.mkdir(parents=True, exist_ok=True)
     tmp = path.with_name(f"{path.stem}.{os.getpid()}.tmp.npy")
     np.save(tmp, emb)

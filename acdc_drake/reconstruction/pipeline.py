@@ -20,6 +20,7 @@ from pathlib import Path
 import numpy as np
 
 from acdc_drake.errors import AcdcInputError
+from acdc_drake.progress import heartbeat
 from acdc_drake.reconstruction.cache import atomic_entry, config_hash, is_complete, reconstruction_cache_root
 from acdc_drake.reconstruction.config import ReconstructionConfig
 from acdc_drake.reconstruction.mapping import fuse_traversability, tsdf_mesh
@@ -147,7 +148,8 @@ def _compute_poses(sequence: ScanSequence, config: ReconstructionConfig) -> Reco
     T_odo = integrate_odometry(sequence.T_W0, sequence.odometry)
     sfm_frames = select_keyframes(sequence.odometry, config.sfm)
     _progress(f"SfM on {len(sfm_frames)} keyframes of {n} frames (features, matching, mapping)")
-    with tempfile.TemporaryDirectory(prefix="acdc_sfm_") as work, colmap_log(config.sfm.colmap_info_log):
+    with tempfile.TemporaryDirectory(prefix="acdc_sfm_") as work, colmap_log(config.sfm.colmap_info_log), \
+            heartbeat("reconstruction", "SfM"):
         models = run_sfm(
             sequence.image_dir,
             [sequence.image_names[i] for i in sfm_frames],
@@ -220,7 +222,8 @@ def _compute_poses(sequence: ScanSequence, config: ReconstructionConfig) -> Reco
         from acdc_drake.reconstruction.scan_matching import match_scans, scan_frames
 
         _progress("aligning the depth scans")
-        matches = match_scans(sequence, T_odo, config.scan_matching)
+        with heartbeat("reconstruction", "aligning the depth scans"):
+            matches = match_scans(sequence, T_odo, config.scan_matching)
         num_scans = len(scan_frames(sequence, config.scan_matching))
         stats["scan_matching_seconds"] = time.perf_counter() - t1
         stats["num_scans"] = num_scans
@@ -247,10 +250,11 @@ def _compute_poses(sequence: ScanSequence, config: ReconstructionConfig) -> Reco
     sm = config.scan_matching
     _progress("pose graph (odometry, SfM and scan factors)")
     t_graph = time.perf_counter()
-    fusion = fuse_poses(
-        sequence.odometry, sequence.T_W0, models, sequence.rate_hz, config.odometry, config.pose_graph,
-        scan_matches=matches, scan_sigmas=(sm.rotation_sigma_deg, sm.translation_sigma_m),
-    )
+    with heartbeat("reconstruction", "pose graph"):
+        fusion = fuse_poses(
+            sequence.odometry, sequence.T_W0, models, sequence.rate_hz, config.odometry, config.pose_graph,
+            scan_matches=matches, scan_sigmas=(sm.rotation_sigma_deg, sm.translation_sigma_m),
+        )
     t2 = time.perf_counter()
     stats.update(
         pose_graph_seconds=t2 - t_graph,
@@ -276,14 +280,15 @@ def _compute_maps(poses: ReconstructionResult, config, grid, build_mesh, out_dir
     stats = dict(poses.stats)
     t2 = time.perf_counter()
     _progress("fusing the traversability map from the fused poses and depth")
-    tmap = fuse_traversability(
-        sequence,
-        poses.T_WC,
-        config.map,
-        origin=None if grid is None else np.array(grid.origin),
-        shape=None if grid is None else tuple(grid.shape),
-        frames=list(range(0, n, max(config.map.frame_stride, 1))),
-    )
+    with heartbeat("reconstruction", "traversability map"):
+        tmap = fuse_traversability(
+            sequence,
+            poses.T_WC,
+            config.map,
+            origin=None if grid is None else np.array(grid.origin),
+            shape=None if grid is None else tuple(grid.shape),
+            frames=list(range(0, n, max(config.map.frame_stride, 1))),
+        )
     t3 = time.perf_counter()
     stats["map_seconds"] = t3 - t2
     mesh_path = None
@@ -293,7 +298,8 @@ def _compute_maps(poses: ReconstructionResult, config, grid, build_mesh, out_dir
         lo = tmap.origin
         hi = tmap.origin + np.array(tmap.shape) * tmap.resolution
         _progress("TSDF mesh")
-        mesh = tsdf_mesh(sequence, poses.T_WC, config.map, (lo, hi))
+        with heartbeat("reconstruction", "TSDF mesh"):
+            mesh = tsdf_mesh(sequence, poses.T_WC, config.map, (lo, hi))
         mesh_path = out_dir / "mesh.ply"
         o3d.io.write_triangle_mesh(str(mesh_path), mesh)
         stats["mesh_seconds"] = time.perf_counter() - t3

@@ -16,12 +16,14 @@ from __future__ import annotations
 import heapq
 import math
 import shutil
+import sys
 from pathlib import Path
 
 import numpy as np
 from scipy import ndimage
 
 from acdc_drake.errors import AcdcInputError
+from acdc_drake.progress import CountedProgress
 from acdc_drake.reconstruction.config import OdometryConfig, ScanConfig
 from acdc_drake.reconstruction.odometry import simulate_odometry
 from acdc_drake.reconstruction.sequence import ScanSequence
@@ -298,6 +300,11 @@ def render_scan(
             shutil.rmtree(d)
         d.mkdir(parents=True)
     names, depth_paths = [], []
+    counter = None
+    if progress is None:
+        print(f"[reconstruction] rendering {len(T_WC)} scan frames", file=sys.stderr, flush=True)
+        counter = CountedProgress("reconstruction", "rendering scan", len(T_WC))
+        progress = lambda i, n: counter.update(i + 1)  # noqa: E731
     for i, T in enumerate(T_WC):
         X = RigidTransform(T)
         rgb = renderer.render_color(X)
@@ -311,6 +318,8 @@ def render_scan(
         depth_paths.append(dpath)
         if progress:
             progress(i, len(T_WC))
+    if counter is not None:
+        counter.close()
     return names, depth_paths
 
 

@@ -162,6 +162,9 @@ def load_or_compute_traversability(scene: SceneModel, resolution: float = 0.1) -
             return TraversabilityMap.load(path)
         except Exception:
             path.unlink(missing_ok=True)  # corrupt entry: recompute
-    tmap = compute_traversability(scene, resolution)
+    from acdc_drake.progress import heartbeat
+
+    with heartbeat("scene", f"traversability map of {scene.name}"):
+        tmap = compute_traversability(scene, resolution)
     tmap.save(path)
     return tmap
