@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Install acdc_drake into ./.venv on Debian 12: system packages (when root),
 # the virtual environment and the Python packages.  Idempotent: a stamp file
-# records what was installed, so a second call returns at once.
+# records what was installed, so a second call returns at once.  Quiet: the
+# tools' output goes to a log that is shown only when a step fails.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -13,6 +14,18 @@ WANT="$(cat pyproject.toml scripts/install.sh | sha256sum | cut -c1-16)"
 if [[ -f "$STAMP" && "$(cat "$STAMP")" == "$WANT" ]]; then
   exit 0
 fi
+
+LOG="$(mktemp -t acdc-install.XXXXXX)"
+# Run "$@" with its output in $LOG; on failure print the log and stop.
+quiet() {
+  if ! "$@" >>"$LOG" 2>&1; then
+    echo "error: install step failed: $*" >&2
+    echo "------ install log ($LOG) ------" >&2
+    tail -n 300 "$LOG" >&2
+    exit 1
+  fi
+}
+echo "[install] installing acdc_drake into $VENV (minutes the first time)" >&2
 
 # --- system packages -------------------------------------------------------
 missing=()
@@ -33,9 +46,8 @@ elif ! "$PY" -c 'import venv, ensurepip' >/dev/null 2>&1; then
 fi
 if (( ${#missing[@]} )); then
   if [[ "$(id -u)" == 0 ]]; then
-    echo "[install] apt-get install ${missing[*]}" >&2
-    apt-get update -qq
-    DEBIAN_FRONTEND=noninteractive apt-get install -y -qq "${missing[@]}" >/dev/null
+    quiet apt-get update
+    quiet env DEBIAN_FRONTEND=noninteractive apt-get install -y "${missing[@]}"
   else
     echo "error: missing system packages: ${missing[*]}" >&2
     echo "       run: sudo apt-get update && sudo apt-get install -y ${missing[*]}" >&2
@@ -46,13 +58,13 @@ if [[ -z "$PY" ]]; then PY=python3; fi
 
 # --- virtual environment ------------------------------------------------------
 if [[ ! -x "$VENV/bin/python" ]]; then
-  echo "[install] creating $VENV with $PY" >&2
-  "$PY" -m venv "$VENV"
+  quiet "$PY" -m venv "$VENV"
 fi
-"$VENV/bin/python" -m pip install -q --upgrade pip
+quiet "$VENV/bin/python" -m pip install --upgrade pip
 # torch first and pinned: the CPU build lies on these machines' disk, while a
 # bare "torch" requirement would pull a multi-GB CUDA build.
-"$VENV/bin/python" -m pip install -q "torch==2.13.0"
-"$VENV/bin/python" -m pip install -q -e ".[test]"
+quiet "$VENV/bin/python" -m pip install "torch==2.13.0"
+quiet "$VENV/bin/python" -m pip install -e ".[test]"
 echo "$WANT" > "$STAMP"
+rm -f "$LOG"
 echo "[install] done: $VENV" >&2
