@@ -84,10 +84,10 @@ class SfmConfig:
     # fixed unless `refine_focal_length`.
     refine_focal_length: bool = False
     # SIFT: most features per image and the first octave (-1 upsamples the
-    # image 2x: slower, more features; 0 is native resolution).  On the
-    # simulated cottage scan (plain painted walls) 0 with the default
-    # threshold finds a median of 179 features per frame and SfM registers
-    # 16 % of the keyframes; -1 with a 0.002 threshold finds about 1600.
+    # image 2x: slower, more features; 0 is native resolution).  Indoor
+    # scans are mostly plain painted walls: at native resolution with
+    # pycolmap's default threshold too few features survive for SfM to
+    # register most keyframes, hence -1 and the low threshold below.
     max_num_features: int = 2048
     first_octave: int = -1
     # SIFT detection threshold (pycolmap's default is 0.0067); lower finds
@@ -119,8 +119,8 @@ class SfmConfig:
     # `leftover_min_inliers` inliers and this inlier ratio, accepted only
     # where the part stays consistent with the odometry (the same check as
     # below).  Fewer inliers than the mapper's 30 are allowed because the
-    # odometry check rejects a wrong pose; on the cottage scan the
-    # left-over frames are mostly faint painted walls with 15-30 matches.
+    # odometry check rejects a wrong pose, and the frames the mapper leaves
+    # out are mostly of faint walls with few matches.
     register_leftover_frames: bool = True
     leftover_min_inliers: int = 15
     # A left-over frame's keypoint matched to keypoints the mapper did not
@@ -136,10 +136,9 @@ class SfmConfig:
     # with a part's frames, lifted to 3D with those frames' depth, give
     # LO-RANSAC absolute pose the same floor (`leftover_min_inliers`,
     # `leftover_min_inlier_ratio`) and the same odometry check.  Faint
-    # walls give hundreds of two-view matches but few triangulated tracks;
-    # on the cottage scan this posed 23 of the 28 frames the step above
-    # left (17 to 712 inliers, median 84); the other 5 have 0 to 81
-    # keypoints.  Needs depth; readings beyond `leftover_depth_max_m` or
+    # walls give many two-view matches but few triangulated tracks, so depth
+    # supplies the 3D points the step above lacks.  Needs depth; readings
+    # beyond `leftover_depth_max_m` or
     # varying by more than `leftover_depth_max_relative_step` around a
     # keypoint (a depth edge) are not used.
     leftover_depth_registration: bool = True
@@ -153,11 +152,10 @@ class SfmConfig:
     # at least 4) to a Sim(3) RMSE of at most `leftover_max_fit_rmse_m`, at
     # a scale within a factor `leftover_max_scale_ratio` of the depth scale
     # (sfm.local_odometry_fit).  A part can agree with the odometry step by
-    # step yet be bent, or its structure disagree in scale with its motion:
-    # on the cottage scan most parts fit the odometry at <= 0.015 m and
-    # their depth-measured scale is within 2 % of their poses' scale against
-    # ground truth; bent ones fit at 0.04-0.6 m or the two scales are
-    # 20-300 % apart.
+    # step yet be bent, or its structure disagree in scale with its motion;
+    # sound parts fit the odometry to about a centimetre with scales a few
+    # per cent apart, bent ones are off by several centimetres or tens of
+    # per cent, and the thresholds sit between the two.
     leftover_max_fit_rmse_m: float = 0.03
     leftover_max_scale_ratio: float = 1.1
     leftover_fit_window_s: float = 5.0
@@ -166,9 +164,9 @@ class SfmConfig:
     # between consecutive registered frames turns more than this (deg)
     # differently from the odometry, or, on steps of at least
     # `scale_check_min_step_m`, its length ratio departs from the model's
-    # running median by more than this factor (the repeated-structure
-    # blocks seen on the cottage scan jump by factors of 7 to 170; short
-    # steps are too noisy to judge).
+    # running median by more than this factor (a block registered on
+    # repeated structure, such as a tiled floor, jumps in scale by far more;
+    # short steps are too noisy to judge).
     max_rotation_disagreement_deg: float = 5.0
     max_scale_disagreement: float = 2.0
     scale_check_min_step_m: float = 0.1
@@ -181,17 +179,15 @@ class SfmConfig:
     num_threads: int = 2
     # Reproducible SfM: with more than one thread pycolmap numbers the
     # images in the order their features finish, seeds geometric
-    # verification's RANSAC at random and maps nondeterministically (four
-    # cottage runs registered 0.920-0.941 of the keyframes).  True extracts
-    # features and maps single-threaded and fixes the verification seed;
-    # matching keeps `num_threads`.
+    # verification's RANSAC at random and maps nondeterministically, so two
+    # runs of one scan register different frames.  True extracts features
+    # and maps single-threaded and fixes the verification seed; matching
+    # keeps `num_threads`.  It costs wall time, not CPU time.
     reproducible: bool = True
     # Seed of the mapper and of geometric verification's RANSAC (with
-    # `reproducible`).  The result still depends on it: on the cottage scan
-    # mapper seeds 0-4 registered 0.989, 0.977, 0.975, 0.979 and 0.958 of
-    # the keyframes (fused ATE 0.020-0.026 m), and one run with random
-    # verification 0.931.  Single-threaded extraction and mapping cost no
-    # CPU time but wall time (ICL living room SfM about 36 -> 56 s).
+    # `reproducible`).  Which frames register still depends on it, by a few
+    # per cent of the keyframes; a fixed seed makes a scan's reconstruction
+    # (and its cache entry) repeatable.
     random_seed: int = 0
     # pycolmap's own INFO log (several thousand lines per cottage scan) on
     # stderr; off, only its warnings and the stage's progress lines show.
@@ -216,8 +212,8 @@ class ScanMatchingConfig:
     # Look for a revisit from every n-th scan (its nearest later scan).
     loop_scan_stride: int = 3
     # Accept an alignment with at least this inlier fraction and at most
-    # this inlier RMSE (m; with 0.08 m voxels good alignments sit near
-    # 0.035 m, the voxel quantisation).
+    # this inlier RMSE (m): good alignments sit near the voxel filter's
+    # quantisation (about 0.4 voxel), wrong ones well above it.
     min_fitness: float = 0.5
     max_rmse_m: float = 0.06
     # Factor noise: rotation (deg) and translation (m).
@@ -230,14 +226,12 @@ class PoseGraphConfig:
     """GTSAM pose graph fusing odometry with the SfM poses."""
 
     # SfM relative-pose factor noise: rotation (deg) and translation (m,
-    # plus a fraction of the edge length).  The SfM model parts bend by a
-    # few per cent of their extent (on the cottage scan, Sim(3) fits of
-    # parts to the odometry leave 1-4 cm over a few metres), so tighter
-    # factors impose the bend: on three cottage SfM runs and the ICL living
-    # room, 0.3 deg / 1 % with 8 edge levels gave fused ATE 0.040, 0.028,
-    # 0.046 and 0.0103 m; 0.5 deg / 4 % with 4 levels 0.023, 0.019, 0.026
-    # and 0.0088 m (1 deg lets a strong yaw drift through where one model
-    # spans the whole walk, as in the pose-graph unit test).
+    # plus a fraction of the edge length).  SfM model parts bend by a few
+    # per cent of their extent, so factors tighter than that impose the bend
+    # on the fused trajectory; much looser (about 1 deg) ones let the
+    # odometry's yaw drift through where one model spans the whole walk
+    # (the pose-graph unit test).  bench_reconstruction measures the
+    # resulting trajectory error.
     sfm_rotation_sigma_deg: float = 0.5
     sfm_translation_sigma_m: float = 0.005
     sfm_translation_sigma_fraction: float = 0.04
@@ -247,10 +241,9 @@ class PoseGraphConfig:
     # that span them and the depth-scan revisits.
     sfm_edge_levels: int = 4
     # Robust kernel of the SfM factors ("huber" or "cauchy") and its
-    # threshold in whitened units.  Cauchy: on two cottage SfM runs whose
-    # odometry-consistent parts still held some wrong blocks, Huber gave
-    # ATE 0.037 and 0.120 m, Cauchy 0.030 and 0.030 m (a wrong block's
-    # factors keep pulling under Huber's linear tail).
+    # threshold in whitened units.  Cauchy, because a wrongly registered
+    # block that survives the odometry check keeps pulling under Huber's
+    # linear tail, while Cauchy's influence fades with the residual.
     robust_kernel: str = "cauchy"
     robust_threshold: float = 1.345
     # Inflate the odometry noise model by this factor (model mismatch).
@@ -283,8 +276,8 @@ class MapConfig:
     # sqrt(3)/2) counts the whole cube; 0.5 would be the reference map's own
     # rule (an obstacle within half a voxel of the centre) and keeps
     # doorways their width with exact poses, but with the fused poses'
-    # few-centimetre error it loses thin furniture (bench_reconstruction's
-    # doorways section: occupied recall below its 0.95 target).
+    # few-centimetre error it loses thin furniture; doorways keep their
+    # width through `free_to_hit_ratio` below instead.
     surface_hit_radius_voxels: float = 0.87
     # A voxel is occupied when it holds at least this many such points.
     min_surface_hits: int = 2

@@ -16,12 +16,9 @@ class KernelConfig:
     # yaw half-width) and a large prior variance: each won duel then tilts
     # the posterior over much of the region, so the Thompson draw keeps
     # moving along the direction that has been winning, and the GP can be
-    # sure of a deterministic oracle's answers.  In the reference-view
-    # robustness study (bench_refinement part 1, 7 starts x 3 seeds) 1.0 m /
-    # 45 deg / 16 reached cos 0.95 in 8/21 runs against 6/21 for the earlier
-    # 0.6 m / 30 deg / 4 (with the paper's +-30 deg trust region); with the
-    # +-90 deg region, yaw lengthscales of 30 and 60 deg reached 17/21 and
-    # 16/21 against 20/21 for 45 deg (analysis/bench_refinement_variants/).
+    # sure of a deterministic oracle's answers.  Shorter or longer
+    # neighbours were less robust in the robustness study
+    # (analysis/refinement_variants.md, "GP kernel").
     trans_lengthscale_m: float = 1.0
     rot_lengthscale_rad: float = 0.7854  # 45 deg
     # Prior variance of the latent utility; with the unit-scale Bradley-Terry
@@ -65,9 +62,9 @@ class OracleConfig:
     # Camera height: score -= height_weight * metres by which the camera's
     # height above the visible floor (from the depth image and the camera's
     # attitude) lies outside [eye_level_min_m, eye_level_max_m].  A tour is
-    # filmed from about chest height; without this term the encoder score
-    # alone drew wide views down to 0.45-0.75 m (`bash dev.sh run`,
-    # third session).  0 disables it.
+    # filmed from about chest height; the encoder score alone does not care
+    # about height and lets wide views sink towards the floor.  0 disables
+    # it.
     height_weight: float = 0.5
     eye_level_min_m: float = 1.0
     eye_level_max_m: float = 1.7
@@ -116,9 +113,7 @@ class OracleConfig:
     # is where; early stages ("stage1", "stage2": colours and textures at
     # stride 2 and 4) add a similarity that keeps falling as the view turns
     # away from the target, so a search that starts facing away can climb
-    # back.  In bench_refinement part 1 (7 starts x 3 seeds) stage1 + stage2
-    # + head reached cos 0.95 in 16/21 runs against 11/21 for stage2 + head
-    # (see refinement/embedding.py and analysis/bench_refinement_variants/).
+    # back (refinement/embedding.py; analysis/refinement_variants.md, "Reference-view embedding").
     reference_embedding_stages: list[str] = field(default_factory=lambda: ["stage1", "stage2", "head"])
     # VLM oracle (empty strings fall back to the environment variables
     # ACDC_VLM_BASE_URL, ACDC_VLM_MODEL, ACDC_VLM_API_KEY).
@@ -145,23 +140,20 @@ class LocalSearchConfig:
     max].  The global trust region itself stays fixed, so a start that
     still faces away keeps its wide draw.
 
-    Off by default: in bench_refinement part 1 (lose_shift, every 2) it
-    reaches cos 0.95 within 9-20 iterations from the easier starts, but
-    from starts facing 100-180 deg away the local steps climb a view that
-    resembles the target from 0.5-1.7 m off it, and fewer runs reach 0.95
-    than with the global draw alone (analysis/bench_refinement_variants/,
-    local_*.json)."""
+    Off by default: it finishes sooner from starts that already face the
+    target, but from starts facing away the local steps climb a view that
+    merely resembles the target, off to one side, so fewer runs reach it
+    than with the global draw alone (analysis/refinement_variants.md, "Local end game")."""
 
     # Which iterations are local: "lose_shift" (keep the kind of draw that
     # just won, switch after a lost duel) or "every" (every `every`-th).
     schedule: str = "lose_shift"
-    # 0 turns the local iterations off (Algorithm 1's candidate rule); 2
-    # with "lose_shift" is the setting measured.
+    # 0 turns the local iterations off (Algorithm 1's candidate rule).
     every: int = 0
     candidates: int = 64
-    # Initial step: the size of the basin where the reference-view
-    # similarity stays above 0.95 (about 0.25 m and 5 deg around T* in
-    # bench_refinement part 1's landscape probe) is the scale to end at.
+    # Initial step: about the size of the basin around a target pose in
+    # which the reference-view similarity stays near its peak (the
+    # robustness bench's landscape probe measures it), the scale to end at.
     radius_m: float = 0.25
     rot_deg: float = 10.0
     min_radius_m: float = 0.05
@@ -188,10 +180,10 @@ class RefinementConfig:
     iterations: int = 100
     # Stop once the incumbent has survived this many duels in a row
     # (0: always run all iterations).  The trace records why it stopped.
-    # The global draw's last step from cos 0.9 to 0.95 in bench_refinement
-    # part 1 has streaks of up to 28 lost duels: replayed on the committed
-    # runs' similarity curves, 20 would have cut 3 of the 7 seed-0 runs
-    # short of 0.95, 25 one and 30 none.
+    # The global draw's last step towards the target has long streaks of
+    # lost duels before it wins again; 30 is longer than the streaks seen
+    # in the robustness study's similarity curves, so stopping rarely cuts
+    # a run that was still going to improve.
     stop_after_unchanged: int = 30
     # Duel the retrieval's other candidates for the waypoint (when the
     # director passes them) against the retrieved pose first, one
@@ -203,22 +195,18 @@ class RefinementConfig:
     # The paper's defaults are 1 m and 30 deg.  With a deterministic oracle
     # the incumbent only moves uphill, and a +-30 deg window cannot carry a
     # search that starts facing away from what it looks for past the views
-    # in between, which score lower.  In bench_refinement part 1 (reference-
-    # view robustness study, 7 starts x 3 seeds, two sets of starts) +-90
-    # deg reached cos 0.95 in 20/21 and 19/21 runs against 16/21 for +-30
-    # deg (analysis/bench_refinement_variants/); +-180 deg and smaller
-    # translation radii (0.5-0.7 m) were less robust.
+    # in between, which score lower.  +-90 deg lets such a search turn past
+    # them in a duel or two; +-180 deg puts few candidates near the
+    # incumbent's yaw and converges slowly (analysis/refinement_variants.md, "Trust region").
     trust_radius_m: float = 1.0
     trust_rot_deg: float = 90.0
     # Our addition, off by default: after each won duel the radius and the
     # yaw half-width are multiplied by trust_shrink_per_win (< 1), down to
     # trust_radius_min_m and trust_rot_min_deg (the 6-DoF tilt stays), so
-    # the region narrows as the incumbent climbs.  In bench_refinement part 1
-    # 0.8 down to 0.5 m / 30 deg reached cos 0.95 sooner (median 39 and 42
-    # iterations over all runs on the two sets of starts, against 52 and 50)
-    # but in fewer runs (18/21 and 15/21 against 20/21 and 19/21): wins
-    # while a start still faces away narrow the window before the search
-    # has turned (analysis/bench_refinement_variants/, shrink08*.json).
+    # the region narrows as the incumbent climbs.  Off by default: it
+    # converges sooner, but wins while a start still faces away narrow the
+    # window before the search has turned, so fewer runs reach the target
+    # (analysis/refinement_variants.md, "Trust region").
     trust_shrink_per_win: float = 1.0
     trust_radius_min_m: float = 0.5
     trust_rot_min_deg: float = 30.0
@@ -235,7 +223,7 @@ class RefinementConfig:
     # the shot that retrieval picked rather than moving it elsewhere; it is
     # our addition to Algorithm 1, whose trust region moves with the
     # incumbent and so lets a search that faces away from what it looks for
-    # wander metres off while it turns (measured in bench_refinement part 1).
+    # wander metres off while it turns.
     max_offset_m: float = 1.0
     # 4-DoF (x, y, z, yaw) unless true: 6-DoF with a quaternion rotation.
     six_dof: bool = False
@@ -252,9 +240,9 @@ class RefinementConfig:
     render_width: int = 288
     render_height: int = 224
     # Views are rendered at this multiple of that size and averaged down
-    # (anti-aliasing; see RendererViews).  A render costs about in
-    # proportion to its pixels (640 x 480: 0.26 s, 576 x 448: 0.24 s,
-    # 288 x 224: 0.08 s on one loaded core).
+    # (anti-aliasing; see RendererViews): without it the similarity jumps
+    # under centimetre moves as edges alias, and the final approach chases
+    # that noise.  A render costs about in proportion to its pixels.
     render_supersample: int = 2
     seed: int = 0
     # Show a progress bar per waypoint on stderr.
