@@ -61,7 +61,7 @@ def scene_trajectory():
 
         scene = load_scene("cottage")
         return scene_orbit(scene, load_vehicle("indoor_quad")), scene
-    except Exception as exc:  # the scene generator is a teammate's work in progress
+    except Exception as exc:  # recorded in the JSON: the bench still measures the analytic paths
         return None, f"cottage orbit unavailable: {type(exc).__name__}: {exc}"
 
 
@@ -224,7 +224,7 @@ def main(argv=None) -> int:
                 tour = planner_tour(scene)
                 cases.append((tour, "indoor_quad", "indoor_scene"))
                 scene_note += "; " + tour.description
-            except Exception as exc:  # the planner is a teammate's work in progress
+            except Exception as exc:  # recorded in the JSON: the bench still measures the other paths
                 scene_note += f"; planner tour unavailable: {type(exc).__name__}: {exc}"
     if args.only:
         keep = set(args.only.split(","))

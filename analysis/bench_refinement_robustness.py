@@ -114,8 +114,8 @@ LANDSCAPE_GRID_STEP_M = 0.25
 # The embeddings the landscape compares (stages, grids): the study's own is
 # added as "study".
 LANDSCAPE_BASELINES = {
-    "stage2_head_grid124": (("stage2", "head"), (1, 2, 4)),  # the study's embedding until the fourth session
-    "head_grid124": (("head",), (1, 2, 4)),  # the second session's reference embedding
+    "stage2_head_grid124": (("stage2", "head"), (1, 2, 4)),  # mid-level and head features, no colour stage
+    "head_grid124": (("head",), (1, 2, 4)),  # the head alone, pooled on grids
     "head_global": (("head",), (1,)),  # the globally pooled 1280-d vector
     "stage2_grid124": (("stage2",), (1, 2, 4)),  # the early stage alone
 }
@@ -499,7 +499,7 @@ def robustness_study(args) -> dict:
             for refine_seed in range(seeds):
                 for k, init in enumerate(initials):
                     oracle = RecordingOracle(base)
-                    # refine_seed 0 is the earlier studies' stream
+                    # refine_seed 0 draws the stream [seed, start], so its runs repeat across versions of the study
                     stream = [args.seed, k] if refine_seed == 0 else [args.seed, k, refine_seed]
                     res = refine_pose(init, "", views, oracle, config, tmap, np.random.default_rng(stream),
                                       label=f"run {k}")

@@ -6,11 +6,11 @@ Pins the process (and Mesa llvmpipe's thread pool) to `--cores` CPUs, renders
 views from every room's overview pose with small perturbations, and reports
 the median frames per second over repeated timed batches.
 
-It also renders the same views with the previous colour layout
-(`color_layout="per_material"`, the renderer of RENDER_APPEARANCE_VERSION 2)
-and reports its colour fps and the per-pixel difference of the two: mean
-absolute difference (0-255 levels, over all pixels and channels), PSNR and
-the fraction of pixels that differ by more than 10 levels.
+It also renders the same views with the reference colour layout
+(`color_layout="per_material"`: one merged mesh per material) and reports
+its colour fps and the per-pixel difference of the two: mean absolute
+difference (0-255 levels, over all pixels and channels), PSNR and the
+fraction of pixels that differ by more than 10 levels.
 """
 
 import argparse

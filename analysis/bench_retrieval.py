@@ -1,4 +1,4 @@
-"""Prompt-to-frame retrieval benchmark (issue 4).
+"""Prompt-to-frame retrieval benchmark.
 
 On held-out seeds (>= HELD_OUT_SEED_START, never trained on) of every scene
 kind: render an exploration-like scan at 640x480, embed it, and for every

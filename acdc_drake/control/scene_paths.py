@@ -1,4 +1,4 @@
-"""Reference paths placed inside a scene (until the planner supplies them)."""
+"""Reference paths placed inside a scene without the planner (an orbit for the controller bench)."""
 
 from __future__ import annotations
 

@@ -11,8 +11,8 @@ SceneGraph.)  Keeping one diagram context alive and rendering through the
 `QueryObject` at a given camera pose avoids rebuilding anything per view
 (DESIGN.md, section 5).
 
-`color_layout="per_material"` keeps the previous colour geometry (one merged
-mesh per material, every room engine in one SceneGraph); it renders the same
+`color_layout="per_material"` builds the colour geometry as one merged mesh
+per material, every room engine in one SceneGraph; it renders the same
 pictures more slowly and is the reference `analysis/bench_render.py`
 compares against.
 """
@@ -123,8 +123,8 @@ def _flat_patch(rgba) -> np.ndarray:
 class SceneRenderer:
     """Renders `scene` with Drake's VTK engine, headless.
 
-    `color_layout`: "room_atlas" (default) or "per_material" (the previous,
-    slower layout of the same pictures; see the module docstring)."""
+    `color_layout`: "room_atlas" (default) or "per_material" (a slower
+    layout of the same pictures; see the module docstring)."""
 
     def __init__(
         self, scene: SceneModel, intrinsics: CameraIntrinsics | None = None, color_layout: str = "room_atlas"
