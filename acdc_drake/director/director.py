@@ -82,6 +82,9 @@ def check_prompt_is_understood(prompt: str) -> None:
     if not parsed.tokens:
         raise AcdcInputError(f"prompt: {prompt.strip()!r} has no words; describe the video you want, "
                              "e.g. 'a tour of the kitchen'")
+    if parsed.off_topic:
+        raise AcdcInputError(f"prompt: {prompt.strip()!r} asks a question rather than for a video of this building; "
+                             "describe the video you want, e.g. 'a tour of the house' or 'show the kitchen'")
     if parsed.mentions or parsed.strong_tour or parsed.weak_tour:
         return
     words = [w for (_, _, w), u in zip(parsed.tokens, parsed.used) if not u and w not in STOPWORDS]

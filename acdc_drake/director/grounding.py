@@ -32,6 +32,10 @@ MEANING_FLOOR = 0.40
 # storage).
 MEANING_MARGIN = 0.06
 MAX_MEANING_ROOMS = 3
+# A room kind's match is the mean of its two best sentences: one sentence
+# that shares a word with the prompt ("stay the night" for "date night")
+# does not outweigh a room that fits it in several ways.
+MEANING_TOP = 2
 # Under "a tour", a role or activity narrows the rooms when it is at least
 # this similar; a mood alone ("modern") styles the whole tour instead.
 ROLE_FLOOR = 0.45
@@ -75,16 +79,27 @@ class MeaningModel:
                 self._P = self.embed(texts)
         return self._P
 
-    def room_scores(self, texts: list[str], kinds: list[str], facets: tuple[str, ...] | None = None) -> np.ndarray:
-        """(len(texts), len(kinds)): best similarity of each text to a
-        sentence about each room kind."""
+    def room_scores(self, texts: list[str], kinds: list[str], facets: tuple[str, ...] | None = None,
+                    top: int = 1) -> np.ndarray:
+        """(len(texts), len(kinds)): similarity of each text to the sentences
+        about each room kind, the mean of its `top` best.  A sentence about
+        a kind the building lacks speaks for the kind that stands in for it
+        ("a candlelit dinner" in the dining room is the open living area's
+        where there is no dining room)."""
         q = self.embed(texts)
         sims = q @ self.passage_embeddings.T
-        out = np.full((len(texts), len(kinds)), -1.0, dtype=np.float32)
+        cols: list[list[int]] = [[] for _ in kinds]
         for j, p in enumerate(self.passages):
-            if p.room in kinds and (facets is None or p.facet in facets):
-                k = kinds.index(p.room)
-                out[:, k] = np.maximum(out[:, k], sims[:, j])
+            if facets is not None and p.facet not in facets:
+                continue
+            kind = p.room if p.room in kinds else next((a for a in room_kind(p.room).stand_ins if a in kinds), None)
+            if kind is not None:
+                cols[kinds.index(kind)].append(j)
+        out = np.full((len(texts), len(kinds)), -1.0, dtype=np.float32)
+        for k, js in enumerate(cols):
+            if js:
+                best = -np.sort(-sims[:, js], axis=1)[:, :top]
+                out[:, k] = best.mean(axis=1)
         return out
 
 
@@ -182,7 +197,11 @@ class Grounder:
         excluded_objects: dict[str, int] = {}
         used: dict[str, list[str]] = {}
         previous_room = None
-        everything_excluded = False
+        everything_excluded = parsed.nothing
+        if parsed.off_topic:
+            raise AcdcInputError(
+                f"prompt: {parsed.original.strip()!r} asks a question rather than for a video of this building; "
+                f"describe the video you want, e.g. 'a tour of the {self.env.rooms[0].name if self.env.rooms else 'house'}'")
         said: dict[str, str] = {}  # the person's words for a missing place ("hot tub", not "sauna")
         for i, m in enumerate(mentions):
             if m.kind == "building":
@@ -199,6 +218,7 @@ class Grounder:
                 found = self.rooms_of_kind(m.canonical)
                 if not found:
                     missing.append(m.canonical)
+                    said.setdefault(m.canonical, m.text)
                     continue
                 rooms = found if m.negated else self._pick_instance(m, found, used, previous_room)
             elif m.kind == "group":
@@ -223,6 +243,7 @@ class Grounder:
                         rooms = ctx
                     else:
                         missing.append(m.room_context.canonical)
+                        said.setdefault(m.room_context.canonical, m.room_context.text)
                         continue
                 elif with_obj:
                     # The room named just before it in the sentence, if it has one.
@@ -232,6 +253,7 @@ class Grounder:
                     obj = m.canonical
                 else:
                     missing.append(m.canonical)
+                    said.setdefault(m.canonical, m.text)
                     continue
             if m.negated:
                 for r in rooms:
@@ -281,20 +303,44 @@ class Grounder:
         if picks and not tour:
             # A clause that names nothing but says what happens somewhere
             # ("then where they'd sleep") adds that room in its place.
+            # Words beside a name say it too when they clearly name what
+            # happens in another room ("where she'll sleep and shower").
+            named_kinds = {self.env.room(p.subject.room).kind for p in picks if self.env.room(p.subject.room)}
             for c_index, c in enumerate(parsed.clauses):
-                texts = self._content_clauses(_only_clause(parsed, c_index), without_names=True)
+                one = _only_clause(parsed, c_index)
+                texts = self._content_clauses(one, without_names=True)
+                beside = not texts
+                if beside:
+                    texts = [t for t in self._content_clauses(one, words_only=True) if len(t) > 3]
                 if not texts:
                     continue
                 rooms, _ = self._by_meaning(texts, roles_only=True, floor=CLAUSE_ROLE_FLOOR, top_kinds=1)
+                if beside:
+                    rooms = [n for n in rooms if self.env.room(n).kind not in named_kinds]
                 if rooms:
                     meaning_used = True
-                    order_index = max([i for i, m in enumerate(mentions) if m.clause < c_index], default=-1) + 0.5
+                    order_index = max([i for i, m in enumerate(mentions) if m.clause <= c_index - (not beside)],
+                                      default=-1) + 0.5
                     for name in rooms:
                         if name not in excluded_rooms:
                             picks.append(_Pick(Subject(name), None, order_index))
             picks.sort(key=lambda p: p.index)
-        if not picks and not tour and content_clauses and not (missing and parsed.weak_tour):
-            rooms, _ = self._by_meaning(content_clauses, roles_only=parsed.weak_tour)
+        if not picks and not tour and missing:
+            # Beside subjects the building lacks, only a clause that names
+            # none of them and clearly says what happens somewhere adds a
+            # room ("the sauna, then where we'd sleep"); the words around a
+            # missing subject ("the grand piano") are not a request of their own.
+            free = [k for k, c in enumerate(parsed.clauses)
+                    if not any(mentions[i].kind in ("absent", "room", "object", "group") for i in c.mentions)]
+            for c_index in free:
+                texts = self._content_clauses(_only_clause(parsed, c_index), without_names=True)
+                rooms, _ = self._by_meaning(texts, roles_only=True, floor=CLAUSE_ROLE_FLOOR, top_kinds=1) \
+                    if texts else ([], 0.0)
+                if rooms:
+                    meaning_used = True
+                    picks += [_Pick(Subject(name), None, len(mentions)) for name in rooms if name not in excluded_rooms]
+        elif not picks and not tour and content_clauses:
+            rooms, _ = self._by_meaning(content_clauses, roles_only=parsed.weak_tour, sentence=parsed.text)
             if rooms:
                 meaning_used = True
                 for name in rooms:
@@ -358,14 +404,17 @@ class Grounder:
         return bool(self.meaning.room_scores(texts, kinds).max() >= MEANING_FLOOR)
 
     def _by_meaning(self, texts: list[str], roles_only: bool, floor: float = MEANING_FLOOR,
-                    top_kinds: int = MAX_MEANING_ROOMS) -> tuple[list[str], float]:
+                    top_kinds: int = MAX_MEANING_ROOMS, sentence: str = "") -> tuple[list[str], float]:
         kinds = list(self.kinds)
         if not kinds:
             return [], 0.0
+        # Each clause's words, all of them together, and the prompt as the
+        # person wrote it (the encoder reads whole sentences best: "coming
+        # home after a long day" means more than its content words).
         whole = " ".join(texts)
-        queries = texts + ([whole] if len(texts) > 1 else [])
-        scores = self.meaning.room_scores(queries, kinds).max(axis=0)
-        roles = self.meaning.room_scores(queries, kinds, ("activity", "people", "object")).max(axis=0)
+        queries = texts + ([whole] if len(texts) > 1 else []) + ([sentence] if sentence else [])
+        scores = self.meaning.room_scores(queries, kinds, top=MEANING_TOP).max(axis=0)
+        roles = self.meaning.room_scores(queries, kinds, ("activity", "people", "object"), top=MEANING_TOP).max(axis=0)
         best = float(scores.max())
         if best < floor:
             return [], best

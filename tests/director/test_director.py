@@ -335,3 +335,76 @@ def test_chat_director_unreachable_server_is_a_clear_error():
     model = ChatDirectorModel(ChatClient("http://127.0.0.1:9/v1", "m", timeout_s=1, max_retries=0))
     with pytest.raises(AcdcInputError, match="no valid shot list after 1 attempts"):
         model.write_shot_list("a tour", _house(), 0, 10)
+
+
+# ---- subjects the table lacks, real words, questions ------------------------------
+def _open_plan_house() -> EnvironmentDescription:
+    """Entrance, open living area (no dining room), kitchen, bedroom."""
+    from acdc_drake.director.environment import _finish
+
+    spec = [("entrance", []), ("open living area", ["sofa", "dining table"]), ("kitchen", ["stove"]),
+            ("bedroom", ["bed"])]
+    rooms = [SeenRoom("", kind, list(range(10 * k, 10 * k + 10)), objs, 20.0, np.array([3.0 * k, 0.0, 1.4]),
+                      {o: 0.5 for o in objs}) for k, (kind, objs) in enumerate(spec)]
+    positions = np.array([[3.0 * (i // 10), 0.0, 1.4] for i in range(40)])
+    return _finish(rooms, 40, positions, None)
+
+
+@pytest.mark.parametrize("prompt, named", [
+    ("the grand piano in the ballroom", ["'grand piano'", "'ballroom'"]),
+    ("show me the billiard room", ["'billiard room'"]),
+    ("film the trophy room", ["'trophy room'"]),
+    ("fly around the fountain in the courtyard", ["'fountain'", "'courtyard'"]),
+])
+def test_places_and_things_the_building_lacks_are_refused_by_name(prompt, named):
+    with pytest.raises(AcdcInputError) as e:
+        shot_list_for(prompt, _house())
+    msg = str(e.value)
+    assert "\n" not in msg and all(msg.count(n) == 1 for n in named)
+    assert "entrance, living room, kitchen, bedroom, bathroom, bathroom 2" in msg
+
+
+def test_describing_words_before_room_are_not_missing_places():
+    for prompt in ("a cosy room to read in", "show the other room", "the biggest room"):
+        for m in parse(prompt).mentions:
+            assert m.kind != "absent", (prompt, m)
+
+
+def test_real_words_are_not_bent_into_names():
+    for prompt in ("warm and inviting, the heart of the home", "a chill evening with a friend", "a date night"):
+        _, sl = _shots(prompt)
+        assert not any("read '" in w for w in sl.warnings), (prompt, sl.warnings)
+    _, sl = _shots("show the kitchn")
+    assert any("'kitchn' as 'kitchen'" in w for w in sl.warnings)
+
+
+@pytest.mark.parametrize("prompt", ["skip everything", "show nothing", "what time does the house open?",
+                                    "tell me a joke", "lorem ipsum dolor sit amet"])
+def test_nothing_to_film_or_not_a_video_request_is_refused(prompt):
+    with pytest.raises(AcdcInputError) as e:
+        shot_list_for(prompt, _house())
+    assert "\n" not in str(e.value)
+
+
+def test_negation_said_after_the_name():
+    for prompt in ("tour the house, leave the bathrooms out", "the bathrooms are off limits, show the rest"):
+        shots, sl = _shots(prompt)
+        rooms = {s[0] for s in shots}
+        assert "bathroom" not in rooms and "bathroom 2" not in rooms and "kitchen" in rooms, prompt
+    shots, _ = _shots("sleek and modern, nothing cluttered")
+    assert shots
+
+
+def test_state_words_are_not_a_whole_building_tour():
+    assert not parse("the kitchen at full service").strong_tour
+    assert parse("a full tour of the house").strong_tour and parse("the entire place").strong_tour
+
+
+def test_meaning_of_a_missing_room_kind_goes_to_its_stand_in():
+    shots, _ = _shots("a candlelit dinner for two", _open_plan_house())
+    assert shots[0][0] == "open living area"
+
+
+def test_words_beside_a_name_add_the_room_they_describe():
+    shots, _ = _shots("my friend is staying the weekend, show her where she'll sleep and the shower")
+    assert {"bedroom"} <= {s[0] for s in shots} and any(s[1] == "shower" for s in shots)
