@@ -347,16 +347,16 @@ def run_prompts(prompts, environment, scan: Scan, judge: Judge, label: str) -> l
     model = OfflineDirectorModel()
     rows = []
     for p in prompts:
-        t = time.perf_counter()
+        t, cpu = time.perf_counter(), time.process_time()
         plan, refused, message = None, False, ""
         try:
             plan = direct(p["prompt"], environment, scan.retrieve, model)
         except AcdcInputError as e:
             refused, message = True, str(e)
-        seconds = time.perf_counter() - t
+        seconds, cpu_seconds = time.perf_counter() - t, time.process_time() - cpu
         ok, fails, info = judge_prompt(p["expect"], plan, refused, judge)
         row = {"id": p["id"], "scene": p["scene"], "category": p["category"], "environment": label, "pass": ok,
-               "fails": fails, "seconds": round(seconds, 4), **info}
+               "fails": fails, "seconds": round(seconds, 4), "cpu_seconds": round(cpu_seconds, 4), **info}
         if plan is not None:
             row["shots"] = [f"{w.shot.shot_type} {w.shot.subjects[0].text()} ({w.shot.pace}) "
                             f"-> {judge.facts(w.frame_index)['room']}" for w in plan.waypoints]
@@ -378,8 +378,12 @@ def summarise(rows: list[dict]) -> dict:
     out["order_kendall_tau"] = float(np.mean(taus)) if taus else None
     wr = [x for r in rows for x in r.get("waypoint_room_correct", [])]
     out["waypoint_room_accuracy"] = float(np.mean(wr)) if wr else None
+    # Wall time on a shared machine, and the CPU time of the one thread
+    # the bench runs on (what "one core" costs when others load it).
     secs = [r["seconds"] for r in rows]
     out["seconds_per_prompt"] = {"mean": float(np.mean(secs)), "max": float(np.max(secs))} if secs else None
+    cpu = [r["cpu_seconds"] for r in rows]
+    out["cpu_seconds_per_prompt"] = {"mean": float(np.mean(cpu)), "max": float(np.max(cpu))} if cpu else None
     return out
 
 

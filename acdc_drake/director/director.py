@@ -72,7 +72,7 @@ def check_prompt_is_understood(prompt: str) -> None:
     """Refuses, before any heavy stage runs, a prompt the offline director
     cannot read at all: empty, no letters, or nothing but unknown words.
     Whether the building has what it names is checked against the scan."""
-    from acdc_drake.director.grounding import MEANING_FLOOR, default_meaning_model
+    from acdc_drake.director.grounding import MEANING_FLOOR, MEANING_TOP, default_meaning_model, is_style_request
     from acdc_drake.director.knowledge import ROOMS
     from acdc_drake.director.parsing import STOPWORDS, parse
 
@@ -83,14 +83,15 @@ def check_prompt_is_understood(prompt: str) -> None:
         raise AcdcInputError(f"prompt: {prompt.strip()!r} has no words; describe the video you want, "
                              "e.g. 'a tour of the kitchen'")
     if parsed.off_topic:
-        raise AcdcInputError(f"prompt: {prompt.strip()!r} asks a question rather than for a video of this building; "
+        raise AcdcInputError(f"prompt: {prompt.strip()!r} asks for something other than a video of this building; "
                              "describe the video you want, e.g. 'a tour of the house' or 'show the kitchen'")
     if parsed.mentions or parsed.strong_tour or parsed.weak_tour:
         return
     words = [w for (_, _, w), u in zip(parsed.tokens, parsed.used) if not u and w not in STOPWORDS]
     if words:
         kinds = [r.name for r in ROOMS]
-        if default_meaning_model().room_scores([" ".join(words)], kinds).max() >= MEANING_FLOOR:
+        if default_meaning_model().room_scores([" ".join(words), parsed.text], kinds, top=MEANING_TOP).max() \
+                >= MEANING_FLOOR or is_style_request(parsed, default_meaning_model()):
             return
     raise AcdcInputError(
         f"prompt: {prompt.strip()!r} names no room, object or part of this building and asks for no tour"

@@ -19,7 +19,7 @@ from functools import lru_cache
 import numpy as np
 
 from acdc_drake.director.knowledge import ROOM_GROUPS, ROOMS, object_kind, passages, room_kind, usually_in
-from acdc_drake.director.parsing import STOPWORDS, Mention, ParsedPrompt, parse
+from acdc_drake.director.parsing import STOPWORDS, Mention, ParsedPrompt, english_words, parse
 from acdc_drake.director.shots import HOLD_S, Shot, ShotList, Subject, describe
 from acdc_drake.errors import AcdcInputError
 
@@ -46,6 +46,13 @@ CLAUSE_ROLE_FLOOR = 0.5
 # tub") is filmed there when its best frames reach this similarity; the
 # environment's own threshold for objects named alone is stricter.
 CONTEXT_OBJECT_MIN = 0.30
+# A prompt that names nothing and fits no room asks for a styled tour of the
+# whole building when it reads this much like talk of a video's look and
+# feel (knowledge.STYLE_SENTENCES); with a word that asks for a video or
+# names the building ("show how modern it is") a lower similarity will do.
+# Requests that are not about a video ("tell me a joke", "play some music")
+# stay below both.
+STYLE_FLOOR, STYLE_FLOOR_WITH_VIDEO_WORD = 0.36, 0.27
 # Total video lengths (s) that set the pace when no pace word does.
 QUICK_BELOW_S, SLOW_ABOVE_S = 45.0, 90.0
 # Style words the encoder's captions use; passed through to descriptions.
@@ -61,6 +68,7 @@ class MeaningModel:
         self._uses_shipped_encoder = embed is None
         self.passages = passages()
         self._P = None
+        self._style = None  # embeddings of knowledge.STYLE_SENTENCES, on first use
 
     def embed(self, texts: list[str]) -> np.ndarray:
         if self._embed is None:
@@ -200,8 +208,8 @@ class Grounder:
         everything_excluded = parsed.nothing
         if parsed.off_topic:
             raise AcdcInputError(
-                f"prompt: {parsed.original.strip()!r} asks a question rather than for a video of this building; "
-                f"describe the video you want, e.g. 'a tour of the {self.env.rooms[0].name if self.env.rooms else 'house'}'")
+                f"prompt: {parsed.original.strip()!r} asks for something other than a video of this building; "
+                f"describe the video you want, e.g. 'a tour of the house' or 'show the {self.env.rooms[0].name if self.env.rooms else 'kitchen'}'")
         said: dict[str, str] = {}  # the person's words for a missing place ("hot tub", not "sauna")
         for i, m in enumerate(mentions):
             if m.kind == "building":
@@ -347,6 +355,11 @@ class Grounder:
                     picks.append(_Pick(Subject(name), None, len(mentions)))
         if not picks and not tour and (parsed.weak_tour or parsed.building) and not missing:
             tour = True
+        if not picks and not tour and not missing and not excluded_rooms and is_style_request(parsed, self.meaning):
+            tour = True
+            meaning_used = True
+            warnings.append("prompt: names no room and fits none better than the rest; filming every room "
+                            "in the style asked for")
         if content_clauses and not meaning_used:
             # Words of a tour's mood ("modern", "cosy") are used as its style.
             meaning_used = self._understood(self._content_clauses(parsed, words_only=True))
@@ -549,6 +562,26 @@ class Grounder:
             if not moved:
                 break
         return order
+
+
+def is_style_request(parsed: ParsedPrompt, meaning: "MeaningModel") -> bool:
+    """Whether a prompt that names nothing talks about how the video or the
+    building should look and feel."""
+    from acdc_drake.director.knowledge import STYLE_SENTENCES
+    from acdc_drake.director.parsing import VIDEO_WORDS
+
+    if parsed.off_topic or not parsed.text.strip():
+        return False
+    words = [w for (_, _, w), u in zip(parsed.tokens, parsed.used) if not u and w not in STOPWORDS and len(w) > 2]
+    english = english_words()
+    if not words or (english and not any(w in english or w.rstrip("s") in english for w in words)):
+        return False
+    if getattr(meaning, "_style", None) is None:
+        meaning._style = meaning.embed(list(STYLE_SENTENCES))
+    sims = meaning.embed([parsed.text]) @ meaning._style.T
+    video_word = bool(re.search(rf"(?<![a-z])(?:{VIDEO_WORDS}|make it|feel|vibe|style)(?![a-z])", parsed.text)) \
+        or parsed.building
+    return float(sims.max()) >= (STYLE_FLOOR_WITH_VIDEO_WORD if video_word else STYLE_FLOOR)
 
 
 def _only_clause(parsed: ParsedPrompt, index: int) -> ParsedPrompt:

@@ -351,6 +351,18 @@ ABSENT_PLACES: dict[str, tuple[str, ...]] = {
     "view": ("view of the city", "city view", "skyline", "mountain view", "sea view"),
 }
 
+# What talk about a video's look and feel sounds like: a prompt that names
+# no room and fits no room's purpose but reads like these ("make it
+# cinematic", "show how modern it is") asks for a tour of the whole
+# building in that style, not for nothing.
+STYLE_SENTENCES: tuple[str, ...] = (
+    "the look, style and mood of a film",
+    "how a home looks and feels",
+    "the interior design style of a house",
+    "a beautiful cinematic video",
+    "an atmosphere or vibe",
+)
+
 # Groups of rooms people name by role ("the back of house").
 ROOM_GROUPS: dict[str, tuple[str, ...]] = {
     "back of house": ("commercial kitchen", "storage room"),

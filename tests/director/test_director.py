@@ -378,7 +378,7 @@ def test_real_words_are_not_bent_into_names():
     assert any("'kitchn' as 'kitchen'" in w for w in sl.warnings)
 
 
-@pytest.mark.parametrize("prompt", ["skip everything", "show nothing", "what time does the house open?",
+@pytest.mark.parametrize("prompt", ["skip everything", "show nothing", "what time does the house open?", "I like turtles",
                                     "tell me a joke", "lorem ipsum dolor sit amet"])
 def test_nothing_to_film_or_not_a_video_request_is_refused(prompt):
     with pytest.raises(AcdcInputError) as e:
@@ -408,3 +408,13 @@ def test_meaning_of_a_missing_room_kind_goes_to_its_stand_in():
 def test_words_beside_a_name_add_the_room_they_describe():
     shots, _ = _shots("my friend is staying the weekend, show her where she'll sleep and the shower")
     assert {"bedroom"} <= {s[0] for s in shots} and any(s[1] == "shower" for s in shots)
+
+
+def test_a_look_and_feel_with_no_room_is_a_styled_tour_not_a_refusal():
+    for prompt in ("make it cinematic and epic", "show how modern it is"):
+        shots, sl = _shots(prompt)
+        assert len({s[0] for s in shots}) == 6 and sl.warnings, prompt
+        check_prompt_is_understood(prompt)
+    for prompt in ("play some music", "write me a poem"):
+        with pytest.raises(AcdcInputError):
+            shot_list_for(prompt, _house())
