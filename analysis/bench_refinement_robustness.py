@@ -16,8 +16,9 @@ m and <= 10 deg.  Writes a PNG per T* with the seed-0 curves and
 before/after thumbnails.  `--landscape` adds a similarity probe around T*
 (cosine vs yaw and on a position grid, for the study's embedding and
 baselines); `--endgame-probe` scores all candidates of the late iterations.
-Flags override refinement settings one at a time; analysis/
-refinement_variants.md tabulates which setting gave which outcome.
+Flags override refinement settings one at a time;
+`analysis/refinement_variants.py` tabulates which setting gave which
+outcome (analysis/refinement_variants.md).
 
     OMP_NUM_THREADS=1 python analysis/bench_refinement_robustness.py
     python analysis/bench_refinement_robustness.py --targets open --refine-seeds 1 --out /tmp/quick.json
