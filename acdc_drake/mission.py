@@ -1,14 +1,18 @@
 """The whole ACDC loop as one Drake diagram.
 
-    ReconstructionFrontEnd --scan--> DirectorSystem --initial waypoints-->
-    PoseRefiner --refined waypoints--> PlannerWaypoints --> TrajectoryPlanner
+    scene --> ReconstructionFrontEnd --scan, map--> DirectorSystem
+    --initial waypoints, shots--> PoseRefiner (views of the front end's scene,
+    its map) --refined waypoints--> PlannerWaypoints --> TrajectoryPlanner
     --position/yaw trajectories--> MpccController <--estimate-- estimator
-    <--state-- QuadrotorPlant;  QuadrotorPlant --state--> OnboardCamera
-    (footage) and the quadrotor geometry --> Meshcat.
+    <--state-- QuadrotorPlant (the closed loop of control.flight);
+    QuadrotorPlant --state--> OnboardCamera (footage, with the gimbal) and
+    the quadrotor geometry --> Meshcat.
 
-The upstream systems compute once (their outputs are cached on their
-inputs); the controller pulls the plan at its first update.  `run_mission`
-evaluates the plan first to learn the flight's duration, then simulates.
+`MakeMissionDiagram(scenario)` builds it without computing anything: the
+upstream systems compute when their outputs are first evaluated, once per
+Context (their outputs are cached on their inputs), and the controller
+pulls the plan at its first update.  `run_mission` builds the diagram,
+creates its Context, flies the plan and writes the outputs.
 """
 
 from __future__ import annotations
@@ -22,8 +26,8 @@ from pathlib import Path
 import numpy as np
 from pydrake.common.value import AbstractValue
 from pydrake.systems.analysis import Simulator
-from pydrake.systems.framework import DiagramBuilder, LeafSystem
-from pydrake.systems.primitives import DiscreteTimeDelay, LogVectorOutput
+from pydrake.systems.framework import DiagramBuilder, LeafSystem, ValueProducer
+from pydrake.systems.primitives import ConstantValueSource, LogVectorOutput
 
 from acdc_drake.errors import AcdcInputError, AcdcSolverError
 
@@ -84,78 +88,104 @@ class PlannerWaypoints(LeafSystem):
     the others cannot reach at the planner's clearance is dropped, loudly)
     and dropping, also loudly, one that refinement moved to the same spot as
     the waypoint before it (two descriptions of one shot: the planner needs
-    two voxels between consecutive waypoints)."""
+    two voxels between consecutive waypoints).
 
-    # The director's shots, one per refined waypoint in order (a callable
-    # returning them, or None: each waypoint's own shot type, if any).
+    Input `refined_waypoints`; with `director_shots_port`, input
+    `director_shots` (the director's shot per refined waypoint; else each
+    waypoint's own shot type, or `shot_source`'s); with `clearance_of`
+    (clearance for a map: the planner's depends on its resolution), input
+    `traversability_map` instead of `tmap`.  Output `waypoints`; what it
+    dropped and why is `dropped(context)`."""
+
+    # A callable returning the director's shots, where they come from no port.
     shot_source = None
 
-    def __init__(self, tmap=None, clearance_m: float = 0.0, room_of=None):
+    def __init__(self, tmap=None, clearance_m: float = 0.0, room_of=None, clearance_of=None,
+                 director_shots_port: bool = False):
         super().__init__()
         from acdc_drake.planning.waypoint import Waypoint
 
         self._Waypoint = Waypoint
-        self._tmap, self._clearance = tmap, clearance_m
+        self._tmap, self._clearance, self._clearance_of = tmap, clearance_m, clearance_of
         # Names the room of a position in messages (a simulated scene's
         # labels; None where there is no scene).
         self._room_of = room_of
-        self.dropped: list[str] = []
-        self.dropped_details: list[dict] = []  # description, room, reason
         self._in = self.DeclareAbstractInputPort("refined_waypoints", AbstractValue.Make([]))
-        self.DeclareAbstractOutputPort(
-            "waypoints", lambda: AbstractValue.Make([]), self._calc,
-            prerequisites_of_calc={self.input_port_ticket(self._in.get_index())},
-        )
+        prerequisites = {self._in.ticket()}
+        self._shots = self._map = None
+        if director_shots_port:
+            self._shots = self.DeclareAbstractInputPort("director_shots", AbstractValue.Make([]))
+            prerequisites.add(self._shots.ticket())
+        if clearance_of is not None:
+            self._map = self.DeclareAbstractInputPort("traversability_map", AbstractValue.Make(object()))
+            prerequisites.add(self._map.ticket())
+        # (waypoints, dropped) from one selection per input.
+        self._selection = self.DeclareCacheEntry(
+            "selection", ValueProducer(allocate=lambda: AbstractValue.Make(None), calc=self._calc_selection),
+            prerequisites)
+        self.DeclareAbstractOutputPort("waypoints", lambda: AbstractValue.Make([]),
+                                       lambda c, o: o.set_value(self._selection.Eval(c)[0]),
+                                       prerequisites_of_calc={self._selection.ticket()})
 
-    def _calc(self, context, output):
+    def dropped(self, context) -> list[dict]:
+        """The dropped waypoints in `context` (the root Context):
+        description, room and reason ("unreachable", "same spot")."""
+        context = self.GetMyContextFromRoot(context)
+        return list(self._selection.Eval(context)[1])
+
+    def _calc_selection(self, context, value):
         refined = list(self._in.Eval(context))
+        tmap, clearance = self._tmap, self._clearance
+        if self._map is not None:
+            tmap = self._map.Eval(context)
+            clearance = self._clearance_of(tmap)
         keep = list(range(len(refined)))
-        self.dropped = []
-        self.dropped_details = []
-        if self._tmap is not None and len(refined) > 1:
-            keep = reachable_subset(np.array([[w.x, w.y, w.z] for w in refined]), self._tmap, self._clearance)
+        dropped: list[dict] = []
+        if tmap is not None and len(refined) > 1:
+            keep = reachable_subset(np.array([[w.x, w.y, w.z] for w in refined]), tmap, clearance)
             for k in range(len(refined)):
                 if k in keep:
                     continue
                 d, room = refined[k].description, self._room_name(refined[k])
-                self.dropped.append(d)
-                self.dropped_details.append({"description": d, "room": room, "reason": "unreachable"})
+                dropped.append({"description": d, "room": room, "reason": "unreachable"})
                 _log(f"dropping waypoint {d!r}{f' in the {room}' if room else ''}: the map connects it to no other "
-                     f"waypoint at {self._clearance:.2f} m clearance (rescan the doorway on the way there, or lower "
+                     f"waypoint at {clearance:.2f} m clearance (rescan the doorway on the way there, or lower "
                      "planning.safety_margin_m)")
             if len(keep) < 2:
                 raise AcdcInputError(
                     "planner: fewer than two waypoints lie in one connected part of the traversability map; "
                     "rescan the building or lower planning.safety_margin_m"
                 )
-        if self._tmap is not None and len(keep) > 1:
-            keep = self._drop_repeated_spots(refined, keep, 2.0 * self._tmap.resolution)
+        if tmap is not None and len(keep) > 1:
+            keep = self._drop_repeated_spots(refined, keep, 2.0 * tmap.resolution, dropped)
         from acdc_drake.planning.shots import shot_from_director, shot_from_refined
 
-        shots = list(self.shot_source()) if self.shot_source is not None else []
+        if self._shots is not None:
+            shots = list(self._shots.Eval(context))
+        else:
+            shots = list(self.shot_source()) if self.shot_source is not None else []
         if len(shots) != len(refined):
             shots = [None] * len(refined)  # not one per waypoint: use the waypoints' own
-        output.set_value([
+        value.set_value(([
             self._Waypoint(np.array([refined[k].x, refined[k].y, refined[k].z]), float(refined[k].yaw),
                            refined[k].description, extra={"pitch": float(getattr(refined[k], "pitch", 0.0))},
                            shot=shot_from_director(shots[k], refined[k].description) if shots[k] is not None
                            else shot_from_refined(refined[k]))
             for k in keep
-        ])
+        ], dropped))
 
     def _room_name(self, w) -> str | None:
         return self._room_of(np.array([w.x, w.y, w.z])) if self._room_of is not None else None
 
-    def _drop_repeated_spots(self, refined, keep: list[int], min_separation_m: float) -> list[int]:
+    def _drop_repeated_spots(self, refined, keep: list[int], min_separation_m: float, dropped: list) -> list[int]:
         kept: list[int] = []
         for k in keep:
             if kept:
                 prev = refined[kept[-1]]
                 gap = float(np.linalg.norm([refined[k].x - prev.x, refined[k].y - prev.y, refined[k].z - prev.z]))
                 if gap < min_separation_m:
-                    self.dropped.append(refined[k].description)
-                    self.dropped_details.append({"description": refined[k].description,
-                                                 "room": self._room_name(refined[k]), "reason": "same spot"})
+                    dropped.append({"description": refined[k].description,
+                                    "room": self._room_name(refined[k]), "reason": "same spot"})
                     _log(f"dropping waypoint {refined[k].description!r}: refined to {gap:.2f} m from the waypoint "
                          f"before it ({prev.description!r}), the same shot")
                     continue
@@ -168,22 +198,44 @@ class PlannerWaypoints(LeafSystem):
         return kept
 
 
+class FootageWriter:
+    """The footage file: frames appended by the onboard camera, counted."""
+
+    def __init__(self, path: Path, fps: float):
+        import imageio.v2 as imageio
+
+        self.path, self.frames = Path(path), 0
+        self._writer = imageio.get_writer(str(self.path), fps=fps, codec="libx264", quality=7, macro_block_size=8,
+                                          ffmpeg_log_level="error")
+
+    def append_data(self, image: np.ndarray) -> None:
+        self._writer.append_data(image)
+        self.frames += 1
+
+    def close(self) -> None:
+        self._writer.close()
+
+
 class OnboardCamera(LeafSystem):
     """Renders the gimballed onboard view at `fps` from the plant state and
-    appends it to an MP4 writer (the footage the flight films).  The
-    optional `camera_pitch` input (the gimbal joint's angle, rad) adds to
-    the fixed mount pitch."""
+    hands it to `writer` (the footage the flight films).  Input `scene`
+    (the front end's SceneHandle) gives the renderer, made once per
+    Context at `intrinsics`; the optional `camera_pitch` input (the gimbal
+    joint's angle, rad) adds to the fixed mount pitch."""
 
-    def __init__(self, renderer, writer, fps: float, camera_pitch_rad: float = 0.0,
+    def __init__(self, writer, fps: float, intrinsics, camera_pitch_rad: float = 0.0,
                  camera_offset_B=(0.08, 0.0, -0.01), state_size: int = 17):
         super().__init__()
-        self.renderer, self.writer = renderer, writer
+        self.writer = writer
         self.pitch = camera_pitch_rad
         self.offset = np.asarray(camera_offset_B, float)
-        self.frames = 0
-        self.thumbnails: list[tuple[float, np.ndarray]] = []
         self._state = self.DeclareVectorInputPort("state", state_size)
         self._gimbal = self.DeclareVectorInputPort("camera_pitch", 1)
+        self._scene = self.DeclareAbstractInputPort("scene", AbstractValue.Make(object()))
+        self._renderer = self.DeclareCacheEntry(
+            "renderer", ValueProducer(allocate=lambda: AbstractValue.Make(None),
+                                      calc=lambda c, v: v.set_value(self._scene.Eval(c).make_renderer(intrinsics))),
+            {self._scene.ticket()})
         self.DeclarePeriodicPublishEvent(1.0 / fps, 0.0, self._shoot)
 
     def _shoot(self, context):
@@ -195,11 +247,7 @@ class OnboardCamera(LeafSystem):
         R_WB = quat_to_rotation(q[None])[0]
         p_WC = x[:3] + R_WB @ self.offset
         pitch = self.pitch + (float(self._gimbal.Eval(context)[0]) if self._gimbal.HasValue(context) else 0.0)
-        image = self.renderer.render_color(camera_pose(*p_WC, float(quat_yaw(q)), pitch))
-        self.writer.append_data(image)
-        if self.frames % 30 == 0:
-            self.thumbnails.append((context.get_time(), image[::4, ::4].copy()))
-        self.frames += 1
+        self.writer.append_data(self._renderer.Eval(context).render_color(camera_pose(*p_WC, float(quat_yaw(q)), pitch)))
 
 
 @dataclass
@@ -223,111 +271,109 @@ class MissionResult:
     footage_metrics: dict = field(default_factory=dict)
 
 
-def run_mission(scenario, setup, out_dir: Path, meshcat=None) -> MissionResult:
-    """Build the diagram for `scenario`, plan, fly, film; write outputs."""
-    import imageio.v2 as imageio
+@dataclass
+class MissionHandles:
+    """The systems of the mission diagram a caller reads or starts."""
 
-    from acdc_drake.control.controller import MpccController
-    from acdc_drake.control.flight import FlightResult, MocapImuEstimator, WindSource, hardware_vehicle, seeded_gusts
-    from acdc_drake.control.dynamics import hover_state
-    from acdc_drake.control.plant import QuadrotorPlant
+    scene_source: object
+    front_end: object
+    director: object
+    refiner: object
+    planner_waypoints: PlannerWaypoints
+    planner: object
+    loop: object  # control.flight.ClosedLoop
+    gimbal: object
+    pitch_logger: object
+    camera: OnboardCamera | None = None
+
+    def upstream_ports(self):
+        """(stage, output port) in the order the plan is computed."""
+        return [("reconstruction", self.front_end.GetOutputPort("traversability_map")),
+                ("direction", self.director.GetOutputPort("initial_waypoints")),
+                ("refinement", self.refiner.GetOutputPort("refined_waypoints")),
+                ("planning", self.planner.GetOutputPort("plan"))]
+
+
+def MakeMissionDiagram(scenario, *, meshcat=None, setup=None, footage=None):  # noqa: N802 (Drake's naming)
+    """The mission of `scenario` as one Diagram, and its `MissionHandles`.
+
+    Builds only: nothing is scanned, directed, refined or planned until an
+    output is evaluated.  `setup` (scene_setup.SceneSetup) gives the scene
+    and the camera (built from the scenario when None); `footage` (an
+    object with `append_data(image)`, e.g. FootageWriter) adds the onboard
+    camera; `meshcat` adds the vehicle's visualisation."""
+    from acdc_drake.control.flight import add_closed_loop
+    from acdc_drake.control.plant import CameraGimbal
     from acdc_drake.control.vehicle import load_vehicle
     from acdc_drake.director.system import DirectorSystem
     from acdc_drake.perception.encoder import make_encoder, set_torch_threads
     from acdc_drake.planning.system import TrajectoryPlanner
-    from acdc_drake.reconstruction.system import ReconstructionFrontEnd
+    from acdc_drake.reconstruction.system import ReconstructionFrontEnd, planner_graph_clearance
     from acdc_drake.refinement.refiner import make_oracle, make_space, make_views
     from acdc_drake.refinement.system import PoseRefiner
 
-    timings: dict[str, float] = {}
-    t0 = time.time()
-    out_dir.mkdir(parents=True, exist_ok=True)
+    if setup is None:
+        from acdc_drake.scene_setup import build_scene
+
+        setup = build_scene(scenario)
     execution = scenario.execution
     builder = DiagramBuilder()
 
-    _log("reconstruction front end: exploration scan, SfM + pose graph, traversability (cached)")
-    frontend = builder.AddNamedSystem(
-        "reconstruction_front_end",
-        ReconstructionFrontEnd.from_scene(setup.scene, scenario.reconstruction, setup.intrinsics,
-                                          safety_margin_m=scenario.planning.safety_margin_m),
-    )
-    tmap = frontend.result.traversability
-    timings["reconstruction"] = time.time() - t0
+    scene_source = builder.AddNamedSystem("scene", ConstantValueSource(AbstractValue.Make(setup.scene)))
+    front_end = builder.AddNamedSystem("reconstruction_front_end", ReconstructionFrontEnd.for_scene(
+        scenario.reconstruction, setup.intrinsics, safety_margin_m=scenario.planning.safety_margin_m))
+    builder.Connect(scene_source.get_output_port(), front_end.GetInputPort("scene"))
 
     set_torch_threads(scenario.perception.num_threads)
     encoder = make_encoder(scenario.perception)
     director = builder.AddNamedSystem(
-        "director", DirectorSystem(scenario.prompt, encoder, scenario.director, scenario.perception.top_k)
-    )
-    builder.Connect(frontend.GetOutputPort("scan"), director.GetInputPort("scan"))
-    builder.Connect(frontend.GetOutputPort("traversability_map"), director.GetInputPort("traversability_map"))
+        "director", DirectorSystem(scenario.prompt, encoder, scenario.director, scenario.perception.top_k))
+    builder.Connect(front_end.GetOutputPort("scan"), director.GetInputPort("scan"))
+    builder.Connect(front_end.GetOutputPort("traversability_map"), director.GetInputPort("traversability_map"))
 
     # Refinement compares views at its own (smaller) size; the footage uses
     # the scenario's camera.
     rc = scenario.refinement
     space = make_space(rc)
-    views = make_views(
-        rc, frontend.scene_handle.make_renderer, rc.render_width or setup.intrinsics.width,
-        rc.render_height or setup.intrinsics.height, setup.intrinsics.fov_x_deg, space,
-    )
-    renderer = frontend.scene_handle.make_renderer(setup.intrinsics)
-    refiner = builder.AddNamedSystem("pose_refiner", PoseRefiner(rc, views, make_oracle(rc, encoder=encoder), tmap))
+    width, height = rc.render_width or setup.intrinsics.width, rc.render_height or setup.intrinsics.height
+    refiner = builder.AddNamedSystem("pose_refiner", PoseRefiner(
+        rc, None, make_oracle(rc, encoder=encoder),
+        make_views=lambda handle: make_views(rc, handle.make_renderer, width, height, setup.intrinsics.fov_x_deg, space)))
     builder.Connect(director.GetOutputPort("initial_waypoints"), refiner.GetInputPort("initial_waypoints"))
+    builder.Connect(front_end.GetOutputPort("scene"), refiner.GetInputPort("scene"))
+    builder.Connect(front_end.GetOutputPort("traversability_map"), refiner.GetInputPort("traversability_map"))
     # The planner's A* graph keeps safety_margin_m plus a whole voxel
     # diagonal from occupied voxel centres (planning/tour.py).
-    astar_clearance = scenario.planning.safety_margin_m + math.sqrt(3) * tmap.resolution
     to_planner = builder.AddNamedSystem("planner_waypoints", PlannerWaypoints(
-        tmap, astar_clearance, room_of=lambda p: getattr(setup.scene.room_at(p), "name", None)))
-    builder.Connect(refiner.GetOutputPort("refined_waypoints"), to_planner.get_input_port())
-    to_planner.shot_source = lambda: [getattr(d, "shot", None) for d in (director.directed or [])]
-    planner = builder.AddNamedSystem("trajectory_planner", TrajectoryPlanner(tmap, planning_with_asked_length(
+        room_of=lambda p: getattr(setup.scene.room_at(p), "name", None),
+        clearance_of=lambda tmap: planner_graph_clearance(scenario.planning.safety_margin_m, tmap.resolution),
+        director_shots_port=True))
+    builder.Connect(refiner.GetOutputPort("refined_waypoints"), to_planner.GetInputPort("refined_waypoints"))
+    builder.Connect(director.GetOutputPort("shots"), to_planner.GetInputPort("director_shots"))
+    builder.Connect(front_end.GetOutputPort("traversability_map"), to_planner.GetInputPort("traversability_map"))
+    planner = builder.AddNamedSystem("trajectory_planner", TrajectoryPlanner(None, planning_with_asked_length(
         scenario.planning, scenario.prompt)))
-    builder.Connect(to_planner.get_output_port(), planner.GetInputPort("waypoints"))
+    builder.Connect(to_planner.GetOutputPort("waypoints"), planner.GetInputPort("waypoints"))
+    builder.Connect(front_end.GetOutputPort("traversability_map"), planner.GetInputPort("traversability_map"))
 
     vehicle = load_vehicle(scenario.control.vehicle.vehicle)
-    hardware = execution.hardware if execution.hardware_like else None
-    true_vehicle = vehicle if hardware is None else hardware_vehicle(vehicle, hardware)
-    gain = None if hardware is None else hardware.thrust_map_gain
-    plant = builder.AddNamedSystem("quadrotor_plant", QuadrotorPlant(true_vehicle, thrust_map_gain=gain))
-    controller = builder.AddNamedSystem("mpcc_controller", MpccController(vehicle, scenario.control))
-    builder.Connect(planner.GetOutputPort("position_trajectory"), controller.GetInputPort("position_trajectory"))
-    builder.Connect(planner.GetOutputPort("yaw_trajectory"), controller.GetInputPort("yaw_trajectory"))
-    estimator = builder.AddNamedSystem("state_estimator", MocapImuEstimator(scenario.control.control_period_s, hardware))
-    builder.Connect(plant.GetOutputPort("state"), estimator.get_input_port())
-    builder.Connect(estimator.GetOutputPort("estimated_state"), controller.GetInputPort("estimated_state"))
-    delay = None
-    if hardware is not None and hardware.latency_s > 0:
-        step = 0.005
-        delay = builder.AddNamedSystem(
-            "command_latency", DiscreteTimeDelay(step, max(1, int(round(hardware.latency_s / step))), 4)
-        )
-        builder.Connect(controller.GetOutputPort("rotor_thrust_command"), delay.get_input_port())
-        builder.Connect(delay.get_output_port(), plant.GetInputPort("rotor_thrust_command"))
-    else:
-        builder.Connect(controller.GetOutputPort("rotor_thrust_command"), plant.GetInputPort("rotor_thrust_command"))
-    wind = None
-    if hardware is not None:
-        # Gusts are drawn once the plan's duration is known (below).
-        wind = builder.AddNamedSystem("wind", WindSource([]))
-        builder.Connect(wind.get_output_port(), plant.GetInputPort("wind_velocity"))
-    state_log = LogVectorOutput(plant.GetOutputPort("state"), builder, 0.01)
+    loop = add_closed_loop(builder, vehicle, scenario.control, execution.hardware if execution.hardware_like else None)
+    builder.Connect(planner.GetOutputPort("position_trajectory"), loop.controller.GetInputPort("position_trajectory"))
+    builder.Connect(planner.GetOutputPort("yaw_trajectory"), loop.controller.GetInputPort("yaw_trajectory"))
 
-    footage_path = out_dir / "footage.mp4"
-    writer = imageio.get_writer(str(footage_path.with_suffix(".tmp.mp4")), fps=execution.footage_fps,
-                                codec="libx264", quality=7, macro_block_size=8, ffmpeg_log_level="error")
-    camera = builder.AddNamedSystem(
-        "onboard_camera",
-        OnboardCamera(renderer, writer, execution.footage_fps, math.radians(execution.camera_pitch_deg)),
-    )
-    builder.Connect(plant.GetOutputPort("state"), camera.GetInputPort("state"))
     # The camera's pitch joint follows the planned pitch (top-down shots,
     # orbits of low subjects).
-    from acdc_drake.control.plant import CameraGimbal
-
     gimbal = builder.AddNamedSystem("camera_gimbal", CameraGimbal())
     builder.Connect(planner.GetOutputPort("camera_pitch_trajectory"), gimbal.GetInputPort("pitch_trajectory"))
-    builder.Connect(gimbal.GetOutputPort("camera_pitch"), camera.GetInputPort("camera_pitch"))
-    pitch_log = LogVectorOutput(gimbal.GetOutputPort("camera_pitch"), builder, 0.01)
+    pitch_logger = LogVectorOutput(gimbal.GetOutputPort("camera_pitch"), builder, 0.01)
+    pitch_logger.set_name("camera_pitch_logger")
+    camera = None
+    if footage is not None:
+        camera = builder.AddNamedSystem("onboard_camera", OnboardCamera(
+            footage, execution.footage_fps, setup.intrinsics, math.radians(execution.camera_pitch_deg)))
+        builder.Connect(loop.plant.GetOutputPort("state"), camera.GetInputPort("state"))
+        builder.Connect(gimbal.GetOutputPort("camera_pitch"), camera.GetInputPort("camera_pitch"))
+        builder.Connect(front_end.GetOutputPort("scene"), camera.GetInputPort("scene"))
 
     if meshcat is not None:
         from pydrake.geometry import MeshcatVisualizer, SceneGraph
@@ -335,53 +381,60 @@ def run_mission(scenario, setup, out_dir: Path, meshcat=None) -> MissionResult:
         from acdc_drake.control.visual import add_quadrotor_geometry
 
         scene_graph = builder.AddNamedSystem("visual_scene_graph", SceneGraph())
-        add_quadrotor_geometry(builder, scene_graph, plant.GetOutputPort("state"))
+        add_quadrotor_geometry(builder, scene_graph, loop.plant.GetOutputPort("state"))
         MeshcatVisualizer.AddToBuilder(builder, scene_graph, meshcat)
 
     diagram = builder.Build()
     diagram.set_name("acdc_mission")
-    simulator = Simulator(diagram)
-    context = simulator.get_mutable_context()
+    return diagram, MissionHandles(scene_source, front_end, director, refiner, to_planner, planner, loop, gimbal,
+                                   pitch_logger, camera)
 
+
+def run_mission(scenario, setup, out_dir: Path, meshcat=None) -> MissionResult:
+    """Build the mission diagram for `scenario`, create its Context, fly the
+    plan (filming it) and write the outputs."""
+    from pydrake.systems.analysis import Simulator
+
+    from acdc_drake.control.flight import MAX_STEP_S, flight_result
+
+    timings: dict[str, float] = {}
+    t0 = time.time()
+    out_dir.mkdir(parents=True, exist_ok=True)
+    execution = scenario.execution
+    footage_path = out_dir / "footage.mp4"
+    writer = FootageWriter(footage_path.with_suffix(".tmp.mp4"), execution.footage_fps)
     try:
-        # Pull the plan through the agent: direction (which refuses a prompt
-        # whose subjects the scan does not show, before any refinement),
-        # then refinement, then planning.
-        t1 = time.time()
-        director.GetOutputPort("initial_waypoints").Eval(director.GetMyContextFromRoot(context))
-        timings["direction"] = time.time() - t1
-        t1 = time.time()
-        refined = refiner.GetOutputPort("refined_waypoints").Eval(refiner.GetMyContextFromRoot(context))
-        timings["refinement"] = time.time() - t1
-        t1 = time.time()
-        plan = planner.GetOutputPort("plan").Eval(planner.GetMyContextFromRoot(context))
-        timings["planning"] = time.time() - t1
-        _log(f"plan: {plan.duration:.1f} s through {len(refined)} waypoints ({plan.status})")
+        diagram, h = MakeMissionDiagram(scenario, meshcat=meshcat, setup=setup, footage=writer)
+        simulator = Simulator(diagram)
+        context = simulator.get_mutable_context()
+        # The plan, pulled through the agent stage by stage (direction
+        # refuses a prompt whose subjects the scan does not show before any
+        # refinement), timing each; the flight's length is the plan's.
+        _log("reconstruction front end: exploration scan, SfM + pose graph, traversability (cached)")
+        for stage, port in h.upstream_ports():
+            t1 = time.time()
+            port.Eval(port.get_system().GetMyContextFromRoot(context))
+            timings[stage] = time.time() - t1
+        plan = h.planner.GetOutputPort("plan").Eval(h.planner.GetMyContextFromRoot(context))
+        waypoints = h.planner_waypoints.GetOutputPort("waypoints").Eval(h.planner_waypoints.GetMyContextFromRoot(context))
+        _log(f"plan: {plan.duration:.1f} s through {len(waypoints)} waypoints ({plan.status})")
         if not plan.optimal and "infeasible" in str(plan.status).lower():
             raise AcdcSolverError(f"planner: {plan.status}")
         from acdc_drake.planning.cli import check_plan_meets_constraints
 
         check_plan_meets_constraints(plan, scenario.planning.solver)
         duration = plan.duration + execution.settle_s
-        if wind is not None:
-            wind.gusts = seeded_gusts(hardware, duration)
-        x0 = hover_state(true_vehicle, np.array([refined[0].x, refined[0].y, refined[0].z]), float(refined[0].yaw))
-        plant.set_initial_state(plant.GetMyMutableContextFromRoot(context), x0)
-        if delay is not None:
-            dctx = delay.GetMyMutableContextFromRoot(context)
-            size = dctx.get_discrete_state(0).size()
-            dctx.SetDiscreteState(0, np.tile(np.full(4, vehicle.hover_thrust_n()), size // 4))
-        simulator.get_mutable_integrator().set_maximum_step_size(0.005)
+        h.loop.set_initial_state(context, h.loop.hover_at(waypoints[0].position, waypoints[0].yaw))
+        simulator.get_mutable_integrator().set_maximum_step_size(MAX_STEP_S)
         if meshcat is not None:
             meshcat.StartRecording(frames_per_second=30.0, set_visualizations_while_recording=False)
-        _log(f"flying {duration:.1f} s ({'hardware-like plant' if hardware else 'ideal simulation'}), filming at "
-             f"{execution.footage_fps:g} fps")
+        _log(f"flying {duration:.1f} s ({'hardware-like plant' if h.loop.hardware else 'ideal simulation'}), "
+             f"filming at {execution.footage_fps:g} fps")
         t1 = time.time()
         simulator.Initialize()
-        step = 2.0
         t = 0.0
         while t < duration:
-            t = min(duration, t + step)
+            t = min(duration, t + 2.0)
             simulator.AdvanceTo(t)
             print(f"\r[acdc] flight {t:5.1f} / {duration:.1f} s", end="", file=sys.stderr, flush=True)
         print(file=sys.stderr)
@@ -390,17 +443,7 @@ def run_mission(scenario, setup, out_dir: Path, meshcat=None) -> MissionResult:
         writer.close()
     footage_path.with_suffix(".tmp.mp4").replace(footage_path)
 
-    log = state_log.FindLog(context)
-    flight = FlightResult(
-        label="hardware" if hardware else "ideal",
-        times=log.sample_times().copy(),
-        states=log.data().T.copy(),
-        vehicle=true_vehicle,
-        thrust_map_gain=np.ones(4) if gain is None else np.asarray(gain, float),
-        reference=controller.reference,
-        log=controller.log,
-        gusts=list(wind.gusts) if wind is not None else [],
-    )
+    flight = flight_result(h.loop, context)
     files = {"footage": footage_path}
     metrics = {}
     if getattr(setup, "scene", None) is not None:
@@ -411,8 +454,8 @@ def run_mission(scenario, setup, out_dir: Path, meshcat=None) -> MissionResult:
         from acdc_drake.scene.renderer import SceneRenderer
 
         t1 = time.time()
-        plog = pitch_log.FindLog(context)
-        flown_pitch = lambda t: np.interp(t, plog.sample_times(), plog.data()[0]) + camera.pitch  # noqa: E731
+        plog = h.pitch_logger.FindLog(context)
+        flown_pitch = lambda t: np.interp(t, plog.sample_times(), plog.data()[0]) + h.camera.pitch  # noqa: E731
         judge = SceneRenderer(setup.scene, CameraIntrinsics(320, 240, setup.intrinsics.fov_x_deg))
         metrics = judge_flight(plan, flight, setup.scene, judge, pitch_of_time=flown_pitch)
         (out_dir / "metrics.json").write_text(json.dumps(metrics, indent=1))
@@ -421,23 +464,23 @@ def run_mission(scenario, setup, out_dir: Path, meshcat=None) -> MissionResult:
     if meshcat is not None:
         meshcat.StopRecording()
         meshcat.PublishRecording()
-    if director.runs != 1:
-        # The upstream systems must compute once; more means a cache
-        # dependency on time or state crept in.
-        raise RuntimeError(f"direction ran {director.runs} times during one mission")
     timings["total"] = time.time() - t0
+
+    def port_value(system, name):
+        return system.GetOutputPort(name).Eval(system.GetMyContextFromRoot(context))
+
     return MissionResult(
-        initial_waypoints=list(director.GetOutputPort("initial_waypoints").Eval(director.GetMyContextFromRoot(context))),
-        refined_waypoints=list(refined),
+        initial_waypoints=list(port_value(h.director, "initial_waypoints")),
+        refined_waypoints=list(port_value(h.refiner, "refined_waypoints")),
         plan=plan,
         flight=flight,
-        environment_text=director.environment.text() if director.environment else "",
-        shot_list=director.shot_list,
-        footage_frames=camera.frames,
-        dropped_waypoints=list(to_planner.dropped),
-        dropped_waypoint_details=list(to_planner.dropped_details),
-        unreachable_visited_rooms=[r.as_dict() for r in frontend.unreachable_regions],
-        view_renderer=views.renderer,
+        environment_text=port_value(h.director, "environment"),
+        shot_list=port_value(h.director, "shot_list"),
+        footage_frames=writer.frames,
+        dropped_waypoints=[d["description"] for d in h.planner_waypoints.dropped(context)],
+        dropped_waypoint_details=h.planner_waypoints.dropped(context),
+        unreachable_visited_rooms=list(port_value(h.front_end, "unreachable_visited_rooms")),
+        view_renderer=h.refiner.views_in(context).renderer,
         files=files,
         timings_s=timings,
         footage_metrics=metrics,

@@ -37,7 +37,7 @@ def _planner_waypoints(refined, tmap):
     system = PlannerWaypoints(tmap, clearance_m=0.2)
     context = system.CreateDefaultContext()
     system.get_input_port(0).FixValue(context, AbstractValue.Make(refined))
-    return system, system.get_output_port(0).Eval(context)
+    return [d["description"] for d in system.dropped(context)], system.get_output_port(0).Eval(context)
 
 
 def test_a_waypoint_refined_onto_the_one_before_it_is_dropped_loudly(capsys):
@@ -50,13 +50,13 @@ def test_a_waypoint_refined_onto_the_one_before_it_is_dropped_loudly(capsys):
         RefinedWaypoint("the sofa again", 1.05, 1.02, 1.0, 0.3),  # 0.05 m away: the same shot
         RefinedWaypoint("the window", 1.6, 1.4, 1.1, 1.0),
     ]
-    system, out = _planner_waypoints(refined, tmap)
+    dropped, out = _planner_waypoints(refined, tmap)
     assert [w.description for w in out] == ["the sofa", "the window"]
-    assert system.dropped == ["the sofa again"]
+    assert dropped == ["the sofa again"]
     assert "the sofa again" in capsys.readouterr().err
     # Waypoints far enough apart all stay.
-    system, out = _planner_waypoints([refined[0], refined[2]], tmap)
-    assert len(out) == 2 and system.dropped == []
+    dropped, out = _planner_waypoints([refined[0], refined[2]], tmap)
+    assert len(out) == 2 and dropped == []
     # All in one spot: no tour left, a clear error.
     with pytest.raises(AcdcInputError, match="fewer than two distinct spots"):
         _planner_waypoints(refined[:2], tmap)

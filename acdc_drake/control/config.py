@@ -118,3 +118,25 @@ class HardwareConfig:
     gust_duration_s: float = 1.0
     gusts_per_10_s: float = 2.0
     seed: int = 0
+
+
+@dataclass
+class FlightVariationConfig:
+    """How randomised flights of the hardware-like rig differ from one
+    another.  Each flight draws these once, from the Context's random
+    source (`System.SetRandomContext`), around the `HardwareConfig` it
+    varies; the defaults vary nothing."""
+
+    mass_spread: float = 0.0  # mass factor drawn uniformly in 1 +- this
+    inertia_spread: float = 0.0  # each principal inertia's factor in 1 +- this
+    latency_spread_s: float = 0.0  # latency drawn uniformly in hardware.latency_s +- this (clipped at 0)
+    # Sensor-noise standard deviations are multiplied by a factor drawn
+    # uniformly in this range.
+    noise_scale_range: list[float] = field(default_factory=lambda: [1.0, 1.0])
+    # Gust and sensor-noise seeds drawn per flight (else hardware.seed and
+    # hardware.seed + 1).
+    random_seeds: bool = False
+    # With this probability one rotor (drawn uniformly) gives only a
+    # fraction, drawn in `degraded_rotor_thrust`, of its thrust.
+    degraded_rotor_probability: float = 0.0
+    degraded_rotor_thrust: list[float] = field(default_factory=lambda: [0.8, 0.9])

@@ -60,7 +60,7 @@ class MpccStep:
     # IPOPT only: constraint-Jacobian evaluations in this solve (one per
     # iteration plus one at the start); None for the RTI's single QP.
     solver_iterations: int | None = None
-
+    nominal_inputs: np.ndarray | None = None  # (N, 5) the next warm start's inputs
 
 
 def discrete_step_and_jacobians(model: QuadrotorModel, x: np.ndarray, u: np.ndarray, h: float, substeps: int,
@@ -162,6 +162,17 @@ class MpccHorizon:
         self.X_nom = None  # (N+1, 18)
         self.U_nom = None  # (N, 5)
 
+    def warm_start(self) -> tuple[np.ndarray, np.ndarray] | None:
+        """A copy of the nominal trajectory (X_nom, U_nom), None before the
+        first step.  A controller keeps it in its Context between steps and
+        hands it back with `set_warm_start`, so one solver serves any
+        number of simulations."""
+        return None if self.X_nom is None else (self.X_nom.copy(), self.U_nom.copy())
+
+    def set_warm_start(self, warm: tuple[np.ndarray, np.ndarray] | None) -> None:
+        """Continue from `warm` (as `warm_start` returned it); None starts afresh."""
+        self.X_nom, self.U_nom = (None, None) if warm is None else (warm[0].copy(), warm[1].copy())
+
     def reset(self, x0: np.ndarray, theta0: float | None = None):
         """Start from state x0 (17) with a hover guess; theta0 defaults to the
         plan time whose position is nearest to x0 in the first seconds."""
@@ -239,6 +250,7 @@ class MpccHorizon:
             predicted_states=self.X_nom.copy(),
             status=status,
             solver_iterations=solver_iterations,
+            nominal_inputs=self.U_nom.copy(),
         )
 
 

@@ -80,35 +80,43 @@ def describe_scan_environment(frame_embeddings, encoder, positions, tmap):
 
 
 class DirectorSystem(LeafSystem):
-    """Input `scan` (ExplorationScan); output `initial_waypoints`
-    (list[InitialWaypoint]), computed once per scan."""
+    """Input `scan` (ExplorationScan) and optional `traversability_map`;
+    outputs `initial_waypoints` (list[InitialWaypoint]), `shots` (the
+    director's shot per waypoint, in the same order), `shot_list`
+    (ShotList) and `environment` (its description, text), all from one
+    direction per scan (a cache entry on the inputs)."""
 
     def __init__(self, prompt: str, encoder, config: DirectorConfig | None = None, top_k: int = 3):
         super().__init__()
+        from pydrake.systems.framework import ValueProducer
+
         self.prompt, self.encoder, self.config, self.top_k = prompt, encoder, config or DirectorConfig(), top_k
-        self.environment = None
-        self.directed = None
-        self.runs = 0  # how often direction really ran (once per scan)
-        self.shot_list = None
         self._scan = self.DeclareAbstractInputPort("scan", AbstractValue.Make(object()))
         # The traversability map places the frames in rooms and measures
         # flyable distances; optional (without it rooms come from the frames alone).
         self._map = self.DeclareAbstractInputPort("traversability_map", AbstractValue.Make(object()))
+        self._direction = self.DeclareCacheEntry(
+            "direction", ValueProducer(allocate=lambda: AbstractValue.Make(None), calc=self._calc_direction),
+            {self._scan.ticket(), self._map.ticket()})
+        ticket = {self._direction.ticket()}
         self.DeclareAbstractOutputPort(
-            "initial_waypoints",
-            lambda: AbstractValue.Make([InitialWaypoint("", 0, 0, 0, 0)]),
-            self._calc,
-            prerequisites_of_calc={self.input_port_ticket(self._scan.get_index()),
-                                   self.input_port_ticket(self._map.get_index())},
-        )
+            "initial_waypoints", lambda: AbstractValue.Make([InitialWaypoint("", 0, 0, 0, 0)]),
+            lambda c, o: o.set_value(self._direction.Eval(c)[0]), prerequisites_of_calc=ticket)
+        self.DeclareAbstractOutputPort(
+            "shots", lambda: AbstractValue.Make([]),
+            lambda c, o: o.set_value([getattr(d, "shot", None) for d in self._direction.Eval(c)[2].waypoints]),
+            prerequisites_of_calc=ticket)
+        self.DeclareAbstractOutputPort(
+            "shot_list", lambda: AbstractValue.Make(object()),
+            lambda c, o: o.set_value(self._direction.Eval(c)[2].shot_list), prerequisites_of_calc=ticket)
+        self.DeclareAbstractOutputPort(
+            "environment", lambda: AbstractValue.Make(""),
+            lambda c, o: o.set_value(self._direction.Eval(c)[1].text() if self._direction.Eval(c)[1] else ""),
+            prerequisites_of_calc=ticket)
 
-    def _calc(self, context, output):
+    def _calc_direction(self, context, value):
         scan = self._scan.Eval(context)
         tmap = self._map.Eval(context) if self._map.HasValue(context) else None
         if tmap is not None and not hasattr(tmap, "occupied"):
             tmap = None
-        self.runs += 1
-        initial, self.environment, plan = direct_scan_plan(self.prompt, scan, self.encoder, self.config,
-                                                           self.top_k, tmap=tmap)
-        self.directed, self.shot_list = plan.waypoints, plan.shot_list
-        output.set_value(initial)
+        value.set_value(direct_scan_plan(self.prompt, scan, self.encoder, self.config, self.top_k, tmap=tmap))

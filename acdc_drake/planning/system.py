@@ -16,17 +16,22 @@ class TrajectoryPlanner(LeafSystem):
     """Input `waypoints` (list[Waypoint]); outputs `position_trajectory`
     (3x1 PiecewisePolynomial, m), `yaw_trajectory` (1x1, rad),
     `camera_pitch_trajectory` (1x1, rad) and `plan` (the PlannedTrajectory
-    with corridor, shots, timing and status)."""
+    with corridor, shots, timing and status).  With `tmap` None the map
+    comes from input port `traversability_map`."""
 
     def __init__(self, tmap, config: PlannerConfig | None = None):
         super().__init__()
         self._tmap = tmap
         self._config = config or PlannerConfig()
         self._waypoints_port = self.DeclareAbstractInputPort("waypoints", AbstractValue.Make([]))
+        prerequisites = {self._waypoints_port.ticket()}
+        if tmap is None:
+            self._map_port = self.DeclareAbstractInputPort("traversability_map", AbstractValue.Make(object()))
+            prerequisites.add(self._map_port.ticket())
         self._plan_cache = self.DeclareCacheEntry(
             "plan",
             ValueProducer(allocate=lambda: AbstractValue.Make(None), calc=self._calc_plan),
-            {self._waypoints_port.ticket()},
+            prerequisites,
         )
         ticket = {self._plan_cache.ticket()}
         self.DeclareAbstractOutputPort("position_trajectory", lambda: AbstractValue.Make(PiecewisePolynomial()),
@@ -39,12 +44,11 @@ class TrajectoryPlanner(LeafSystem):
         # asks otherwise (top_down, orbits of low subjects).
         self.DeclareAbstractOutputPort("camera_pitch_trajectory", lambda: AbstractValue.Make(PiecewisePolynomial()),
                                        self._calc_pitch, prerequisites_of_calc=ticket)
-        self.plans_computed = 0  # how often the planner really ran (for tests)
 
     def _calc_plan(self, context, value):
         waypoints = self._waypoints_port.Eval(context)
-        self.plans_computed += 1
-        value.set_value(plan_tour(list(waypoints), self._tmap, self._config))
+        tmap = self._tmap if self._tmap is not None else self._map_port.Eval(context)
+        value.set_value(plan_tour(list(waypoints), tmap, self._config))
 
     def _plan(self, context) -> PlannedTrajectory:
         return self._plan_cache.Eval(context)

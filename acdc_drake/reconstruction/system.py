@@ -1,16 +1,21 @@
 """`ReconstructionFrontEnd`: the first system of the ACDC diagram.
 
 It owns the exploration scan and its reconstruction and offers them on
-three abstract-valued output ports:
+abstract-valued output ports:
 
 - ``scan``: an `ExplorationScan` (the frames on disk and their fused poses),
 - ``traversability_map``: the `TraversabilityMap` built from the scan,
 - ``scene``: a `SceneHandle` that makes renderers of the ground-truth scene
-  or of the mesh reconstructed from the scan (config.render_source).
+  or of the mesh reconstructed from the scan (config.render_source),
+- ``unreachable_visited_rooms``: the places the scan visited that the
+  planner cannot reach on the map (list of dicts).
 
-Everything is computed once, when the system is built (so bad input fails
-at build time with an `AcdcInputError`), and cached on disk by content hash
-(see `pipeline.reconstruct`).
+`ReconstructionFrontEnd.for_scene` scans and reconstructs the building on
+its input port ``scene`` (a `SceneModel`) in its output calculation, cached
+on that input, so a diagram holding it builds at once and computes on the
+first evaluation.  `ReconstructionFrontEnd(result, scene_handle)` offers a
+reconstruction already made.  Both are cached on disk by content hash (see
+`pipeline.reconstruct`).
 """
 
 from __future__ import annotations
@@ -23,7 +28,7 @@ from pathlib import Path
 import numpy as np
 from pydrake.common.value import AbstractValue
 from pydrake.math import RigidTransform
-from pydrake.systems.framework import LeafSystem
+from pydrake.systems.framework import LeafSystem, ValueProducer
 
 from acdc_drake.errors import AcdcInputError
 from acdc_drake.reconstruction.config import ReconstructionConfig
@@ -121,45 +126,102 @@ def reconstruct_scene_scan(
     return result, gt
 
 
+@dataclass
+class FrontEndOutputs:
+    """What the front end offers on its ports."""
+
+    result: ReconstructionResult
+    exploration_scan: ExplorationScan
+    scene_handle: SceneHandle
+    unreachable_regions: list
+
+
+def front_end_outputs(result: ReconstructionResult, scene_handle: SceneHandle,
+                      unreachable_regions: list | None = None) -> FrontEndOutputs:
+    scan = ExplorationScan(sequence=result.sequence, X_WC=[RigidTransform(T) for T in result.T_WC],
+                           registered=result.registered)
+    return FrontEndOutputs(result, scan, scene_handle, list(unreachable_regions or []))
+
+
+def reconstruct_front_end(scene: SceneModel, config: ReconstructionConfig, intrinsics: CameraIntrinsics | None = None,
+                          safety_margin_m: float | None = None) -> FrontEndOutputs:
+    """The front end's outputs for a simulated scene: its scan rendered and
+    reconstructed (both cached); with the planner's `safety_margin_m`, the
+    places the scan visited that the planner cannot reach
+    (`check_connectivity`)."""
+    result, _ = reconstruct_scene_scan(scene, config, intrinsics)
+    unreachable = []
+    if safety_margin_m is not None:
+        unreachable = check_connectivity(
+            result, planner_graph_clearance(safety_margin_m, result.traversability.resolution),
+            room_of=lambda p: getattr(scene.room_at(p), "name", None))
+    return front_end_outputs(result, _scene_handle(result, config, scene), unreachable)
+
+
 class ReconstructionFrontEnd(LeafSystem):
-    """Scan, traversability map and scene handle as output ports."""
+    """Scan, traversability map, scene handle and the unreachable visited
+    rooms as output ports."""
 
-    def __init__(self, result: ReconstructionResult, scene_handle: SceneHandle):
+    def __init__(self, result: ReconstructionResult | None, scene_handle: SceneHandle | None = None,
+                 compute=None):
+        """With `result` (and its `scene_handle`): offers that reconstruction.
+        With `compute` (see `for_scene`): input port `scene`, and
+        compute(scene) -> FrontEndOutputs runs on the first evaluation."""
         super().__init__()
-        self.result = result
-        self.exploration_scan = ExplorationScan(
-            sequence=result.sequence,
-            X_WC=[RigidTransform(T) for T in result.T_WC],
-            registered=result.registered,
-        )
-        self.scene_handle = scene_handle
-        # Places the scan visited that the planner cannot reach (filled by
-        # check_connectivity when the planner's margin is known).
-        self.unreachable_regions: list[UnreachableRegion] = []
-        self.DeclareAbstractOutputPort(
-            "scan", lambda: AbstractValue.Make(self.exploration_scan), self._calc_scan,
-            # Constant: never invalidated by time or state, so nothing
-            # downstream (director, refiner, planner) recomputes while flying.
-            prerequisites_of_calc={self.nothing_ticket()},
-        )
-        self.DeclareAbstractOutputPort(
-            "traversability_map", lambda: AbstractValue.Make(result.traversability), self._calc_map,
-            prerequisites_of_calc={self.nothing_ticket()},
-        )
-        self.DeclareAbstractOutputPort(
-            "scene", lambda: AbstractValue.Make(self.scene_handle), self._calc_scene,
-            prerequisites_of_calc={self.nothing_ticket()},
-        )
+        self._compute = compute
+        if compute is None:
+            outputs = front_end_outputs(result, scene_handle)
+            self.result, self.exploration_scan, self.scene_handle = result, outputs.exploration_scan, scene_handle
+            # Places the scan visited that the planner cannot reach (filled by
+            # check_connectivity when the planner's margin is known).
+            self.unreachable_regions: list[UnreachableRegion] = []
+            prerequisites = {self.nothing_ticket()}
+        else:
+            self._scene = self.DeclareAbstractInputPort("scene", AbstractValue.Make(object()))
+            prerequisites = {self._scene.ticket()}
+        # Never invalidated by time or state, so nothing downstream
+        # (director, refiner, planner) recomputes while flying.
+        self._outputs = self.DeclareCacheEntry(
+            "reconstruction", ValueProducer(allocate=lambda: AbstractValue.Make(None), calc=self._calc_outputs),
+            prerequisites)
+        ticket = {self._outputs.ticket()}
+        for name, get in (("scan", lambda o: o.exploration_scan), ("traversability_map", lambda o: o.result.traversability),
+                          ("scene", lambda o: o.scene_handle),
+                          ("unreachable_visited_rooms", lambda o: [r.as_dict() for r in o.unreachable_regions])):
+            self.DeclareAbstractOutputPort(name, lambda: AbstractValue.Make(object()), self._output(get),
+                                           prerequisites_of_calc=ticket)
 
-    # The values never change: each port hands out the cached objects.
-    def _calc_scan(self, context, output):
-        output.set_value(self.exploration_scan)
+    def _calc_outputs(self, context, value):
+        if self._compute is None:
+            value.set_value(FrontEndOutputs(self.result, self.exploration_scan, self.scene_handle,
+                                            self.unreachable_regions))
+        else:
+            value.set_value(self._compute(self._scene.Eval(context)))
 
-    def _calc_map(self, context, output):
-        output.set_value(self.result.traversability)
+    def _output(self, get):
+        def calc(context, output):
+            output.set_value(get(self._outputs.Eval(context)))
+        return calc
 
-    def _calc_scene(self, context, output):
-        output.set_value(self.scene_handle)
+    def outputs(self, context) -> FrontEndOutputs:
+        """Everything the front end computed in `context` (the root Context)."""
+        context = self.GetMyContextFromRoot(context)
+        return self._outputs.Eval(context)
+
+    @staticmethod
+    def for_scene(config: ReconstructionConfig, intrinsics: CameraIntrinsics | None = None,
+                  safety_margin_m: float | None = None) -> "ReconstructionFrontEnd":
+        """Front end of the simulated building on input port `scene`: its
+        scan is rendered and reconstructed (both cached on disk) when an
+        output is first evaluated.  With the planner's `safety_margin_m`,
+        the places the scan visited that the planner cannot reach are
+        reported."""
+        check_render_source(config)
+
+        def compute(scene: SceneModel) -> FrontEndOutputs:
+            return reconstruct_front_end(scene, config, intrinsics, safety_margin_m)
+
+        return ReconstructionFrontEnd(None, compute=compute)
 
     @staticmethod
     def from_scene(
@@ -173,13 +235,9 @@ class ReconstructionFrontEnd(LeafSystem):
         the places the scan visited that the planner cannot reach are
         reported (`check_connectivity`)."""
         check_render_source(config)
-        result, _ = reconstruct_scene_scan(scene, config, intrinsics)
-        frontend = ReconstructionFrontEnd(result, _scene_handle(result, config, scene))
-        if safety_margin_m is not None:
-            frontend.unreachable_regions = check_connectivity(
-                result, planner_graph_clearance(safety_margin_m, result.traversability.resolution),
-                room_of=lambda p: getattr(scene.room_at(p), "name", None),
-            )
+        outputs = reconstruct_front_end(scene, config, intrinsics, safety_margin_m)
+        frontend = ReconstructionFrontEnd(outputs.result, outputs.scene_handle)
+        frontend.unreachable_regions = outputs.unreachable_regions
         return frontend
 
     @staticmethod

@@ -125,21 +125,49 @@ class PoseRefiner(LeafSystem):
 
     `views` renders a pose row (e.g. `RendererViews` around one
     `SceneRenderer`), `oracle` judges two views against a description,
-    `tmap` (a `TraversabilityMap`, optional) rejects unsafe candidates."""
+    `tmap` (a `TraversabilityMap`, optional) rejects unsafe candidates.
 
-    def __init__(self, config: RefinementConfig, views, oracle, tmap=None):
+    With `make_views` instead of `views` (a function of a `SceneHandle`
+    returning the views), the views come from input port `scene` and the
+    map from input port `traversability_map`, both read when refining."""
+
+    def __init__(self, config: RefinementConfig, views, oracle, tmap=None, make_views=None):
         super().__init__()
+        from pydrake.systems.framework import ValueProducer
+
         validate_config(config)
         self.config, self.views, self.oracle, self.tmap = config, views, oracle, tmap
         self.space = make_space(config)
         self._in = self.DeclareAbstractInputPort("initial_waypoints", AbstractValue.Make([InitialWaypoint("", 0, 0, 0, 0)]))
+        prerequisites = {self.input_port_ticket(self._in.get_index())}
+        self._make_views = make_views
+        if make_views is not None:
+            self._scene = self.DeclareAbstractInputPort("scene", AbstractValue.Make(object()))
+            self._map = self.DeclareAbstractInputPort("traversability_map", AbstractValue.Make(object()))
+            # One renderer per Context, made when first needed.
+            self._views = self.DeclareCacheEntry(
+                "views", ValueProducer(allocate=lambda: AbstractValue.Make(None),
+                                       calc=lambda c, v: v.set_value(make_views(self._scene.Eval(c)))),
+                {self._scene.ticket()})
+            prerequisites |= {self._views.ticket(), self._map.ticket()}
         self.DeclareAbstractOutputPort(
             "refined_waypoints",
             lambda: AbstractValue.Make([RefinedWaypoint("", 0, 0, 0, 0)]),
             self._calc_refined,
-            prerequisites_of_calc={self.input_port_ticket(self._in.get_index())},
+            prerequisites_of_calc=prerequisites,
         )
+
+    def views_in(self, context):
+        """The views the refiner renders in `context` (the root Context)."""
+        if self._make_views is None:
+            return self.views
+        context = self.GetMyContextFromRoot(context)
+        return self._views.Eval(context)
 
     def _calc_refined(self, context, output) -> None:
         waypoints = list(self._in.Eval(context))
-        output.set_value(refine_waypoints(waypoints, self.views, self.oracle, self.config, self.tmap))
+        if self._make_views is None:
+            views, tmap = self.views, self.tmap
+        else:
+            views, tmap = self._views.Eval(context), self._map.Eval(context)
+        output.set_value(refine_waypoints(waypoints, views, self.oracle, self.config, tmap))

@@ -189,34 +189,28 @@ def test_cli_flies_and_writes_outputs(tmp_path):
 
 
 def test_controller_takes_the_plan_from_trajectory_ports(vehicle):
-    """Wired like the pipeline: PiecewisePolynomial position and yaw
+    """Wired like the mission: PiecewisePolynomial position and yaw
     trajectories arrive on abstract input ports (as from TrajectoryPlanner)."""
     from pydrake.common.value import AbstractValue
     from pydrake.systems.analysis import Simulator
     from pydrake.systems.framework import DiagramBuilder
-    from pydrake.systems.primitives import ConstantValueSource, LogVectorOutput
+    from pydrake.systems.primitives import ConstantValueSource
 
-    from acdc_drake.control.controller import MpccController
-    from acdc_drake.control.flight import MocapImuEstimator
-    from acdc_drake.control.plant import QuadrotorPlant
+    from acdc_drake.control.flight import add_closed_loop, flight_result
 
     named = refs.minimum_jerk(duration=3.0, start=(0, 0, 1), goal=(1.0, 0.5, 1.3))
     builder = DiagramBuilder()
-    plant = builder.AddSystem(QuadrotorPlant(vehicle))
-    controller = builder.AddSystem(MpccController(vehicle, ControllerConfig(control_period_s=0.02)))
-    estimator = builder.AddSystem(MocapImuEstimator(0.02))
+    loop = add_closed_loop(builder, vehicle, ControllerConfig(control_period_s=0.02))
     pos = builder.AddSystem(ConstantValueSource(AbstractValue.Make(named.position)))
     yaw = builder.AddSystem(ConstantValueSource(AbstractValue.Make(named.yaw)))
-    builder.Connect(pos.get_output_port(), controller.GetInputPort("position_trajectory"))
-    builder.Connect(yaw.get_output_port(), controller.GetInputPort("yaw_trajectory"))
-    builder.Connect(plant.GetOutputPort("state"), estimator.get_input_port())
-    builder.Connect(estimator.get_output_port(), controller.GetInputPort("estimated_state"))
-    builder.Connect(controller.GetOutputPort("rotor_thrust_command"), plant.GetInputPort("rotor_thrust_command"))
-    log = LogVectorOutput(plant.GetOutputPort("state"), builder, 0.01)
+    builder.Connect(pos.get_output_port(), loop.controller.GetInputPort("position_trajectory"))
+    builder.Connect(yaw.get_output_port(), loop.controller.GetInputPort("yaw_trajectory"))
     diagram = builder.Build()
     sim = Simulator(diagram)
-    plant.set_initial_state(plant.GetMyMutableContextFromRoot(sim.get_mutable_context()), hover_state(vehicle, (0, 0, 1)))
+    loop.set_initial_state(sim.get_mutable_context(), hover_state(vehicle, (0, 0, 1)))
     sim.AdvanceTo(3.3)
-    states = log.FindLog(sim.get_context()).data().T
-    assert np.linalg.norm(states[-1, :3] - [1.0, 0.5, 1.3]) < 0.02
-    assert controller.log.mode[0] == "tracking" and all(m == "tracking" for m in controller.log.mode)
+    flight = flight_result(loop, sim.get_context())
+    assert np.linalg.norm(flight.states[-1, :3] - [1.0, 0.5, 1.3]) < 0.02
+    assert flight.log.mode[0] == "tracking" and all(m == "tracking" for m in flight.log.mode)
+    # One record per control step, the last one (3.28 s) included.
+    assert np.allclose(np.diff(flight.log.times), 0.02) and flight.log.times[-1] == pytest.approx(3.28)

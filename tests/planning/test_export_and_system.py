@@ -87,16 +87,21 @@ def test_csv_and_json_allow_an_independent_check(plan, tmp_path):
     assert np.abs(rates[far] - s["body_rates"][far]).max() < 2e-3
 
 
-def test_trajectory_planner_system_plans_once(tmap, plan):
+def test_trajectory_planner_system_plans_once(tmap, plan, monkeypatch):
     from pydrake.systems.framework import DiagramBuilder
 
+    import acdc_drake.planning.system as planner_system
+
+    calls = []
+    real_plan_tour = planner_system.plan_tour
+    monkeypatch.setattr(planner_system, "plan_tour", lambda *a, **k: calls.append(1) or real_plan_tour(*a, **k))
     system = TrajectoryPlanner(tmap, PlannerConfig())
     ctx = system.CreateDefaultContext()
     system.get_input_port(0).FixValue(ctx, WAYPOINTS)
     pos = system.GetOutputPort("position_trajectory").Eval(ctx)
     yaw = system.GetOutputPort("yaw_trajectory").Eval(ctx)
     system.GetOutputPort("position_trajectory").Eval(ctx)
-    assert system.plans_computed == 1
+    assert len(calls) == 1  # the plan is a cache entry on the waypoints
     assert pos.end_time() == pytest.approx(plan.duration, rel=1e-6)
     assert np.allclose(pos.value(0.0).ravel(), WAYPOINTS[0].position)
     assert np.allclose(pos.value(pos.end_time()).ravel(), WAYPOINTS[1].position)

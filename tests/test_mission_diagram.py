@@ -1,0 +1,165 @@
+"""The mission as one Drake diagram: built without running anything, every
+input port connected, and a closed loop whose state lives in the Context
+(two fresh Contexts fly alike; SetRandomContext draws a new flight)."""
+
+import numpy as np
+import pytest
+from pydrake.common import RandomGenerator
+from pydrake.systems.analysis import Simulator
+from pydrake.systems.framework import DiagramBuilder
+
+from acdc_drake.control import reference as refs
+from acdc_drake.control.config import ControllerConfig, FlightVariationConfig, HardwareConfig
+from acdc_drake.control.flight import add_closed_loop, flight_result
+from acdc_drake.control.reference import ReferencePath
+from acdc_drake.control.vehicle import load_vehicle
+
+MISSION_SYSTEMS = [
+    "scene", "reconstruction_front_end", "director", "pose_refiner", "planner_waypoints", "trajectory_planner",
+    "quadrotor_plant", "state_estimator", "mpcc_controller", "flight_variation", "flight_draw", "command_latency",
+    "wind", "state_logger", "controller_logger", "camera_gimbal", "camera_pitch_logger", "onboard_camera",
+]
+
+
+class _NoFootage:
+    def append_data(self, image):
+        raise AssertionError("nothing is filmed while only building")
+
+
+def test_mission_diagram_builds_without_running_and_connects_every_input(monkeypatch):
+    import acdc_drake.reconstruction.system as front_end_module
+    from acdc_drake.mission import MakeMissionDiagram
+    from acdc_drake.scenario import load_scenario
+
+    # Building must not scan or reconstruct: the front end computes when
+    # its outputs are first evaluated.
+    def no_reconstruction(*args, **kwargs):
+        raise AssertionError("the front end reconstructed while building")
+
+    monkeypatch.setattr(front_end_module, "reconstruct_scene_scan", no_reconstruction)
+    scenario = load_scenario(scenario_text="{refinement: {iterations: 2}, render: {width: 160, height: 120}}")
+    diagram, handles = MakeMissionDiagram(scenario, footage=_NoFootage())
+    names = [s.get_name() for s in diagram.GetSystems()]
+    assert names == MISSION_SYSTEMS
+    connected = {(system.get_name(), int(index)) for system, index in diagram.connection_map().keys()}
+    unconnected = [f"{s.get_name()}.{s.get_input_port(i).get_name()}"
+                   for s in diagram.GetSystems() for i in range(s.num_input_ports())
+                   if (s.get_name(), i) not in connected]
+    assert unconnected == [] and diagram.num_input_ports() == 0
+    # The Context exists before anything ran; the graph renders.
+    context = diagram.CreateDefaultContext()
+    assert context.get_time() == 0.0
+    assert "mpcc_controller" in diagram.GetGraphvizString(max_depth=1)
+    assert handles.loop.controller.get_name() == "mpcc_controller"
+
+
+def test_direction_runs_once_per_context(monkeypatch):
+    """The director's outputs come from one cache entry on its inputs: time
+    and the flight's state do not make it direct again."""
+    import acdc_drake.director.system as director_module
+    from acdc_drake.director.system import DirectorSystem
+
+    calls = []
+    shot_list = object()
+    plan = type("Plan", (), {"waypoints": [], "shot_list": shot_list})()
+    monkeypatch.setattr(director_module, "direct_scan_plan",
+                        lambda *a, **k: calls.append(a[0]) or (["wp"], None, plan))
+    director = DirectorSystem("show the kitchen", encoder=None)
+    context = director.CreateDefaultContext()
+    director.GetInputPort("scan").FixValue(context, object())
+    for t in (0.0, 1.0, 5.0):
+        context.SetTime(t)
+        assert director.GetOutputPort("initial_waypoints").Eval(context) == ["wp"]
+        assert director.GetOutputPort("shot_list").Eval(context) is shot_list
+    assert calls == ["show the kitchen"]
+    assert director.GetOutputPort("environment").Eval(context) == ""
+    # A fresh Context directs afresh.
+    fresh = director.CreateDefaultContext()
+    director.GetInputPort("scan").FixValue(fresh, object())
+    director.GetOutputPort("initial_waypoints").Eval(fresh)
+    assert len(calls) == 2
+
+
+def _loop_diagram(variation=None):
+    vehicle = load_vehicle("indoor_quad")
+    named = refs.circle()
+    path = ReferencePath(named.position, named.yaw)
+    builder = DiagramBuilder()
+    loop = add_closed_loop(builder, vehicle, ControllerConfig(), HardwareConfig(), reference=path, variation=variation)
+    diagram = builder.Build()
+    return diagram, loop, path
+
+
+def _fly(diagram, loop, path, seconds, generator=None):
+    simulator = Simulator(diagram)
+    context = simulator.get_mutable_context()
+    if generator is not None:
+        diagram.SetRandomContext(context, generator)
+    loop.set_initial_state(context, loop.hover_at(path.position(path.t_start), path.yaw[0]))
+    simulator.get_mutable_integrator().set_maximum_step_size(0.005)
+    simulator.Initialize()
+    simulator.AdvanceTo(seconds)
+    return flight_result(loop, context)
+
+
+def test_two_fresh_contexts_of_one_diagram_fly_identically():
+    """Observer, warm start, fallback, failure count, noise and gusts live
+    in the Context: a second simulation of the same diagram from a fresh
+    Context repeats the first exactly."""
+    diagram, loop, path = _loop_diagram()
+    a = _fly(diagram, loop, path, 1.5)
+    b = _fly(diagram, loop, path, 1.5)
+    assert len(a.times) == len(b.times) > 100
+    assert np.array_equal(a.states, b.states)
+    assert np.array_equal(np.asarray(a.log.commands), np.asarray(b.log.commands))
+    assert a.log.theta == b.log.theta and a.log.mode == b.log.mode
+    assert np.array_equal(np.asarray(a.log.disturbance), np.asarray(b.log.disturbance))
+    # It did fly the hardware: noise and model errors moved the commands.
+    assert np.ptp(np.asarray(a.log.commands)) > 0.01
+    assert a.variation == b.variation and a.variation["mass_factor"] == 1.0
+
+
+def test_set_random_context_draws_a_new_flight_and_repeats_it():
+    variation = FlightVariationConfig(mass_spread=0.1, inertia_spread=0.15, latency_spread_s=0.01,
+                                      noise_scale_range=[0.5, 2.0], random_seeds=True,
+                                      degraded_rotor_probability=0.5, degraded_rotor_thrust=[0.8, 0.9])
+    diagram, loop, path = _loop_diagram(variation)
+    a = _fly(diagram, loop, path, 0.6, RandomGenerator(7))
+    again = _fly(diagram, loop, path, 0.6, RandomGenerator(7))
+    other = _fly(diagram, loop, path, 0.6, RandomGenerator(8))
+    assert a.variation == again.variation and np.array_equal(a.states, again.states)
+    assert a.variation != other.variation and not np.array_equal(a.states, other.states)
+    for v in (a.variation, other.variation):
+        assert 0.9 <= v["mass_factor"] <= 1.1 and all(0.85 <= f <= 1.15 for f in v["inertia_factors"])
+        assert 0.005 <= v["latency_s"] <= 0.025 and 0.5 <= v["noise_scale"] <= 2.0
+    # The flown vehicle is the drawn one.
+    nominal = loop.true_vehicle.mass_kg
+    assert a.vehicle.mass_kg == pytest.approx(nominal * a.variation["mass_factor"])
+    if a.variation["degraded_rotor"] >= 0:
+        k = a.variation["degraded_rotor"]
+        assert a.thrust_map_gain[k] == pytest.approx(HardwareConfig().thrust_map_gain[k]
+                                                     * a.variation["degraded_rotor_thrust"])
+
+
+def test_command_latency_matches_drakes_discrete_time_delay():
+    from pydrake.systems.primitives import ConstantVectorSource, DiscreteTimeDelay, LogVectorOutput, Sine
+
+    from acdc_drake.control.flight import CommandLatency
+
+    builder = DiagramBuilder()
+    sine = builder.AddSystem(Sine(np.ones(4), np.arange(1.0, 5.0) * 7.0, np.zeros(4)))
+    ours = builder.AddSystem(CommandLatency(0.005, 5, np.full(4, 2.0), default_steps=3))
+    steps = builder.AddSystem(ConstantVectorSource([3.0]))
+    drake = builder.AddSystem(DiscreteTimeDelay(0.005, 3, 4))
+    builder.Connect(sine.get_output_port(0), ours.GetInputPort("command"))
+    builder.Connect(steps.get_output_port(), ours.GetInputPort("delay_steps"))
+    builder.Connect(sine.get_output_port(0), drake.get_input_port())
+    log_ours = LogVectorOutput(ours.get_output_port(), builder, 0.001)
+    log_drake = LogVectorOutput(drake.get_output_port(), builder, 0.001)
+    diagram = builder.Build()
+    simulator = Simulator(diagram)
+    context = simulator.get_mutable_context()
+    drake.GetMyMutableContextFromRoot(context).SetDiscreteState(0, np.full(16, 2.0))
+    simulator.AdvanceTo(0.2)
+    a, b = log_ours.FindLog(context).data(), log_drake.FindLog(context).data()
+    assert a.shape == b.shape and np.array_equal(a, b)
