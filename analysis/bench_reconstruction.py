@@ -99,6 +99,7 @@ def bench_icl(config: ReconstructionConfig) -> dict:
     seconds, cpu_seconds = time.perf_counter() - t0, time.process_time() - c0
     ref = seq.reference_T_WC
     odo = integrate_odometry(seq.T_W0, seq.odometry)
+    interior = interior_mask(scene, gt.origin, gt.shape, gt.resolution)
     row = {
         "frames": seq.num_frames,
         "sfm_frames": int(len(result.sfm_frames)),
@@ -152,7 +153,7 @@ def bench_cottage(config: ReconstructionConfig) -> dict:
     from acdc_drake.reconstruction.pipeline import GridSpec, reconstruct
     from acdc_drake.reconstruction.scan import load_or_simulate_scan
     from acdc_drake.scene import load_scene
-    from acdc_drake.scene.traversability import load_or_compute_traversability
+    from acdc_drake.scene.traversability import interior_mask, load_or_compute_traversability
 
     scene = load_scene("cottage")
     gt = load_or_compute_traversability(scene, config.map.voxel_size_m)
@@ -169,6 +170,7 @@ def bench_cottage(config: ReconstructionConfig) -> dict:
     seconds, cpu_seconds = time.perf_counter() - t0, time.process_time() - c0
     ref = seq.reference_T_WC
     odo = integrate_odometry(seq.T_W0, seq.odometry)
+    interior = interior_mask(scene, gt.origin, gt.shape, gt.resolution)
     row = {
         "frames": seq.num_frames,
         "sfm_frames": int(len(result.sfm_frames)),
@@ -180,7 +182,8 @@ def bench_cottage(config: ReconstructionConfig) -> dict:
         "sfm_reproducible": config.sfm.reproducible,
         "registered_fraction": result.registered_fraction,
         "ate_rmse_m": ate_rmse(result.T_WC[:, :3, 3], ref[:, :3, 3]),
-        "map_iou": map_iou(result.traversability, gt),
+        "map_iou": map_iou(result.traversability, gt, within=interior),
+        "map_iou_whole_grid": map_iou(result.traversability, gt),
         "registered_definition": REGISTERED_DEFINITION,
         "seconds": seconds,
         "cpu_seconds": cpu_seconds,
@@ -188,7 +191,7 @@ def bench_cottage(config: ReconstructionConfig) -> dict:
         "sfm_only_ate_rmse_m": result.stats.get("sfm_only_ate_rmse_m"),
         "odometry_only_ate_rmse_m": ate_rmse(odo[:, :3, 3], ref[:, :3, 3]),
         "map_iou_with_true_poses": map_iou(
-            fuse_traversability(seq, ref, config.map, origin=gt.origin, shape=gt.shape), gt
+            fuse_traversability(seq, ref, config.map, origin=gt.origin, shape=gt.shape), gt, within=interior
         ),
         "stage_seconds": {k: v for k, v in result.stats.items() if k.endswith("_seconds")},
         "sfm_model_sizes": result.stats["sfm_model_sizes"],
@@ -201,7 +204,8 @@ def bench_cottage(config: ReconstructionConfig) -> dict:
         "num_scans": result.stats.get("num_scans"),
         "num_scan_matches": result.stats.get("num_scan_matches"),
         "num_scan_loop_matches": result.stats.get("num_scan_loop_matches"),
-        "map_iou_definition": "IoU of free voxels against compute_traversability on the same grid",
+        "map_iou_definition": "IoU of free voxels against compute_traversability on the same grid, inside the "
+        "building (scene.traversability.interior_mask); map_iou_whole_grid over the whole grid",
         "scene_content_hash": scene.content_hash(),
     }
     save_topdown_comparison(
@@ -234,7 +238,7 @@ def bench_doorways(config: ReconstructionConfig, scans) -> dict:
     from acdc_drake.reconstruction.system import check_connectivity, planner_graph_clearance
     from acdc_drake.planning.config import PlannerConfig
     from acdc_drake.scene import load_scene
-    from acdc_drake.scene.traversability import load_or_compute_traversability, rasterise
+    from acdc_drake.scene.traversability import interior_mask, load_or_compute_traversability, rasterise
 
     margin = PlannerConfig().safety_margin_m
     out = {
@@ -249,9 +253,13 @@ def bench_doorways(config: ReconstructionConfig, scans) -> dict:
             "walked_through": "the scan's true camera path crosses the opening",
             "doorways_passable_fraction": "passable doorways among those walked through",
             "median_free_width_error_m": "median |free width - true width| over the doorways walked through",
+            "map_iou": "IoU of free voxels against the scene's map on the same grid, inside the building (between "
+            "a floor and the ceiling above it: scene.traversability.interior_mask); map_iou_whole_grid counts the "
+            "whole grid, whose space above the ceilings (where a tall object such as a stair rail stretches the "
+            "scene's bounds) no indoor scan can observe",
             "occupied_recall": "fraction of the reference map's occupied voxels of walls (wall, door casing, "
-            "window) or furniture (every other obstacle but floors and ceilings) that touch its free space and "
-            "that the fused map also calls occupied",
+            "window) or furniture (every other obstacle but floors and ceilings) that touch its free space inside "
+            "the building and that the fused map also calls occupied",
             "doorways": "the scene's cased openings between two rooms (doors, doorways); plain wall gaps and the "
             "closed front door are not listed",
         },
@@ -278,7 +286,8 @@ def bench_doorways(config: ReconstructionConfig, scans) -> dict:
                 "reference_map_passable": passable(gt, d, clearance),
             })
         walked = [d for d in doors if d["walked_through"]]
-        touches_free = ndimage.binary_dilation(gt.free, structure=np.ones((3, 3, 3)))
+        interior = interior_mask(scene, gt.origin, gt.shape, gt.resolution)
+        touches_free = ndimage.binary_dilation(gt.free & interior, structure=np.ones((3, 3, 3)))
         recall = {}
         for group, pick in (("walls", lambda o: o.object_class in WALL_CLASSES),
                             ("furniture", lambda o: o.object_class not in WALL_CLASSES | {"floor", "ceiling"})):
@@ -288,7 +297,8 @@ def bench_doorways(config: ReconstructionConfig, scans) -> dict:
             "scene": name, "seed": seed,
             "ate_rmse_m": ate_rmse(result.T_WC[:, :3, 3], true_path),
             "registered_fraction": result.registered_fraction,
-            "map_iou": map_iou(tmap, gt),
+            "map_iou": map_iou(tmap, gt, within=interior),
+            "map_iou_whole_grid": map_iou(tmap, gt),
             "occupied_recall_walls": recall["walls"],
             "occupied_recall_furniture": recall["furniture"],
             "doorways_walked_through": len(walked),

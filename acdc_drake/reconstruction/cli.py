@@ -75,7 +75,10 @@ def _cmd_reconstruct(args) -> int:
         setup = build_scene(scenario)
         result, ref_map = reconstruct_scene_scan(setup.scene, rc, setup.intrinsics, scenario.scene_config.voxel_size_m)
         seq = result.sequence
-        summary["map_iou"] = map_iou(result.traversability, ref_map)
+        from acdc_drake.scene.traversability import interior_mask
+
+        inside = interior_mask(setup.scene, ref_map.origin, ref_map.shape, ref_map.resolution)
+        summary["map_iou"] = map_iou(result.traversability, ref_map, within=inside)
         up_axis, band, label = 2, (0.3, 1.8), "ground truth over ground-truth map"
     summary["frames"] = seq.num_frames
     summary["registered_fraction"] = result.registered_fraction

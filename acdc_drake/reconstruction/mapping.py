@@ -192,12 +192,15 @@ def _frustum_block(depth, K, T, max_depth, origin, res, shape):
     return lo, hi
 
 
-def map_iou(estimate: TraversabilityMap, reference: TraversabilityMap) -> float:
+def map_iou(estimate: TraversabilityMap, reference: TraversabilityMap, within: np.ndarray | None = None) -> float:
     """Intersection over union of the *free* (traversable) voxels of two
-    maps on the same grid."""
+    maps on the same grid, counted inside the bool grid `within` where
+    given (for a scene: `scene.traversability.interior_mask`)."""
     if estimate.shape != reference.shape or not np.allclose(estimate.origin, reference.origin):
         raise ValueError("map_iou needs maps on the same grid")
     a, b = estimate.free, reference.free
+    if within is not None:
+        a, b = a & within, b & within
     union = np.count_nonzero(a | b)
     return float(np.count_nonzero(a & b) / union) if union else 1.0
 

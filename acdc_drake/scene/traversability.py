@@ -146,6 +146,24 @@ def rasterise(objects, origin: np.ndarray, shape, resolution: float) -> np.ndarr
     return occupied
 
 
+def interior_mask(scene: SceneModel, origin: np.ndarray, shape, resolution: float) -> np.ndarray:
+    """Bool grid: the voxels inside the building, between a floor and the
+    ceiling above it in the same column. Only these can an indoor scan
+    observe; the grid around the building (above the ceilings, where a tall
+    object such as a stair rail stretches the scene's bounds, or outside
+    the outer walls) cannot be, and is left out of map comparisons."""
+    def layer_mask(object_class: str) -> np.ndarray:
+        return rasterise([o for o in scene.obstacles() if o.object_class == object_class], origin, shape, resolution)
+
+    floors, ceilings = layer_mask("floor"), layer_mask("ceiling")
+    k = np.arange(int(shape[2]))[None, None, :]
+    has_floor, has_ceiling = floors.any(axis=2), ceilings.any(axis=2)
+    top_of_floor = np.where(has_floor, floors.shape[2] - 1 - np.argmax(floors[:, :, ::-1], axis=2), -1)
+    underside = np.where(has_ceiling, np.argmax(ceilings, axis=2), -1)
+    return ((k > top_of_floor[..., None]) & (k < underside[..., None])
+            & (has_floor & has_ceiling)[..., None])
+
+
 def cache_dir() -> Path:
     """Where derived data is cached (override with ACDC_CACHE_DIR)."""
     root = os.environ.get("ACDC_CACHE_DIR")
