@@ -12,7 +12,7 @@ image_embed_fps: frames per second of `embed_images` on the 640x480 scan
 (batched, 2 torch threads, after a warm-up batch).
 
 Also runs the encoder on the ICL-NUIM living-room frames (../shared) for the
-four queries of the issue and writes their top-3 frames as a PNG.
+four object queries of ICL_QUERIES and writes their top-3 frames as a PNG.
 
     python analysis/bench_retrieval.py --out bench_retrieval.json
 """
