@@ -136,6 +136,7 @@ class Grounder:
         self.env = environment
         self.meaning = meaning or default_meaning_model()
         self.kinds = {}
+        self.role_instance = ""
         for r in environment.rooms:
             self.kinds.setdefault(r.kind, []).append(r)
 
@@ -171,7 +172,17 @@ class Grounder:
             return [rest[0] if rest else rooms[min(1, len(rooms) - 1)]]
         taken = used.get(rooms[0].kind, [])
         rest = [r for r in rooms if r.name not in taken]
+        if self.role_instance and not taken:
+            return self._guest_room(rooms)
         return [rest[0] if rest else rooms[0]]
+
+    def _guest_room(self, rooms: list) -> list:
+        """Of several rooms of one kind, the one a guest or a child gets:
+        not the one that looks most like the master."""
+        if len(rooms) < 2 or len({r.kind for r in rooms}) > 1:
+            return rooms[:1]
+        main = max(rooms, key=lambda r: (r.variant_scores.get("master", 0.0), r.area_m2))
+        return [r for r in rooms if r is not main][:1]
 
     def rooms_with_object(self, obj: str, plural: bool = False) -> list:
         """Rooms that show the object, those where such things usually are
@@ -196,6 +207,7 @@ class Grounder:
         if not parsed.text.strip() or not re.search(r"[a-z0-9]", parsed.text):
             raise AcdcInputError("prompt: is empty or has no words; describe the video you want, e.g. 'a tour of the kitchen'")
         warnings = list(parsed.warnings)
+        self.role_instance = parsed.role_instance
         for typo, fix in parsed.corrections:
             warnings.append(f"prompt: read {typo!r} as {fix!r}")
         mentions = parsed.mentions
@@ -258,6 +270,9 @@ class Grounder:
                     near = [r for r in with_obj if previous_room is not None and r.name == previous_room.name
                             and usually_in(m.canonical, r.kind)]
                     rooms = with_obj if (m.plural or m.negated) else (near or with_obj)[:1]
+                    if not (m.plural or m.negated or near) and self.role_instance:
+                        # "where the kid would go to bed": the bed of the guest room.
+                        rooms = self._guest_room([r for r in with_obj if r.kind == with_obj[0].kind])
                     obj = m.canonical
                 else:
                     missing.append(m.canonical)
@@ -439,7 +454,8 @@ class Grounder:
             scores = roles
             best = float(scores.max())
         chosen = [kinds[k] for k in np.argsort(-scores) if scores[k] >= best - MEANING_MARGIN][:top_kinds]
-        rooms = [r.name for k in chosen for r in self.kinds[k]]
+        rooms = [r.name for k in chosen
+                 for r in (self._guest_room(self.kinds[k]) if self.role_instance else self.kinds[k])]
         return rooms, best
 
     def _unused_words(self, parsed: ParsedPrompt, meaning_used: bool) -> list[str]:

@@ -144,6 +144,10 @@ _BUILDING_RE = _alt(BUILDING_WORDS)
 _REF_RE = _alt(REFERENCE_WORDS)
 _QUESTION_RE = re.compile(r"^\s*(?:can you |could you |please )?(?:" + QUESTION_START + r")(?![a-z0-9])")
 _VIDEO_RE = _alt(VIDEO_WORDS)
+# People who get the guest room rather than the master bedroom.
+_GUEST_ROLE_RE = _alt(r"kids?|child|children|son|daughter|teen(?:ager)?s?|toddlers?|baby|guests?|visitors?|"
+                      r"grandparents|grandma|grandpa|granny|in laws|friends?|sister|brother|nephew|niece|parents|"
+                      r"relatives|lodger|au pair|nanny|overnight|staying over|stay over")
 _NOTHING_RE = _alt(r"nothing(?= at all|\s*$| please)|none of (?:it|them|the rooms)")
 _NEG_AFTER_RE = re.compile(r"\s+" + NEGATION_AFTER)
 _ORDINAL_RE = _alt("|".join(ORDINALS))
@@ -214,6 +218,9 @@ class ParsedPrompt:
     tokens: list[tuple[int, int, str]]
     warnings: list[str] = field(default_factory=list)
     nothing: bool = False  # rules everything out ("skip everything", "show nothing")
+    # "smaller" when the prompt is for a guest or a child: of two bedrooms,
+    # theirs is the guest room, not the master.
+    role_instance: str = ""
     off_topic: bool = False  # a question that asks for no video and names nothing ("what time do you open?")
 
 
@@ -394,12 +401,28 @@ def _unknown_places(text: str, taken: list[tuple[int, int]]) -> list[tuple[int, 
     return out
 
 
+@lru_cache(maxsize=1)
+def _singular_names() -> frozenset[str]:
+    """Names of the table that end in "s" but name one thing ("stairs",
+    "beer taps"): listed as they are and not the plural of another name."""
+    from acdc_drake.director.knowledge import OBJECTS, plural as plural_of
+
+    out = set()
+    for o in OBJECTS:
+        names = (o.name, *o.names)
+        plurals = {plural_of(n) for n in names}
+        out.update(n for n in names if n.endswith("s") and n not in plurals)
+    return frozenset(out)
+
+
 def _find_mentions(text: str) -> list[Mention]:
     pattern, phrases = _name_re()
     out = []
     for m in pattern.finditer(text):
         kind, canonical = phrases[m.group(0)]
-        plural = m.group(0).endswith("s") and m.group(0) not in {n for r in ROOMS for n in r.names}
+        # "the sinks" is plural, "the stairs" (a name as it stands) is not.
+        plural = m.group(0).endswith("s") and m.group(0) != canonical and \
+            m.group(0) not in {n for r in ROOMS for n in r.names} and m.group(0) not in _singular_names()
         out.append(Mention(m.start(), m.end(), m.group(0), kind, canonical, plural=plural))
     for a, b, phrase in _unknown_places(text, [(x.start, x.end) for x in out]):
         out = [x for x in out if not (a <= x.start and x.end <= b)]
@@ -618,4 +641,5 @@ def parse(prompt: str) -> ParsedPrompt:
         if w.isdigit() and not used[i] and any(c.step for c in clauses):
             used[i] = True  # step numbers
     return ParsedPrompt(prompt, text, clauses, mentions, ordered, strong_tour, weak_tour, building, exclusive,
-                        count, duration, global_pace, corrections, used, tokens, warnings, nothing, off_topic)
+                        count, duration, global_pace, corrections, used, tokens, warnings, nothing=nothing,
+                        off_topic=off_topic, role_instance="smaller" if _GUEST_ROLE_RE.search(text) else "")

@@ -418,3 +418,29 @@ def test_a_look_and_feel_with_no_room_is_a_styled_tour_not_a_refusal():
     for prompt in ("play some music", "write me a poem"):
         with pytest.raises(AcdcInputError):
             shot_list_for(prompt, _house())
+
+
+def _two_bedroom_house() -> EnvironmentDescription:
+    from acdc_drake.director.environment import _finish
+
+    spec = [("entrance", []), ("study", ["desk"]), ("bedroom", ["bed"]), ("bedroom", ["bed"]), ("hallway", ["stairs"]),
+            ("kitchen", ["stairs", "stove"])]
+    rooms = [SeenRoom("", kind, list(range(10 * k, 10 * k + 10)), objs, 20.0 - k, np.array([3.0 * k, 0.0, 1.4]),
+                      {o: 0.5 for o in objs}, {"master": 1.0 if k == 2 else 0.0} if kind == "bedroom" else {})
+             for k, (kind, objs) in enumerate(spec)]
+    positions = np.array([[3.0 * (i // 10), 0.0, 1.4] for i in range(60)])
+    return _finish(rooms, 60, positions, None)
+
+
+def test_a_guest_or_a_child_gets_the_guest_room():
+    env = _two_bedroom_house()
+    shots, _ = _shots("where would the kids go to bed", env)
+    assert {s[0] for s in shots} == {"bedroom 2"}
+    shots, _ = _shots("show the bed", env)
+    assert shots[0][0] == "bedroom"
+
+
+def test_a_name_ending_in_s_is_not_a_plural():
+    assert not parse("the stairs").mentions[0].plural and parse("the sinks").mentions[0].plural
+    shots, _ = _shots("end on the stairs", _two_bedroom_house())
+    assert [s for s in shots if s[1] == "stairs"] == [("hallway", "stairs", "close", "normal")]
