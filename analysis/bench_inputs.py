@@ -41,6 +41,8 @@ import yaml
 REPO = Path(__file__).resolve().parents[1]
 SHARED = REPO.parent / "shared"
 INPUTS = REPO / "analysis" / "inputs"
+sys.path.insert(0, str(REPO / "analysis"))
+from provenance import finish, start  # noqa: E402
 
 
 def load_corpus(folder: Path) -> list[dict]:
@@ -214,6 +216,7 @@ def main() -> int:
                     help="seconds before a needs_scan probe counts as a hang (it embeds the whole scan)")
     ap.add_argument("--only", default=None, help="run only probes whose id contains this")
     args = ap.parse_args()
+    prov = start()
 
     probes = load_corpus(Path(args.inputs))
     if args.only:
@@ -235,7 +238,7 @@ def main() -> int:
     summary["load_average_before"] = [round(v, 2) for v in load_before]
     summary["load_average_after"] = [round(v, 2) for v in os.getloadavg()]
     summary["jobs"] = args.jobs
-    out = {"summary": summary, "results": results}
+    out = {"summary": summary, "results": results, "provenance": finish(prov)}
     Path(args.out).write_text(json.dumps(out, indent=1))
     keys = ("probes_run", "tracebacks", "exit_codes", "max_seconds_to_input_error", "median_seconds_to_input_error",
             "hangs", "partial_outputs", "secret_leaks", "longest_error_chars")

@@ -35,12 +35,14 @@ import numpy as np  # noqa: E402
 
 REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO))
+sys.path.insert(0, str(REPO / "analysis"))
 
 from acdc_drake.reconstruction.config import ReconstructionConfig  # noqa: E402
 from acdc_drake.reconstruction.figures import save_topdown_comparison  # noqa: E402
 from acdc_drake.reconstruction.geometry import ate_rmse  # noqa: E402
 from acdc_drake.reconstruction.mapping import fuse_traversability, map_iou  # noqa: E402
 from acdc_drake.reconstruction.odometry import integrate_odometry  # noqa: E402
+from provenance import finish, require, start  # noqa: E402
 
 FIGURES = REPO / "analysis" / "figures" / "reconstruction"
 SHARED = REPO.parent / "shared"
@@ -90,9 +92,7 @@ def bench_icl(config: ReconstructionConfig) -> dict:
     from acdc_drake.reconstruction.pipeline import reconstruct
     from acdc_drake.reconstruction.sequence import load_icl_livingroom
 
-    root = SHARED / "data" / "icl_livingroom"
-    if not root.is_dir():
-        return {"skipped": f"{root} not found"}
+    root = require(SHARED / "data" / "icl_livingroom", "the ICL-NUIM living room sequence (../shared/data)")
     t0, c0 = time.perf_counter(), time.process_time()
     seq = load_icl_livingroom(root, config.odometry)
     result = reconstruct(seq, config, use_cache=False)
@@ -336,6 +336,7 @@ def main() -> int:
     parser.add_argument("--icl-key-translation", type=float, default=0.04, help="keyframe translation (m, ICL)")
     parser.add_argument("--icl-key-rotation", type=float, default=4.0, help="keyframe rotation (deg, ICL)")
     args = parser.parse_args()
+    prov = start()
     logging.basicConfig(level=logging.WARNING)
     out = {
         "threads": os.environ.get("OMP_NUM_THREADS"),
@@ -363,7 +364,10 @@ def main() -> int:
     if args.only and path.exists():
         previous = json.loads(path.read_text())
         previous.update({k: v for k, v in out.items() if k == args.only})
+        previous.setdefault("provenance_by_section", {})[args.only] = finish(prov)
         out = previous
+    else:
+        out["provenance"] = finish(prov)
     path.parent.mkdir(parents=True, exist_ok=True)
     path.write_text(json.dumps(out, indent=1, default=float))
     return 0

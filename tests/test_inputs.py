@@ -113,7 +113,7 @@ def test_negative_counts_refused_in_every_int_field():
     ("{output_dir: ''}", "output_dir"),
     ("{output_dir: '.'}", "output_dir"),
 ])
-def test_issue_values_refused_before_any_work(text, path):
+def test_late_refused_values_are_refused_before_any_work(text, path):
     assert path in _refused(text)
 
 
