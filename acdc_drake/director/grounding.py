@@ -241,6 +241,11 @@ class Grounder:
                     said.setdefault(m.canonical, m.text)
                     continue
                 rooms = found if m.negated else self._pick_instance(m, found, used, previous_room)
+                wanted = {"second": 2, "other": 2, "third": 3}.get(m.instance, 1)
+                if not m.negated and len(found) < wanted:
+                    warnings.append(f"prompt: the scan shows {len(found)} {m.canonical}"
+                                    f"{'s' if len(found) > 1 else ''}, not a {m.instance} one; filming the "
+                                    f"{rooms[0].name}")
             elif m.kind == "group":
                 rooms = [r for k in ROOM_GROUPS[m.canonical] for r in self.kinds.get(k, [])]
                 if not rooms:

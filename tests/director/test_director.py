@@ -444,3 +444,8 @@ def test_a_name_ending_in_s_is_not_a_plural():
     assert not parse("the stairs").mentions[0].plural and parse("the sinks").mentions[0].plural
     shots, _ = _shots("end on the stairs", _two_bedroom_house())
     assert [s for s in shots if s[1] == "stairs"] == [("hallway", "stairs", "close", "normal")]
+
+
+def test_a_second_room_the_building_lacks_is_said():
+    shots, sl = _shots("show the second bedroom")
+    assert shots[0][0] == "bedroom" and any("not a second one" in w for w in sl.warnings)
