@@ -27,7 +27,7 @@ import numpy as np
 from pydrake.common.value import AbstractValue
 from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder, LeafSystem, ValueProducer
-from pydrake.systems.primitives import ConstantValueSource, LogVectorOutput
+from pydrake.systems.primitives import LogVectorOutput
 
 from acdc_drake.errors import AcdcInputError, AcdcSolverError
 
@@ -198,6 +198,17 @@ class PlannerWaypoints(LeafSystem):
         return kept
 
 
+class SceneSource(LeafSystem):
+    """Output `scene`: the simulated building (a SceneModel).  Constant: no
+    time, state or parameter invalidates what is computed from it (the
+    reconstruction, direction, refinement and plan)."""
+
+    def __init__(self, scene):
+        super().__init__()
+        self.DeclareAbstractOutputPort("scene", lambda: AbstractValue.Make(scene), lambda c, o: o.set_value(scene),
+                                       prerequisites_of_calc={self.nothing_ticket()})
+
+
 class FootageWriter:
     """The footage file: frames appended by the onboard camera, counted."""
 
@@ -319,7 +330,7 @@ def MakeMissionDiagram(scenario, *, meshcat=None, setup=None, footage=None):  # 
     execution = scenario.execution
     builder = DiagramBuilder()
 
-    scene_source = builder.AddNamedSystem("scene", ConstantValueSource(AbstractValue.Make(setup.scene)))
+    scene_source = builder.AddNamedSystem("scene", SceneSource(setup.scene))
     front_end = builder.AddNamedSystem("reconstruction_front_end", ReconstructionFrontEnd.for_scene(
         scenario.reconstruction, setup.intrinsics, safety_margin_m=scenario.planning.safety_margin_m))
     builder.Connect(scene_source.get_output_port(), front_end.GetInputPort("scene"))

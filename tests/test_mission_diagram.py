@@ -52,6 +52,20 @@ def test_mission_diagram_builds_without_running_and_connects_every_input(monkeyp
     assert "mpcc_controller" in diagram.GetGraphvizString(max_depth=1)
     assert handles.loop.controller.get_name() == "mpcc_controller"
 
+    # What the front end computes is cached on its input alone: flying
+    # (time, the plant's state) does not make it, nor anything after it,
+    # compute again.
+    calls = []
+    monkeypatch.setattr(front_end_module, "reconstruct_front_end",
+                        lambda scene, *a, **k: calls.append(scene) or front_end_module.FrontEndOutputs(
+                            result=None, exploration_scan="scan", scene_handle="handle", unreachable_regions=[]))
+    scene_port = handles.front_end.GetOutputPort("scene")
+    front_context = handles.front_end.GetMyContextFromRoot(context)
+    assert scene_port.Eval(front_context) == "handle"
+    context.SetTime(5.0)
+    handles.loop.set_initial_state(context, handles.loop.hover_at([1.0, 2.0, 1.5], 0.3))
+    assert scene_port.Eval(front_context) == "handle" and len(calls) == 1
+
 
 def test_direction_runs_once_per_context(monkeypatch):
     """The director's outputs come from one cache entry on its inputs: time

@@ -10,8 +10,10 @@ hardware-in-the-loop-style rig and the onboard footage.
   solved by IPOPT (`ControllerConfig.solver = "ipopt_nlp"`);
   `mpcc_nlp.make_mpcc_solver` picks the core the config names.
 - `controller.MpccController`: the controller LeafSystem with its observer
-  and the hover-and-land fallback (`fallback`).
-- `flight`: ideal and hardware-like closed-loop flights and their metrics.
+  and the hover-and-land fallback (`fallback`), their memory in the Context.
+- `flight`: the closed loop (`add_closed_loop`, shared by `fly`, the
+  mission and the benches), the hardware-like rig and its randomised
+  variation (`FlightVariation`), and the flight metrics.
 - `visual`, `footage`, `figures`: the shipped vehicle model, Meshcat replay,
   onboard MP4 and PNG figures.
 """
