@@ -15,7 +15,7 @@ import provenance  # noqa: E402
 
 # Benches that still write their own provenance fields instead of
 # analysis/provenance.py's record.
-OWN_FIELDS = {"bench_director.py", "bench_inputs.py", "bench_reconstruction.py", "bench_montecarlo.py"}
+OWN_FIELDS = {"bench_director.py", "bench_montecarlo.py"}
 
 
 def test_record_names_commit_date_load_and_command():
