@@ -285,8 +285,12 @@ class MapConfig:
     # its centre as put a point in it: free observations overrule a few
     # noisy hits, such as a door jamb's points that pose error moved a few
     # centimetres into the opening, which would narrow a 1 m doorway by a
-    # voxel per side and close it to the planner.  0 disables.
-    free_to_hit_ratio: float = 2.0
+    # voxel per side and close it to the planner.  A jamb voxel that pose
+    # error pushed into the opening is seen clearly through by one and a
+    # half to two times as many views as put a point in it; the face of a
+    # closed door or a wall by far fewer, since rays seldom go on past it.
+    # 0 disables.
+    free_to_hit_ratio: float = 1.5
     # A view sees clearly through a voxel's centre when the surface it
     # measures lies at least this far (m) behind the centre: a ray that
     # grazes a surface voxel rarely goes on that far, a ray through a
