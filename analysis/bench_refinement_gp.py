@@ -19,23 +19,16 @@ import contextlib
 import copy
 import gc
 import json
-import os
 import sys
 import time
 from pathlib import Path
 
 
-def _set_threads(n: int) -> None:
-    # Before numpy/torch load: the GP matrices are small, and threads only
-    # contend on the shared 2-core machine.
-    for var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
-        os.environ[var] = str(n)
-
-
 if __name__ == "__main__":
-    _pre = argparse.ArgumentParser(add_help=False)
-    _pre.add_argument("--threads", type=int, default=1)
-    _set_threads(_pre.parse_known_args()[0].threads)
+    sys.path.insert(0, str(Path(__file__).resolve().parent))
+    from bench_threads import pin_threads_from_argv
+
+    pin_threads_from_argv()
 
 import numpy as np  # noqa: E402
 
