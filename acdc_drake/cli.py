@@ -19,7 +19,8 @@ import signal
 import sys
 from pathlib import Path
 
-from acdc_drake.errors import AcdcInputError, AcdcInterrupted, quote, redact, register_secret
+from acdc_drake.core.args import check_number, check_port, parse_pose
+from acdc_drake.core.errors import AcdcInputError, AcdcInterrupted, quote, redact, register_secret
 from acdc_drake.scenario import add_scenario_arguments, scenario_from_args
 
 STAGE_CLI_MODULES = (
@@ -32,92 +33,12 @@ STAGE_CLI_MODULES = (
 )
 
 
-def _parse_pose(text: str, flag: str = "--pose") -> tuple[float, float, float, float]:
-    parts = text.split(",")
-    try:
-        values = [float(v) for v in parts]
-    except ValueError:
-        values = []
-    if len(values) != 4 or not all(math.isfinite(v) for v in values):
-        raise AcdcInputError(f"{flag}: expected four finite numbers x,y,z,yaw_deg such as 1.0,2.0,1.5,90; "
-                             f"got {quote(text)}")
-    if any(abs(v) > 1000 for v in values[:3]) or abs(values[3]) > 3600:
-        raise AcdcInputError(f"{flag}: {quote(text)} is far outside any building (|x|, |y|, |z| <= 1000 m, "
-                             "|yaw| <= 3600 deg)")
-    return values[0], values[1], values[2], values[3]
-
-
-def check_number(flag: str, value, lo=None, hi=None, lo_open=False, integer=False):
-    """A command-line number, finite and inside [lo, hi] (strict where asked)."""
-    if value is None:
-        return value
-    ok = math.isfinite(float(value))
-    if ok and lo is not None:
-        ok = value > lo if lo_open else value >= lo
-    if ok and hi is not None:
-        ok = value <= hi
-    if not ok:
-        bound = " and ".join(
-            b for b in ((f"{'>' if lo_open else '>='} {lo:g}" if lo is not None else ""),
-                        (f"<= {hi:g}" if hi is not None else "")) if b)
-        raise AcdcInputError(f"{flag}: {quote(value)}; give a {'whole ' if integer else ''}number {bound}".rstrip())
-    return value
-
-
-def check_port(port) -> None:
-    """A free TCP port in 1..65535 (Meshcat would otherwise serve elsewhere or fail late)."""
-    import socket
-
-    if port is None:
-        return
-    check_number("--port", port, 1, 65535, integer=True)
-    with socket.socket(socket.AF_INET, socket.SOCK_STREAM) as sock:
-        try:
-            sock.bind(("127.0.0.1", port))
-        except OSError:
-            raise AcdcInputError(f"--port: {port} is in use (or not allowed); choose another or leave it out") from None
-
-
-def check_pose_in_scene(scene, position, what: str, min_clearance_m: float = 0.1) -> None:
-    """Refuse a camera position inside an obstacle or outside every room
-    from the scene alone, before the traversability map is computed."""
-    import numpy as np
-
-    from acdc_drake.scene.model import nearest_obstacle
-
-    p = [float(v) for v in position]
-    obj, d = nearest_obstacle(scene, np.asarray(p))
-    where = f"({p[0]:.2f}, {p[1]:.2f}, {p[2]:.2f})"
-    if obj is not None and (d < 0 or d < min_clearance_m):
-        state = "inside" if d < 0 else f"{d:.2f} m from"
-        raise AcdcInputError(f"{what} {where} is {state} obstacle {obj.name!r} ({obj.object_class}); "
-                             f"choose a position at least {max(min_clearance_m, 0.1):.2f} m from obstacles")
-    if scene.room_at(np.asarray(p)) is None:
-        raise AcdcInputError(f"{what} {where} is outside every room of scene {scene.name!r}; "
-                             f"rooms: {', '.join(r.name for r in scene.rooms)}")
-
-
-def setup_checked(scenario, poses: dict, min_clearance_m: float = 0.1):
-    """The scene setup, after checking each named position against the
-    scene (cheap) and before the traversability map (seconds, cold)."""
-    from acdc_drake.scene import load_scene
-    from acdc_drake.scene.camera import CameraIntrinsics
-    from acdc_drake.scene.traversability import load_or_compute_traversability
-    from acdc_drake.scene_setup import SceneSetup
-
-    scene = load_scene(scenario.scene, scenario.scene_config.seed)
-    for what, position in poses.items():
-        check_pose_in_scene(scene, position, what, min_clearance_m)
-    tmap = load_or_compute_traversability(scene, scenario.scene_config.voxel_size_m)
-    r = scenario.render
-    return SceneSetup(scene, tmap, CameraIntrinsics(r.width, r.height, r.fov_x_deg))
-
-
 def _cmd_render(args) -> int:
-    from acdc_drake.outputs import check_output_file
+    from acdc_drake.core.outputs import check_output_file
+    from acdc_drake.scene.setup import setup_checked
 
     scenario = scenario_from_args(args)
-    x, y, z, yaw_deg = _parse_pose(args.pose)
+    x, y, z, yaw_deg = parse_pose(args.pose)
     check_number("--pitch_deg", args.pitch_deg, -90, 90)
     out = Path(args.out)
     check_output_file(out, "--out", (".png", ".jpg", ".jpeg"))
@@ -126,7 +47,6 @@ def _cmd_render(args) -> int:
     import numpy as np
 
     from acdc_drake.scene.camera import camera_pose
-
     from acdc_drake.scene.views import check_free_position
 
     check_free_position(setup.scene, setup.tmap, (x, y, z), what="--pose")
@@ -141,7 +61,7 @@ def _cmd_render(args) -> int:
         scaled[finite] = np.clip(depth[finite] * 1000.0, 0, 65535).astype(np.uint16)
         image = scaled  # 16-bit PNG, millimetres, like the ICL data
     elif args.kind == "label":
-        from acdc_drake.scene_setup import colorize_labels
+        from acdc_drake.scene.setup import colorize_labels
 
         image = colorize_labels(renderer.render_label(X_WC))
     out.parent.mkdir(parents=True, exist_ok=True)
@@ -161,7 +81,7 @@ def _cmd_render(args) -> int:
 def _cmd_show(args) -> int:
     import time
 
-    from acdc_drake.outputs import check_output_file
+    from acdc_drake.core.outputs import check_output_file
 
     scenario = scenario_from_args(args)
     check_port(args.port)
@@ -171,7 +91,7 @@ def _cmd_show(args) -> int:
     if html_path is not None:
         check_output_file(html_path, "--html", (".html", ".htm"))
     from acdc_drake.scene.meshcat_view import publish_scene, publish_traversability, start_meshcat, write_static_html
-    from acdc_drake.scene_setup import build_scene
+    from acdc_drake.scene.setup import build_scene
 
     setup = build_scene(scenario)
     meshcat = start_meshcat(args.port)
@@ -296,7 +216,7 @@ def main(argv: list[str] | None = None) -> int:
 
 def _main(args, debug: bool) -> int:
     try:
-        from acdc_drake.outputs import sweep_stale_cache_entries
+        from acdc_drake.core.outputs import sweep_stale_cache_entries
 
         # scene.traversability.cache_dir(), without importing scipy for it.
         cache = os.environ.get("ACDC_CACHE_DIR") or str(Path(__file__).resolve().parents[1] / ".cache")

@@ -29,7 +29,7 @@ from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder, LeafSystem, ValueProducer
 from pydrake.systems.primitives import LogVectorOutput
 
-from acdc_drake.errors import AcdcInputError, AcdcSolverError
+from acdc_drake.core.errors import AcdcInputError, AcdcSolverError
 
 
 def _log(message: str) -> None:
@@ -309,7 +309,7 @@ def MakeMissionDiagram(scenario, *, meshcat=None, setup=None, footage=None):  # 
     """The mission of `scenario` as one Diagram, and its `MissionHandles`.
 
     Builds only: nothing is scanned, directed, refined or planned until an
-    output is evaluated.  `setup` (scene_setup.SceneSetup) gives the scene
+    output is evaluated.  `setup` (scene.setup.SceneSetup) gives the scene
     and the camera (built from the scenario when None); `footage` (an
     object with `append_data(image)`, e.g. FootageWriter) adds the onboard
     camera; `meshcat` adds the vehicle's visualisation."""
@@ -324,7 +324,7 @@ def MakeMissionDiagram(scenario, *, meshcat=None, setup=None, footage=None):  # 
     from acdc_drake.refinement.system import PoseRefiner
 
     if setup is None:
-        from acdc_drake.scene_setup import build_scene
+        from acdc_drake.scene.setup import build_scene
 
         setup = build_scene(scenario)
     execution = scenario.execution

@@ -20,7 +20,7 @@ from pathlib import Path
 
 import numpy as np
 
-from acdc_drake.errors import REDACTED, is_secret_field, redact
+from acdc_drake.core.errors import REDACTED, is_secret_field, redact
 from acdc_drake.scenario import Scenario
 
 
@@ -48,7 +48,7 @@ def redacted_dict(data):
 def run(scenario: Scenario, serve_meshcat: bool = True) -> RunOutputs:
     """Run the mission; the outputs appear in `scenario.output_dir` all at
     once when it succeeds, and nothing of it appears when it does not."""
-    from acdc_drake.outputs import final_path, run_folder
+    from acdc_drake.core.outputs import final_path, run_folder
 
     final = Path(scenario.output_dir)
     with run_folder(final) as staged:
@@ -59,7 +59,7 @@ def run(scenario: Scenario, serve_meshcat: bool = True) -> RunOutputs:
 def _run_into(scenario: Scenario, staged: Path, serve_meshcat: bool) -> RunOutputs:
     from acdc_drake.mission import run_mission
     from acdc_drake.scene.figures import save_topdown_map
-    from acdc_drake.scene_setup import build_scene
+    from acdc_drake.scene.setup import build_scene
 
     out = RunOutputs(staged)
     t0 = time.time()
@@ -88,7 +88,7 @@ def _run_into(scenario: Scenario, staged: Path, serve_meshcat: bool) -> RunOutpu
         from acdc_drake.scene.meshcat_replay import write_mission_replay
 
         out.files["meshcat_html"] = write_mission_replay(meshcat, out.output_dir / "meshcat.html", setup.scene, result)
-    from acdc_drake.outputs import final_path
+    from acdc_drake.core.outputs import final_path
 
     out.files["summary"] = path = out.output_dir / "summary.json"
     final_files = {k: final_path(v, staged, Path(scenario.output_dir).absolute()) for k, v in out.files.items()}

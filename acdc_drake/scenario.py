@@ -21,7 +21,7 @@ from pydrake.common.yaml import yaml_load_typed
 
 from acdc_drake.control.config import ControllerConfig, HardwareConfig
 from acdc_drake.director.config import DirectorConfig
-from acdc_drake.errors import AcdcInputError, is_secret_field, quote, register_secret
+from acdc_drake.core.errors import AcdcInputError, is_secret_field, quote, register_secret
 from acdc_drake.perception.config import PerceptionConfig
 from acdc_drake.planning.config import PlannerConfig
 from acdc_drake.reconstruction.config import ReconstructionConfig

@@ -18,7 +18,7 @@ import math
 from dataclasses import dataclass
 from pathlib import Path
 
-from acdc_drake.errors import AcdcInputError, is_secret_field, quote
+from acdc_drake.core.errors import AcdcInputError, is_secret_field, quote
 
 # The embedded scenes' narrowest doors are 1.0 m wide (scene/generator.py),
 # so a path through every room keeps at most 0.5 m from both jambs.
@@ -408,7 +408,7 @@ def _check_bounds_list(path: str, values: list) -> None:
 def _check_output_dir(path_text: str) -> None:
     if not path_text.strip():
         raise AcdcInputError("output_dir: is empty; name the folder the run writes, e.g. outputs/default")
-    from acdc_drake.outputs import check_output_dir
+    from acdc_drake.core.outputs import check_output_dir
 
     check_output_dir(Path(path_text), "output_dir")
 

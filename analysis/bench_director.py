@@ -342,7 +342,7 @@ def quick_descriptions(scenes, seeds, stride: int, encoder) -> dict:
 # ---- main --------------------------------------------------------------------------
 def run_prompts(prompts, environment, scan: Scan, judge: Judge, label: str) -> list[dict]:
     from acdc_drake.director.director import OfflineDirectorModel, direct
-    from acdc_drake.errors import AcdcInputError
+    from acdc_drake.core.errors import AcdcInputError
 
     model = OfflineDirectorModel()
     rows = []

@@ -69,7 +69,7 @@ def run_scenario(name: str, args, log) -> dict:
     from acdc_drake.scenario import load_scenario
     from acdc_drake.scene.camera import CameraIntrinsics, pose_from_transform
     from acdc_drake.scene.renderer import SceneRenderer
-    from acdc_drake.scene_setup import build_scene
+    from acdc_drake.scene.setup import build_scene
 
     scenario = load_scenario(REPO / "scenarios" / "default.yaml", name)
     scenario.perception.num_threads = 1

@@ -84,7 +84,7 @@ class SceneBench:
         from acdc_drake.scenario import load_scenario
         from acdc_drake.scene.camera import CameraIntrinsics
         from acdc_drake.scene.renderer import SceneRenderer
-        from acdc_drake.scene_setup import build_scene
+        from acdc_drake.scene.setup import build_scene
 
         self.kind, self.fly = scene_kind, fly
         self.scenario = load_scenario(REPO / "scenarios" / "default.yaml", SCENARIOS[scene_kind])

@@ -40,7 +40,7 @@ def _waypoints(ws) -> list[list[float]]:
 def record(scenario_text: str = SCENARIO_TEXT) -> dict:
     from acdc_drake.mission import run_mission
     from acdc_drake.scenario import load_scenario
-    from acdc_drake.scene_setup import build_scene
+    from acdc_drake.scene.setup import build_scene
 
     scenario = load_scenario(scenario_text=scenario_text)
     setup = build_scene(scenario)
@@ -65,7 +65,7 @@ def record_plan(scenario_text: str = SCENARIO_TEXT) -> dict:
     """The waypoints and the lap of the mission diagram's plan, not flown."""
     from acdc_drake.mission import MakeMissionDiagram
     from acdc_drake.scenario import load_scenario
-    from acdc_drake.scene_setup import build_scene
+    from acdc_drake.scene.setup import build_scene
 
     scenario = load_scenario(scenario_text=scenario_text)
     t0 = time.time()

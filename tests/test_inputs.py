@@ -10,7 +10,7 @@ from pathlib import Path
 
 import pytest
 
-from acdc_drake.errors import AcdcInputError, quote, redact, register_secret
+from acdc_drake.core.errors import AcdcInputError, quote, redact, register_secret
 from acdc_drake.scenario import DEFAULT_SCENARIO_FILE, Scenario, load_scenario, parse_yaml
 
 REPO = Path(__file__).resolve().parents[1]

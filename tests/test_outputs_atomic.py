@@ -12,8 +12,8 @@ from pathlib import Path
 
 import pytest
 
-from acdc_drake.errors import AcdcInputError
-from acdc_drake.outputs import RUN_MARKER, run_folder, staged_files, sweep_stale_cache_entries
+from acdc_drake.core.errors import AcdcInputError
+from acdc_drake.core.outputs import RUN_MARKER, run_folder, staged_files, sweep_stale_cache_entries
 
 REPO = Path(__file__).resolve().parents[1]
 
@@ -91,7 +91,7 @@ def test_staged_files_add_to_a_shared_folder_only_on_success(tmp_path):
 
 _HOLD_LOCK = """
 import sys, time
-from acdc_drake.outputs import run_folder
+from acdc_drake.core.outputs import run_folder
 with run_folder(sys.argv[1]) as staged:
     print(staged, flush=True)
     time.sleep(60)

@@ -4,7 +4,7 @@ the stream is a file rather than a terminal."""
 import io
 import time
 
-from acdc_drake.progress import CountedProgress, heartbeat
+from acdc_drake.core.progress import CountedProgress, heartbeat
 
 
 def test_counted_progress_prints_whole_lines_at_most_every_period():

@@ -7,7 +7,7 @@ from pathlib import Path
 import pytest
 
 from acdc_drake.cli import main
-from acdc_drake.errors import AcdcInputError
+from acdc_drake.core.errors import AcdcInputError
 from acdc_drake.scenario import DEFAULT_SCENARIO_FILE, Scenario, load_scenario
 
 REPO = Path(__file__).resolve().parents[1]

@@ -22,7 +22,7 @@ def _reference(name: str):
 
 def _cmd_fly(args) -> int:
     from acdc_drake.control.vehicle import load_vehicle
-    from acdc_drake.outputs import check_output_folder, staged_files
+    from acdc_drake.core.outputs import check_output_folder, staged_files
     from acdc_drake.scenario import scenario_from_args
     from acdc_drake.validation import check_vehicle_params
 

@@ -17,7 +17,7 @@ from acdc_drake.control.mpcc import MpccSolver
 from acdc_drake.control.mpcc_nlp import make_mpcc_solver
 from acdc_drake.control.reference import ReferencePath
 from acdc_drake.control.vehicle import VehicleParams
-from acdc_drake.errors import AcdcInputError
+from acdc_drake.core.errors import AcdcInputError
 
 MODES = ("tracking", "hover", "landing", "landed")
 log = logging.getLogger(__name__)

@@ -155,7 +155,7 @@ class MpccHorizon:
         self.N = int(config.horizon_steps)
         self.h = float(config.horizon_step_s)
         if self.N < 2 or self.h <= 0:
-            from acdc_drake.errors import AcdcInputError
+            from acdc_drake.core.errors import AcdcInputError
 
             raise AcdcInputError("controller: horizon_steps must be >= 2 and horizon_step_s > 0")
         self._slew_first = config.thrust_slew_n_per_s * max(config.control_period_s, self.h)

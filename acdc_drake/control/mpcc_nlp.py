@@ -49,7 +49,7 @@ from acdc_drake.control.mpcc import (
 )
 from acdc_drake.control.reference import ReferencePath
 from acdc_drake.control.vehicle import VehicleParams
-from acdc_drake.errors import AcdcInputError
+from acdc_drake.core.errors import AcdcInputError
 
 NY = 11  # tracking variables per node: p (3), q (4), v (3), theta
 

@@ -8,7 +8,7 @@ from pathlib import Path
 
 import numpy as np
 
-from acdc_drake.errors import AcdcInputError
+from acdc_drake.core.errors import AcdcInputError
 
 VEHICLE_DIR = Path(__file__).resolve().parents[2] / "models" / "vehicle"
 

@@ -11,11 +11,11 @@ import json
 import os
 import re
 
-from acdc_drake.chat_api import ChatEndpoint
+from acdc_drake.core.chat_api import ChatEndpoint
 from acdc_drake.director.config import DirectorConfig
 from acdc_drake.director.director import OfflineDirectorModel
 from acdc_drake.director.shots import PACES, SHOT_LIST_SCHEMA, SHOT_TYPES, describe, validate_shot_list
-from acdc_drake.errors import AcdcInputError
+from acdc_drake.core.errors import AcdcInputError
 
 SYSTEM = (
     "You are the director of an indoor drone video. You plan camera waypoints inside one building "

@@ -27,7 +27,7 @@ import numpy as np
 from acdc_drake.director.config import DirectorConfig
 from acdc_drake.director.environment import EnvironmentDescription
 from acdc_drake.director.shots import Shot, ShotList
-from acdc_drake.errors import AcdcInputError
+from acdc_drake.core.errors import AcdcInputError
 
 
 @dataclass

@@ -5,7 +5,7 @@ from __future__ import annotations
 import math
 from pathlib import Path
 
-from acdc_drake.errors import AcdcInputError
+from acdc_drake.core.errors import AcdcInputError
 
 REPO_ROOT = Path(__file__).resolve().parents[2]
 
@@ -16,7 +16,7 @@ def _load_training_config(args):
     import yaml
     from pydrake.common.yaml import yaml_load_typed
 
-    from acdc_drake.errors import quote
+    from acdc_drake.core.errors import quote
     from acdc_drake.perception.config import EncoderTrainingConfig
     from acdc_drake.scenario import _check, load_yaml_file, parse_yaml
     from acdc_drake.validation import check_fields
@@ -74,8 +74,8 @@ def _training_rules():
 
 
 def _cmd_train_encoder(args) -> int:
-    from acdc_drake.cli import check_number
-    from acdc_drake.outputs import check_output_folder, staged_files
+    from acdc_drake.core.args import check_number
+    from acdc_drake.core.outputs import check_output_folder, staged_files
 
     cfg = _load_training_config(args)
     check_number("--threads", args.threads, 1, 256, integer=True)
@@ -92,8 +92,8 @@ def _cmd_train_encoder(args) -> int:
 def _cmd_heatmap(args) -> int:
     import numpy as np
 
-    from acdc_drake.errors import quote
-    from acdc_drake.outputs import check_output_file
+    from acdc_drake.core.errors import quote
+    from acdc_drake.core.outputs import check_output_file
     from acdc_drake.scenario import scenario_from_args
 
     if not args.description.strip():
@@ -110,7 +110,7 @@ def _cmd_heatmap(args) -> int:
     from acdc_drake.perception.heatmap import plot_retrieval_heatmap
     from acdc_drake.perception.retrieval import FrameRetriever
     from acdc_drake.perception.views import render_scan
-    from acdc_drake.scene_setup import build_scene
+    from acdc_drake.scene.setup import build_scene
     setup = build_scene(scenario)
     r = scenario.render
     scan = render_scan(setup.scene, setup.tmap, args.frames, scenario.random_seed, r.width, r.height)

@@ -23,7 +23,7 @@ from typing import Sequence
 
 import numpy as np
 
-from acdc_drake.errors import AcdcInputError
+from acdc_drake.core.errors import AcdcInputError
 from acdc_drake.perception.config import PerceptionConfig
 from acdc_drake.perception.encoder import check_images, check_texts, set_torch_threads
 

@@ -18,9 +18,9 @@ from typing import Sequence
 
 import numpy as np
 
-from acdc_drake.errors import AcdcInputError
+from acdc_drake.core.errors import AcdcInputError
 from acdc_drake.perception.encoder import ImageTextEncoder, check_images, check_texts
-from acdc_drake.progress import heartbeat
+from acdc_drake.core.progress import heartbeat
 from acdc_drake.scene.traversability import cache_dir
 
 

@@ -23,7 +23,7 @@ from pathlib import Path
 
 import numpy as np
 
-from acdc_drake.errors import AcdcInputError
+from acdc_drake.core.errors import AcdcInputError
 from acdc_drake.perception.captions import (
     CAPTION_KINDS,
     FrameFacts,

@@ -7,7 +7,7 @@ from pathlib import Path
 
 import numpy as np
 
-from acdc_drake.errors import AcdcInputError
+from acdc_drake.core.errors import AcdcInputError
 
 REPO_ROOT = Path(__file__).resolve().parents[2]
 TOGT_DIR = REPO_ROOT / ".." / "shared" / "benchmarks" / "togt"
@@ -23,7 +23,7 @@ def _finite(value, what: str) -> float:
 
 
 def _read_waypoints(path: Path):
-    from acdc_drake.errors import quote
+    from acdc_drake.core.errors import quote
     from acdc_drake.planning.waypoint import Waypoint
     from acdc_drake.scenario import load_yaml_file
 
@@ -66,7 +66,7 @@ def check_plan_meets_constraints(plan, solver=None) -> None:
     """AcdcSolverError when the planner fell back to its warm start because
     no solve met the constraints and that warm start breaks one of them
     (the piece-duration bounds, which only the nonlinear program holds)."""
-    from acdc_drake.errors import AcdcSolverError
+    from acdc_drake.core.errors import AcdcSolverError
 
     status = str(plan.status)
     if plan.optimal or "warm start only" not in status:
@@ -85,8 +85,8 @@ def check_plan_meets_constraints(plan, solver=None) -> None:
 
 
 def _write_outputs(plan, out_dir: Path, name: str, scene=None, solver=None) -> None:
-    from acdc_drake.errors import AcdcSolverError
-    from acdc_drake.outputs import staged_files
+    from acdc_drake.core.errors import AcdcSolverError
+    from acdc_drake.core.outputs import staged_files
     from acdc_drake.planning.export import write_csv, write_json
     from acdc_drake.planning.figures import plot_plan
 
@@ -110,7 +110,7 @@ def _write_outputs(plan, out_dir: Path, name: str, scene=None, solver=None) -> N
 
 
 def _cmd_plan_tour(args) -> int:
-    from acdc_drake.outputs import check_output_folder
+    from acdc_drake.core.outputs import check_output_folder
     from acdc_drake.scenario import scenario_from_args
 
     scenario = scenario_from_args(args)
@@ -121,7 +121,7 @@ def _cmd_plan_tour(args) -> int:
     if waypoints is not None and len(waypoints) < 2:
         raise AcdcInputError(f"--waypoints {args.waypoints}: the planner needs at least 2 waypoints, got "
                              f"{len(waypoints)}")
-    from acdc_drake.cli import setup_checked
+    from acdc_drake.scene.setup import setup_checked
 
     # Positions inside an obstacle or outside every room are refused from
     # the scene alone, before the traversability map is computed.
@@ -180,7 +180,7 @@ def _cmd_plan_race(args) -> int:
     from acdc_drake.planning.racetrack import load_race_track
     from acdc_drake.planning.time_optimal import DynamicLimits
 
-    from acdc_drake.outputs import check_output_folder
+    from acdc_drake.core.outputs import check_output_folder
     from acdc_drake.scenario import load_yaml_file
 
     check_output_folder(Path(args.out_dir), "--out_dir")
@@ -193,7 +193,7 @@ def _cmd_plan_race(args) -> int:
             raise AcdcInputError(f"{flag} {path}: expected a YAML mapping")
         if flag == "--track":
             _check_track_numbers(data, f"--track {path}")
-    from acdc_drake.errors import quote
+    from acdc_drake.core.errors import quote
 
     try:
         track = load_race_track(Path(args.track))

@@ -19,7 +19,7 @@ from pathlib import Path
 
 import numpy as np
 
-from acdc_drake.errors import AcdcInputError
+from acdc_drake.core.errors import AcdcInputError
 
 
 @dataclass

@@ -25,7 +25,7 @@ from pathlib import Path
 
 import numpy as np
 
-from acdc_drake.errors import AcdcInputError
+from acdc_drake.core.errors import AcdcInputError
 from acdc_drake.planning.sets import Ball, HPolytope, convex_hull_polytope, polygon_in_plane
 
 

@@ -29,7 +29,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from acdc_drake.errors import AcdcInputError, AcdcSolverError
+from acdc_drake.core.errors import AcdcInputError, AcdcSolverError
 from acdc_drake.planning.astar import ObstacleSurface, segment_is_clear
 from acdc_drake.planning.config import PlannerConfig
 from acdc_drake.planning.corridor import build_corridor, grow_box

@@ -30,7 +30,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from acdc_drake.errors import AcdcInputError
+from acdc_drake.core.errors import AcdcInputError
 from acdc_drake.planning.config import PaceConfig, PaceLimits, ShotEntry, ShotGeometryConfig
 
 SHOT_TYPES = ("establishing", "close", "orbit", "reveal", "dolly_in", "pan", "rise", "top_down")

@@ -44,7 +44,7 @@ import numpy as np
 from pydrake.autodiffutils import ExtractGradient, ExtractValue, InitializeAutoDiff
 from pydrake.solvers import IpoptSolver, MathematicalProgram, SnoptSolver, SolverOptions, Solve
 
-from acdc_drake.errors import AcdcInputError, AcdcSolverError
+from acdc_drake.core.errors import AcdcInputError, AcdcSolverError
 from acdc_drake.planning.config import SolverConfig
 from acdc_drake.planning.polynomial import (
     HERMITE_TO_BEZIER,

@@ -9,7 +9,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from acdc_drake.errors import AcdcInputError, AcdcSolverError
+from acdc_drake.core.errors import AcdcInputError, AcdcSolverError
 from acdc_drake.planning.astar import ObstacleSurface, PathNotFound, astar, segment_is_clear, shortcut
 from acdc_drake.planning.config import PlannerConfig
 from acdc_drake.planning.corridor import build_corridor

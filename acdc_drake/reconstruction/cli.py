@@ -5,7 +5,7 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
-from acdc_drake.errors import AcdcInputError
+from acdc_drake.core.errors import AcdcInputError
 
 
 def _cmd_scan(args) -> int:
@@ -13,7 +13,7 @@ def _cmd_scan(args) -> int:
 
     scenario = scenario_from_args(args)
     from acdc_drake.reconstruction.scan import load_or_simulate_scan
-    from acdc_drake.scene_setup import build_scene
+    from acdc_drake.scene.setup import build_scene
 
     setup = build_scene(scenario)
     rc = scenario.reconstruction
@@ -25,8 +25,8 @@ def _cmd_scan(args) -> int:
 def _cmd_reconstruct(args) -> int:
     import numpy as np
 
-    from acdc_drake.cli import check_number
-    from acdc_drake.outputs import check_output_folder, staged_files
+    from acdc_drake.core.args import check_number
+    from acdc_drake.core.outputs import check_output_folder, staged_files
     from acdc_drake.scenario import read_text_file, scenario_from_args
 
     scenario = scenario_from_args(args)
@@ -70,7 +70,7 @@ def _cmd_reconstruct(args) -> int:
         result = reconstruct(seq, rc, build_mesh=rc.render_source == "reconstructed_mesh")
         ref_map, up_axis, band, label = None, 1, (-0.3, 0.6), "reference trajectory"
     else:
-        from acdc_drake.scene_setup import build_scene
+        from acdc_drake.scene.setup import build_scene
 
         setup = build_scene(scenario)
         result, ref_map = reconstruct_scene_scan(setup.scene, rc, setup.intrinsics, scenario.scene_config.voxel_size_m)

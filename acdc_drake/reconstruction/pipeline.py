@@ -19,8 +19,8 @@ from pathlib import Path
 
 import numpy as np
 
-from acdc_drake.errors import AcdcInputError
-from acdc_drake.progress import heartbeat
+from acdc_drake.core.errors import AcdcInputError
+from acdc_drake.core.progress import heartbeat
 from acdc_drake.reconstruction.cache import atomic_entry, config_hash, is_complete, reconstruction_cache_root
 from acdc_drake.reconstruction.config import ReconstructionConfig
 from acdc_drake.reconstruction.mapping import fuse_traversability, tsdf_mesh

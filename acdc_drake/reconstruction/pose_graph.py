@@ -60,7 +60,7 @@ def _robust(noise, config: PoseGraphConfig):
 
     kernels = {"huber": gtsam.noiseModel.mEstimator.Huber, "cauchy": gtsam.noiseModel.mEstimator.Cauchy}
     if config.robust_kernel not in kernels:
-        from acdc_drake.errors import AcdcInputError
+        from acdc_drake.core.errors import AcdcInputError
 
         raise AcdcInputError(
             f"reconstruction.pose_graph.robust_kernel {config.robust_kernel!r} is unknown: use 'huber' or 'cauchy'"

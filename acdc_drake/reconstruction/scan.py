@@ -22,8 +22,8 @@ from pathlib import Path
 import numpy as np
 from scipy import ndimage
 
-from acdc_drake.errors import AcdcInputError
-from acdc_drake.progress import CountedProgress
+from acdc_drake.core.errors import AcdcInputError
+from acdc_drake.core.progress import CountedProgress
 from acdc_drake.reconstruction.config import OdometryConfig, ScanConfig
 from acdc_drake.reconstruction.odometry import simulate_odometry
 from acdc_drake.reconstruction.sequence import ScanSequence

@@ -15,7 +15,7 @@ from pathlib import Path
 
 import numpy as np
 
-from acdc_drake.errors import AcdcInputError
+from acdc_drake.core.errors import AcdcInputError
 
 IMAGE_SUFFIXES = (".jpg", ".jpeg", ".png")
 

@@ -30,7 +30,7 @@ from pydrake.common.value import AbstractValue
 from pydrake.math import RigidTransform
 from pydrake.systems.framework import LeafSystem, ValueProducer
 
-from acdc_drake.errors import AcdcInputError
+from acdc_drake.core.errors import AcdcInputError
 from acdc_drake.reconstruction.config import ReconstructionConfig
 from acdc_drake.reconstruction.connectivity import (
     UnreachableRegion,

@@ -13,7 +13,7 @@ import json
 import math
 from pathlib import Path
 
-from acdc_drake.errors import AcdcInputError
+from acdc_drake.core.errors import AcdcInputError
 
 
 def register(subparsers) -> None:
@@ -36,16 +36,14 @@ def register(subparsers) -> None:
 
 
 def cmd_refine(args) -> int:
-    import numpy as np
-
-    from acdc_drake.cli import _parse_pose
-    from acdc_drake.scenario import scenario_from_args
-
     import re
 
-    from acdc_drake.cli import check_number
-    from acdc_drake.errors import quote
-    from acdc_drake.outputs import check_output_folder
+    import numpy as np
+
+    from acdc_drake.core.args import check_number, parse_pose
+    from acdc_drake.core.errors import quote
+    from acdc_drake.core.outputs import check_output_folder
+    from acdc_drake.scenario import scenario_from_args
 
     scenario = scenario_from_args(args)
     config = scenario.refinement
@@ -62,16 +60,16 @@ def cmd_refine(args) -> int:
         raise AcdcInputError(f"--description: {len(args.description)} characters; at most 500: {quote(args.description)}")
     if config.six_dof:
         raise AcdcInputError("acdc refine takes a 4-DoF --pose; set refinement.six_dof: false")
-    x, y, z, yaw_deg = _parse_pose(args.pose)
+    x, y, z, yaw_deg = parse_pose(args.pose)
     initial = np.array([x, y, z, math.radians(yaw_deg)])
     if config.oracle.kind == "reference_view" and not args.target_pose:
         raise AcdcInputError("--oracle reference_view needs --target_pose x,y,z,yaw_deg")
     if config.oracle.kind in ("description", "vlm") and not args.description.strip():
         raise AcdcInputError(f"--oracle {config.oracle.kind} needs --description \"what the view should show\"")
-    target = _parse_pose(args.target_pose, "--target_pose") if args.target_pose else None
+    target = parse_pose(args.target_pose, "--target_pose") if args.target_pose else None
     out_dir = Path(scenario.output_dir) / "refinement"
     check_output_folder(out_dir, "output_dir")
-    from acdc_drake.cli import setup_checked
+    from acdc_drake.scene.setup import setup_checked
 
     setup = setup_checked(scenario, {"--pose": (x, y, z), **({"--target_pose": target[:3]} if target else {})})
     if target is not None:
@@ -119,7 +117,7 @@ def cmd_refine(args) -> int:
         "challenger_wins": int(sum(d.challenger_won for d in result.trace.duels)),
         "incumbents": [p.tolist() for p in result.trace.incumbents],
     }
-    from acdc_drake.outputs import staged_files
+    from acdc_drake.core.outputs import staged_files
 
     with staged_files(out_dir) as staged:
         (staged / f"refine_{args.name}.json").write_text(json.dumps(summary, indent=1))

@@ -39,7 +39,7 @@ from typing import Sequence
 
 import numpy as np
 
-from acdc_drake.errors import AcdcInputError
+from acdc_drake.core.errors import AcdcInputError
 
 # Channels of each feature map and the index of the last MBConv block of
 # each stage in EfficientNet-Lite0 (stage repeats 1, 2, 2, 3, 3, 4, 1).

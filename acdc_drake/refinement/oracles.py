@@ -31,8 +31,8 @@ from typing import Protocol, Sequence, runtime_checkable
 
 import numpy as np
 
-from acdc_drake.chat_api import ChatEndpoint
-from acdc_drake.errors import AcdcInputError
+from acdc_drake.core.chat_api import ChatEndpoint
+from acdc_drake.core.errors import AcdcInputError
 
 
 @dataclass

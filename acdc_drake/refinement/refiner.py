@@ -15,7 +15,7 @@ from typing import Protocol
 
 import numpy as np
 
-from acdc_drake.errors import AcdcInputError
+from acdc_drake.core.errors import AcdcInputError
 from acdc_drake.refinement.config import RefinementConfig
 from acdc_drake.refinement.dts import RefinementTrace, dueling_thompson_refine
 from acdc_drake.refinement.gp import KernelParams, PreferenceGP, ProductKernel

@@ -19,7 +19,7 @@ from pydrake.common.value import AbstractValue
 from pydrake.math import RigidTransform
 from pydrake.systems.framework import LeafSystem
 
-from acdc_drake.errors import AcdcInputError
+from acdc_drake.core.errors import AcdcInputError
 from acdc_drake.refinement.config import RefinementConfig
 from acdc_drake.refinement.refiner import RefinementResult, make_space, refine_pose, validate_config
 from acdc_drake.refinement.spaces import SixDofPoseSpace, YawPoseSpace

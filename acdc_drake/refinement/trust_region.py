@@ -14,7 +14,7 @@ from typing import Callable
 
 import numpy as np
 
-from acdc_drake.errors import AcdcInputError
+from acdc_drake.core.errors import AcdcInputError
 
 
 def clearance_feasibility(tmap, safety_margin_m: float) -> Callable[[np.ndarray], np.ndarray]:

@@ -12,7 +12,7 @@ HELD_OUT_SEED_START = 1000
 def load_scene(name: str, seed: int | None = None) -> SceneModel:
     """The scene `name` ("cottage", "restaurant", "luxury"), generated
     deterministically from `seed` (default: the scene's fixed seed)."""
-    from acdc_drake.errors import AcdcInputError
+    from acdc_drake.core.errors import AcdcInputError
     from acdc_drake.scene.generator import generate_scene
 
     if name not in SCENE_KINDS:

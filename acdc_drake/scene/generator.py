@@ -16,7 +16,7 @@ import colorsys
 
 import numpy as np
 
-from acdc_drake.errors import AcdcInputError
+from acdc_drake.core.errors import AcdcInputError
 from acdc_drake.scene import rooms as R
 from acdc_drake.scene.building import FloorPlan, LayoutError, RoomLayout, build_shell
 from acdc_drake.scene.furniture import SceneBuilder

@@ -18,7 +18,7 @@ from pathlib import Path
 
 import numpy as np
 
-from acdc_drake.errors import AcdcInputError
+from acdc_drake.core.errors import AcdcInputError
 
 # Bump when any generator below changes, so stale cached PNGs are not reused.
 _VERSION = 6

@@ -180,7 +180,7 @@ def load_or_compute_traversability(scene: SceneModel, resolution: float = 0.1) -
             return TraversabilityMap.load(path)
         except Exception:
             path.unlink(missing_ok=True)  # corrupt entry: recompute
-    from acdc_drake.progress import heartbeat
+    from acdc_drake.core.progress import heartbeat
 
     with heartbeat("scene", f"traversability map of {scene.name}"):
         tmap = compute_traversability(scene, resolution)

@@ -13,7 +13,7 @@ from acdc_drake.control.flight import Gust, fly, tracking_metrics
 from acdc_drake.control.mpcc import MpccSolver
 from acdc_drake.control.reference import ReferencePath
 from acdc_drake.control.vehicle import load_vehicle
-from acdc_drake.errors import AcdcInputError
+from acdc_drake.core.errors import AcdcInputError
 
 
 @pytest.fixture(scope="module")

@@ -22,7 +22,7 @@ from acdc_drake.control.mpcc import MpccSolver
 from acdc_drake.control.mpcc_nlp import MpccNlpSolver, ShootingDynamics, make_mpcc_solver, tracking_cost
 from acdc_drake.control.reference import ReferencePath
 from acdc_drake.control.vehicle import load_vehicle
-from acdc_drake.errors import AcdcInputError
+from acdc_drake.core.errors import AcdcInputError
 
 
 @pytest.fixture(scope="module")

@@ -13,7 +13,7 @@ from pydrake.systems.primitives import ConstantVectorSource
 from acdc_drake.control.dynamics import NX, QuadrotorModel, hover_state
 from acdc_drake.control.plant import QuadrotorPlant
 from acdc_drake.control.vehicle import VehicleParams, load_vehicle
-from acdc_drake.errors import AcdcInputError
+from acdc_drake.core.errors import AcdcInputError
 
 
 def _simulate(system, x0, u, t_final, accuracy=1e-10):

@@ -15,7 +15,7 @@ from acdc_drake.director.environment import (
 from acdc_drake.director.grounding import shot_list_for
 from acdc_drake.director.parsing import parse
 from acdc_drake.director.shots import validate_shot_list
-from acdc_drake.errors import AcdcInputError
+from acdc_drake.core.errors import AcdcInputError
 from acdc_drake.scene.traversability import TraversabilityMap
 
 

@@ -6,7 +6,7 @@ import types
 import numpy as np
 import pytest
 
-from acdc_drake.errors import AcdcInputError
+from acdc_drake.core.errors import AcdcInputError
 from acdc_drake.perception.backends import HfClipEncoder, OpenClipEncoder, preprocess_square
 from acdc_drake.perception.config import PerceptionConfig
 from acdc_drake.perception.encoder import ImageTextEncoder, make_encoder

@@ -1,7 +1,7 @@
 import numpy as np
 import pytest
 
-from acdc_drake.errors import AcdcInputError
+from acdc_drake.core.errors import AcdcInputError
 from acdc_drake.perception.retrieval import (
     FrameRetriever,
     cosine_similarities,

@@ -1,7 +1,7 @@
 import numpy as np
 import pytest
 
-from acdc_drake.errors import AcdcInputError
+from acdc_drake.core.errors import AcdcInputError
 from acdc_drake.planning.quadrotor import load_cpc_quadrotor
 from acdc_drake.planning.racetrack import load_race_track, rotation_rpy_deg
 from acdc_drake.planning.sets import Ball

@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from acdc_drake.errors import AcdcInputError
+from acdc_drake.core.errors import AcdcInputError
 from acdc_drake.planning.checks import evaluate_limits
 from acdc_drake.planning.config import PlannerConfig, ShotEntry, ShotGeometryConfig
 from acdc_drake.planning.shots import ShotPlan, place_subject

@@ -1,7 +1,7 @@
 import numpy as np
 import pytest
 
-from acdc_drake.errors import AcdcInputError, AcdcSolverError
+from acdc_drake.core.errors import AcdcInputError, AcdcSolverError
 from acdc_drake.planning.checks import evaluate_limits
 from acdc_drake.planning.config import SolverConfig
 from acdc_drake.planning.corridor import Box

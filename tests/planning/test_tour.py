@@ -1,7 +1,7 @@
 import numpy as np
 import pytest
 
-from acdc_drake.errors import AcdcInputError
+from acdc_drake.core.errors import AcdcInputError
 from acdc_drake.planning.config import PlannerConfig
 from acdc_drake.planning.tour import plan_tour
 from acdc_drake.planning.waypoint import Waypoint

@@ -7,7 +7,7 @@ import cv2
 import numpy as np
 import pytest
 
-from acdc_drake.errors import AcdcInputError
+from acdc_drake.core.errors import AcdcInputError
 from acdc_drake.reconstruction.cache import atomic_entry, is_complete, reconstruction_cache_root
 from acdc_drake.reconstruction.config import OdometryConfig, ReconstructionConfig, ScanMatchingConfig, SfmConfig
 from acdc_drake.reconstruction.pipeline import reconstruct

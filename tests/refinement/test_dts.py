@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from acdc_drake.errors import AcdcInputError
+from acdc_drake.core.errors import AcdcInputError
 from acdc_drake.refinement.config import RefinementConfig
 from acdc_drake.refinement.oracles import View
 from acdc_drake.refinement.refiner import refine_pose, validate_config

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from acdc_drake.errors import AcdcInputError
+from acdc_drake.core.errors import AcdcInputError
 
 
 def test_pool_grids_unit_norm_and_mean_cell_cosine():

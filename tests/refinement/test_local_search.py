@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from acdc_drake.errors import AcdcInputError
+from acdc_drake.core.errors import AcdcInputError
 from acdc_drake.refinement.config import RefinementConfig
 from acdc_drake.refinement.dts import STOP_ITERATIONS, STOP_UNCHANGED, iteration_mode
 from acdc_drake.refinement.oracles import View

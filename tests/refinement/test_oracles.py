@@ -4,7 +4,7 @@
 import numpy as np
 import pytest
 
-from acdc_drake.errors import AcdcInputError
+from acdc_drake.core.errors import AcdcInputError
 from acdc_drake.refinement.oracles import (
     DescriptionOracle,
     NoisyOracle,

@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from acdc_drake.errors import AcdcInputError
+from acdc_drake.core.errors import AcdcInputError
 from acdc_drake.refinement.config import RefinementConfig
 from acdc_drake.refinement.oracles import View, horizon_tilt, median_depth, visible_floor_area
 from acdc_drake.refinement.refiner import make_oracle, refine_pose, validate_config

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 from pydrake.systems.framework import DiagramBuilder
 
-from acdc_drake.errors import AcdcInputError
+from acdc_drake.core.errors import AcdcInputError
 from acdc_drake.refinement.config import RefinementConfig
 from acdc_drake.refinement.oracles import View
 from acdc_drake.refinement.system import InitialWaypoint, PoseRefiner, RefinedWaypoint

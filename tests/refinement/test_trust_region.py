@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from acdc_drake.errors import AcdcInputError
+from acdc_drake.core.errors import AcdcInputError
 from acdc_drake.refinement.spaces import EuclideanSpace, YawPoseSpace, wrap_angle
 from acdc_drake.refinement.trust_region import TrustRegionSampler, clearance_feasibility
 

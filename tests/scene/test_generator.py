@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 from scipy import ndimage
 
-from acdc_drake.errors import AcdcInputError
+from acdc_drake.core.errors import AcdcInputError
 from acdc_drake.scene import SCENE_KINDS, load_scene
 from acdc_drake.scene.generator import generate_scene
 from acdc_drake.scene.traversability import compute_traversability

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from acdc_drake.errors import AcdcInputError
+from acdc_drake.core.errors import AcdcInputError
 from acdc_drake.scene.textures import TEXTURE_NAMES, texture_image, texture_path
 
 

@@ -16,7 +16,7 @@ import urllib.request
 from collections.abc import Callable
 from typing import TypeVar
 
-from acdc_drake.errors import AcdcInputError, redact, register_secret
+from acdc_drake.core.errors import AcdcInputError, redact, register_secret
 
 T = TypeVar("T")
 

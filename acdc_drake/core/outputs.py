@@ -17,7 +17,7 @@ import uuid
 from contextlib import contextmanager
 from pathlib import Path
 
-from acdc_drake.errors import AcdcInputError, quote
+from acdc_drake.core.errors import AcdcInputError, quote
 
 # Marks a folder written by `run_folder`; only such a folder (or an empty
 # one) is ever replaced, never a folder of someone's own files.
