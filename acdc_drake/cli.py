@@ -20,7 +20,7 @@ import sys
 from pathlib import Path
 
 from acdc_drake.core.args import check_number, check_port, parse_pose
-from acdc_drake.core.errors import AcdcInputError, AcdcInterrupted, quote, redact, register_secret
+from acdc_drake.core.errors import AcdcInputError, AcdcInterrupted, redact, register_secret
 from acdc_drake.scenario import add_scenario_arguments, scenario_from_args
 
 STAGE_CLI_MODULES = (
@@ -46,7 +46,7 @@ def _cmd_render(args) -> int:
     import cv2
     import numpy as np
 
-    from acdc_drake.scene.camera import camera_pose
+    from acdc_drake.core.camera import camera_pose
     from acdc_drake.scene.views import check_free_position
 
     check_free_position(setup.scene, setup.tmap, (x, y, z), what="--pose")

@@ -103,7 +103,7 @@ class PlannerWaypoints(LeafSystem):
     def __init__(self, tmap=None, clearance_m: float = 0.0, room_of=None, clearance_of=None,
                  director_shots_port: bool = False):
         super().__init__()
-        from acdc_drake.planning.waypoint import Waypoint
+        from acdc_drake.core.waypoints import Waypoint
 
         self._Waypoint = Waypoint
         self._tmap, self._clearance, self._clearance_of = tmap, clearance_m, clearance_of
@@ -251,7 +251,7 @@ class OnboardCamera(LeafSystem):
 
     def _shoot(self, context):
         from acdc_drake.control.dynamics import quat_to_rotation, quat_yaw
-        from acdc_drake.scene.camera import camera_pose
+        from acdc_drake.core.camera import camera_pose
 
         x = np.asarray(self._state.Eval(context), float)
         q = x[3:7] / np.linalg.norm(x[3:7])
@@ -315,9 +315,10 @@ def MakeMissionDiagram(scenario, *, meshcat=None, setup=None, footage=None):  # 
     camera; `meshcat` adds the vehicle's visualisation."""
     from acdc_drake.control.flight import add_closed_loop
     from acdc_drake.control.plant import CameraGimbal
-    from acdc_drake.control.vehicle import load_vehicle
+    from acdc_drake.core.vehicle import load_vehicle
     from acdc_drake.director.system import DirectorSystem
-    from acdc_drake.perception.encoder import make_encoder, set_torch_threads
+    from acdc_drake.perception.backends import make_encoder
+    from acdc_drake.perception.encoder import set_torch_threads
     from acdc_drake.planning.system import TrajectoryPlanner
     from acdc_drake.reconstruction.system import ReconstructionFrontEnd, planner_graph_clearance
     from acdc_drake.refinement.refiner import make_oracle, make_space, make_views
@@ -431,7 +432,7 @@ def run_mission(scenario, setup, out_dir: Path, meshcat=None) -> MissionResult:
         _log(f"plan: {plan.duration:.1f} s through {len(waypoints)} waypoints ({plan.status})")
         if not plan.optimal and "infeasible" in str(plan.status).lower():
             raise AcdcSolverError(f"planner: {plan.status}")
-        from acdc_drake.planning.cli import check_plan_meets_constraints
+        from acdc_drake.planning.checks import check_plan_meets_constraints
 
         check_plan_meets_constraints(plan, scenario.planning.solver)
         duration = plan.duration + execution.settle_s
@@ -461,7 +462,7 @@ def run_mission(scenario, setup, out_dir: Path, meshcat=None) -> MissionResult:
         import json
 
         from acdc_drake.control.footage_metrics import judge_flight
-        from acdc_drake.scene.camera import CameraIntrinsics
+        from acdc_drake.core.camera import CameraIntrinsics
         from acdc_drake.scene.renderer import SceneRenderer
 
         t1 = time.time()

@@ -20,14 +20,14 @@ import yaml
 from pydrake.common.yaml import yaml_load_typed
 
 from acdc_drake.control.config import ControllerConfig, HardwareConfig
-from acdc_drake.director.config import DirectorConfig
 from acdc_drake.core.errors import AcdcInputError, is_secret_field, quote, register_secret
+from acdc_drake.core.paths import REPO_ROOT
+from acdc_drake.director.config import DirectorConfig
 from acdc_drake.perception.config import PerceptionConfig
 from acdc_drake.planning.config import PlannerConfig
 from acdc_drake.reconstruction.config import ReconstructionConfig
 from acdc_drake.refinement.config import RefinementConfig
 
-REPO_ROOT = Path(__file__).resolve().parents[1]
 DEFAULT_SCENARIO_FILE = REPO_ROOT / "scenarios" / "default.yaml"
 DEFAULT_SCENARIO_NAME = "default"
 

@@ -436,7 +436,7 @@ def check_vehicle_params(params, where: str) -> None:
 
 
 def _check_vehicle(path: str, name: str):
-    from acdc_drake.control.vehicle import load_vehicle
+    from acdc_drake.core.vehicle import load_vehicle
 
     try:
         params = load_vehicle(name)

@@ -92,8 +92,8 @@ class Scan:
         self.embed_s = time.perf_counter() - t
 
     def retrieve(self, texts, frame_sets, top_k: int = 3):
+        from acdc_drake.core.camera import pose_from_transform
         from acdc_drake.director.director import Candidate
-        from acdc_drake.scene.camera import pose_from_transform
 
         sims = self.retriever.similarities(texts)
         out = []
@@ -111,10 +111,10 @@ class QuickScan(Scan):
     whose reconstructed scan is not available."""
 
     def __init__(self, scene, stride: int, encoder):
+        from acdc_drake.core.camera import CameraIntrinsics
         from acdc_drake.perception.retrieval import FrameRetriever
         from acdc_drake.reconstruction.config import ReconstructionConfig
         from acdc_drake.reconstruction.scan import scan_trajectory
-        from acdc_drake.scene.camera import CameraIntrinsics
         from acdc_drake.scene.renderer import SceneRenderer
         from acdc_drake.scene.traversability import load_or_compute_traversability
         from pydrake.math import RigidTransform
@@ -137,7 +137,7 @@ class Judge:
     """Ground-truth facts of scan frames (evaluation only)."""
 
     def __init__(self, scene, true_T_WC):
-        from acdc_drake.scene.camera import CameraIntrinsics
+        from acdc_drake.core.camera import CameraIntrinsics
         from acdc_drake.scene.renderer import SceneRenderer
 
         self.scene, self.T = scene, true_T_WC
@@ -302,10 +302,10 @@ def quick_descriptions(scenes, seeds, stride: int, encoder) -> dict:
     are embedded, and they are placed with their true poses on the
     ground-truth traversability map.  Scores perception (room kinds,
     objects) on unseen variations, not the reconstruction."""
+    from acdc_drake.core.camera import CameraIntrinsics
     from acdc_drake.director.environment import describe_scan
     from acdc_drake.reconstruction.config import ReconstructionConfig
     from acdc_drake.reconstruction.scan import scan_trajectory
-    from acdc_drake.scene.camera import CameraIntrinsics
     from acdc_drake.scene.generator import generate_scene
     from acdc_drake.scene.renderer import SceneRenderer
     from acdc_drake.scene.traversability import load_or_compute_traversability
@@ -341,8 +341,8 @@ def quick_descriptions(scenes, seeds, stride: int, encoder) -> dict:
 
 # ---- main --------------------------------------------------------------------------
 def run_prompts(prompts, environment, scan: Scan, judge: Judge, label: str) -> list[dict]:
-    from acdc_drake.director.director import OfflineDirectorModel, direct
     from acdc_drake.core.errors import AcdcInputError
+    from acdc_drake.director.director import OfflineDirectorModel, direct
 
     model = OfflineDirectorModel()
     rows = []
@@ -405,8 +405,9 @@ def main() -> None:
 
     from acdc_drake.director.environment import describe_scan, ground_truth_environment
     from acdc_drake.director.grounding import default_meaning_model
+    from acdc_drake.perception.backends import make_encoder
     from acdc_drake.perception.config import PerceptionConfig
-    from acdc_drake.perception.encoder import make_encoder, set_torch_threads
+    from acdc_drake.perception.encoder import set_torch_threads
 
     set_torch_threads(1)
     encoder = make_encoder(PerceptionConfig(num_threads=1))

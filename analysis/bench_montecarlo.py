@@ -68,7 +68,7 @@ TOUCHDOWN_MARGIN_M = 0.05
 def plan_tour_reference(scene_name: str, n_waypoints: int):
     """(ReferencePath, plan duration, scene) of a planner tour."""
     from acdc_drake.control.reference import ReferencePath
-    from acdc_drake.control.vehicle import load_vehicle
+    from acdc_drake.core.vehicle import load_vehicle
     from acdc_drake.planning.config import PlannerConfig
     from acdc_drake.planning.tour import plan_tour
     from acdc_drake.planning.tour_waypoints import tour_waypoints
@@ -139,7 +139,7 @@ def tour_diagram(job: dict):
         from pydrake.systems.framework import DiagramBuilder
 
         from acdc_drake.control.flight import add_closed_loop
-        from acdc_drake.control.vehicle import load_vehicle
+        from acdc_drake.core.vehicle import load_vehicle
 
         reference, plan, scene = plan_tour_reference(job["scene"], job["waypoints"])
         config = ControllerConfig()

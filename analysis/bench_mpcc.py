@@ -45,7 +45,7 @@ from acdc_drake.control.config import ControllerConfig, HardwareConfig  # noqa: 
 from acdc_drake.control.figures import plot_flights, plot_hil_summary  # noqa: E402
 from acdc_drake.control.flight import fly, tracking_metrics  # noqa: E402
 from acdc_drake.control.reference import ReferencePath  # noqa: E402
-from acdc_drake.control.vehicle import load_vehicle  # noqa: E402
+from acdc_drake.core.vehicle import load_vehicle  # noqa: E402
 from provenance import finish, start  # noqa: E402
 
 RACING_OVERRIDES = {"weights.schedule": 2000.0, "osqp_polish": True}

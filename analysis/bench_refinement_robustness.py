@@ -464,7 +464,7 @@ def robustness_study(args) -> dict:
     for target_rule in args.targets.split(","):
         if target_rule == "overview":
             # The room's overview pose (corner, looking at the centre), levelled.
-            from acdc_drake.scene.camera import pose_from_transform
+            from acdc_drake.core.camera import pose_from_transform
             from acdc_drake.scene.views import room_overview_pose
 
             room = next(r for r in scene.rooms if r.name == args.room)

@@ -61,13 +61,14 @@ def floor_fraction(renderer, room, X_WC, cell_m: float = FLOOR_CELL_M) -> float:
 
 
 def run_scenario(name: str, args, log) -> dict:
+    from acdc_drake.core.camera import CameraIntrinsics, pose_from_transform
     from acdc_drake.director.system import direct_scan
-    from acdc_drake.perception.encoder import make_encoder, set_torch_threads
+    from acdc_drake.perception.backends import make_encoder
+    from acdc_drake.perception.encoder import set_torch_threads
     from acdc_drake.reconstruction.system import ReconstructionFrontEnd
     from acdc_drake.refinement.refiner import make_oracle, make_space, make_views, refine_pose, validate_config
     from acdc_drake.refinement.system import shot_type_of, waypoint_to_row
     from acdc_drake.scenario import load_scenario
-    from acdc_drake.scene.camera import CameraIntrinsics, pose_from_transform
     from acdc_drake.scene.renderer import SceneRenderer
     from acdc_drake.scene.setup import build_scene
 

@@ -39,8 +39,8 @@ def main() -> int:
 
     import numpy as np
 
+    from acdc_drake.core.camera import CameraIntrinsics, pose_from_transform, camera_pose
     from acdc_drake.scene import load_scene
-    from acdc_drake.scene.camera import CameraIntrinsics, pose_from_transform, camera_pose
     from acdc_drake.scene.renderer import RENDER_APPEARANCE_VERSION, SceneRenderer
     from acdc_drake.scene.traversability import load_or_compute_traversability
     from acdc_drake.scene.views import room_overview_pose

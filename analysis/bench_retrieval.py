@@ -34,9 +34,9 @@ sys.path.insert(0, str(REPO_ROOT))
 sys.path.insert(0, str(REPO_ROOT / "analysis"))
 os.environ.setdefault("HF_HUB_OFFLINE", "1")
 
+from acdc_drake.perception.backends import make_encoder  # noqa: E402
 from acdc_drake.perception.captions import MIN_VISIBLE_FRACTION, STRUCTURAL_CLASSES, article, words  # noqa: E402
 from acdc_drake.perception.config import PerceptionConfig  # noqa: E402
-from acdc_drake.perception.encoder import make_encoder  # noqa: E402
 from acdc_drake.perception.retrieval import cosine_similarities, top_k_indices  # noqa: E402
 from provenance import finish, require, start  # noqa: E402
 

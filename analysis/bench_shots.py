@@ -79,10 +79,11 @@ class SceneBench:
     """The cached front end, encoder and judge renderer of one scene."""
 
     def __init__(self, scene_kind: str, threads: int = 1, fly: bool = False):
-        from acdc_drake.perception.encoder import make_encoder, set_torch_threads
+        from acdc_drake.core.camera import CameraIntrinsics
+        from acdc_drake.perception.backends import make_encoder
+        from acdc_drake.perception.encoder import set_torch_threads
         from acdc_drake.reconstruction.system import ReconstructionFrontEnd
         from acdc_drake.scenario import load_scenario
-        from acdc_drake.scene.camera import CameraIntrinsics
         from acdc_drake.scene.renderer import SceneRenderer
         from acdc_drake.scene.setup import build_scene
 
@@ -148,7 +149,7 @@ class SceneBench:
         return self._retriever
 
     def retrieve_pose(self, text: str):
-        from acdc_drake.scene.camera import pose_from_transform
+        from acdc_drake.core.camera import pose_from_transform
 
         best = self.retriever().retrieve([text], k=1)[0].frames[0]
         x, y, z, yaw, _, _ = pose_from_transform(best.X_WC)
@@ -159,7 +160,7 @@ class SceneBench:
         from acdc_drake.control.footage import onboard_camera_poses
         from acdc_drake.control.footage_metrics import planned_camera_poses, render_frames
         from acdc_drake.control.reference import ReferencePath
-        from acdc_drake.control.vehicle import load_vehicle
+        from acdc_drake.core.vehicle import load_vehicle
 
         vehicle = load_vehicle(self.scenario.control.vehicle.vehicle)
         out = {"flight_s": float(plan.duration), "flown": bool(self.fly)}
@@ -187,9 +188,9 @@ class SceneBench:
 # ---- part 1 -------------------------------------------------------------------
 def shot_flight(sb: SceneBench, shot_type: str, args) -> dict:
     from acdc_drake.control.footage_metrics import ShotTruth, TruthSubject, footage_metrics
+    from acdc_drake.core.waypoints import Waypoint
     from acdc_drake.planning.shots import PACE_HOLD_S, ShotPlan
     from acdc_drake.planning.tour import plan_tour
-    from acdc_drake.planning.waypoint import Waypoint
 
     classes, room_types = SUBJECTS[shot_type]
     pace = PACE.get(shot_type, "normal")

@@ -8,8 +8,8 @@ Writes <scene>_rooms.png and <scene>_map.png for cottage, restaurant, luxury.
 import argparse
 from pathlib import Path
 
+from acdc_drake.core.camera import CameraIntrinsics
 from acdc_drake.scene import SCENE_KINDS, load_scene
-from acdc_drake.scene.camera import CameraIntrinsics
 from acdc_drake.scene.figures import room_views, save_montage, save_topdown_map
 from acdc_drake.scene.renderer import SceneRenderer
 from acdc_drake.scene.traversability import load_or_compute_traversability

@@ -12,7 +12,7 @@ from acdc_drake.control import reference as refs
 from acdc_drake.control.config import ControllerConfig, FlightVariationConfig, HardwareConfig
 from acdc_drake.control.flight import add_closed_loop, flight_result
 from acdc_drake.control.reference import ReferencePath
-from acdc_drake.control.vehicle import load_vehicle
+from acdc_drake.core.vehicle import load_vehicle
 
 MISSION_SYSTEMS = [
     "scene", "reconstruction_front_end", "director", "pose_refiner", "planner_waypoints", "trajectory_planner",

@@ -42,7 +42,7 @@ def _planner_waypoints(refined, tmap):
 
 def test_a_waypoint_refined_onto_the_one_before_it_is_dropped_loudly(capsys):
     from acdc_drake.core.errors import AcdcInputError
-    from acdc_drake.refinement.system import RefinedWaypoint
+    from acdc_drake.core.waypoints import RefinedWaypoint
 
     tmap = _two_rooms_map()
     refined = [

@@ -17,8 +17,8 @@ def test_asked_length_becomes_the_total_duration():
 
 
 def test_refined_waypoint_shot():
+    from acdc_drake.core.waypoints import InitialWaypoint
     from acdc_drake.planning.shots import shot_from_refined
-    from acdc_drake.refinement.system import InitialWaypoint
 
     wp = InitialWaypoint("a close view of the sofa", 1.0, 2.0, 1.4, 0.3)
     assert shot_from_refined(wp) is None  # no shot type: a plain waypoint
@@ -33,8 +33,8 @@ def test_refined_waypoint_shot():
 def test_planner_waypoints_carry_the_directors_shots():
     from types import SimpleNamespace
 
+    from acdc_drake.core.waypoints import InitialWaypoint
     from acdc_drake.mission import PlannerWaypoints
-    from acdc_drake.refinement.system import InitialWaypoint
 
     refined = [InitialWaypoint("a wide view of the kitchen", 1.0, 1.0, 1.4, 0.0),
                InitialWaypoint("a close view of the sofa", 3.0, 1.0, 1.4, 1.0)]

@@ -21,8 +21,8 @@ def _reference(name: str):
 
 
 def _cmd_fly(args) -> int:
-    from acdc_drake.control.vehicle import load_vehicle
     from acdc_drake.core.outputs import check_output_folder, staged_files
+    from acdc_drake.core.vehicle import load_vehicle
     from acdc_drake.scenario import scenario_from_args
     from acdc_drake.validation import check_vehicle_params
 
@@ -65,7 +65,7 @@ def _cmd_fly(args) -> int:
         notes = []
         if args.video:
             from acdc_drake.control.footage import write_onboard_video
-            from acdc_drake.scene.camera import CameraIntrinsics
+            from acdc_drake.core.camera import CameraIntrinsics
 
             r = scenario.render
             info = write_onboard_video(flown, scene, staged / "onboard.mp4", 30.0,

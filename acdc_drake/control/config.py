@@ -11,7 +11,7 @@ from dataclasses import dataclass, field
 class VehicleConfig:
     """Which vehicle flies.  `vehicle` is a file name under `models/vehicle/`
     without `.yaml` ("indoor_quad", "cpc_quad") or a path to a YAML file with
-    the fields of `acdc_drake.control.vehicle.VehicleParams`."""
+    the fields of `acdc_drake.core.vehicle.VehicleParams`."""
 
     vehicle: str = "indoor_quad"
 

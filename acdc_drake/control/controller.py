@@ -11,13 +11,13 @@ import numpy as np
 from pydrake.systems.framework import LeafSystem
 
 from acdc_drake.control.config import ControllerConfig
-from acdc_drake.control.dynamics import QuadrotorModel, quat_yaw
+from acdc_drake.control.dynamics import QuadrotorDynamics, quat_yaw
 from acdc_drake.control.fallback import HoverAndLand
 from acdc_drake.control.mpcc import MpccSolver
 from acdc_drake.control.mpcc_nlp import make_mpcc_solver
 from acdc_drake.control.reference import ReferencePath
-from acdc_drake.control.vehicle import VehicleParams
 from acdc_drake.core.errors import AcdcInputError
+from acdc_drake.core.vehicle import VehicleParams
 
 MODES = ("tracking", "hover", "landing", "landed")
 log = logging.getLogger(__name__)
@@ -140,7 +140,7 @@ class StateObserver:
     method takes an `ObserverState` and returns the next."""
 
     def __init__(self, vehicle: VehicleParams, config: ControllerConfig):
-        self.model = QuadrotorModel(vehicle)
+        self.model = QuadrotorDynamics(vehicle)
         self.config = config
         self.period = config.control_period_s
         self.vehicle = vehicle

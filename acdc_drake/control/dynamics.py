@@ -18,7 +18,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from acdc_drake.control.vehicle import VehicleParams
+from acdc_drake.core.vehicle import VehicleParams
 
 NX = 17
 NU = 4
@@ -74,7 +74,7 @@ def hover_state(vehicle: VehicleParams, position=(0.0, 0.0, 1.0), yaw: float = 0
     return x
 
 
-class QuadrotorModel:
+class QuadrotorDynamics:
     """The continuous-time dynamics of one vehicle, vectorised over a batch."""
 
     def __init__(self, vehicle: VehicleParams):

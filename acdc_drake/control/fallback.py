@@ -8,7 +8,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from acdc_drake.control.dynamics import quat_to_rotation
-from acdc_drake.control.vehicle import VehicleParams
+from acdc_drake.core.vehicle import VehicleParams
 
 
 @dataclass

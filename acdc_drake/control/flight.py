@@ -19,8 +19,8 @@ from acdc_drake.control.controller import ControllerLog, MpccController, check_r
 from acdc_drake.control.dynamics import NX, hover_state, quat_multiply
 from acdc_drake.control.plant import MODEL_VARIATION_SIZE, QuadrotorPlant, varied_vehicle
 from acdc_drake.control.reference import ReferencePath
-from acdc_drake.control.vehicle import VehicleParams
 from acdc_drake.core.errors import AcdcInputError
+from acdc_drake.core.vehicle import VehicleParams
 
 
 def hardware_vehicle(vehicle: VehicleParams, hw: HardwareConfig) -> VehicleParams:

@@ -9,7 +9,7 @@ import numpy as np
 from pydrake.math import RigidTransform, RotationMatrix
 
 from acdc_drake.control.dynamics import quat_to_rotation, quat_yaw
-from acdc_drake.scene.camera import CameraIntrinsics, camera_pose, camera_rotation
+from acdc_drake.core.camera import CameraIntrinsics, camera_pose, camera_rotation
 
 
 def onboard_camera_poses(flight, fps: float = 30.0, gimbal: bool = True, camera_pitch_rad: float = 0.0,

@@ -229,7 +229,7 @@ def truth_subject_of_shot(record: dict, scene, anchor, reach_m: float = 1.5) -> 
 def planned_camera_poses(plan, fps: float, camera_offset_B=(0.08, 0.0, -0.01)):
     """Camera poses along the plan itself (position, heading, gimbal pitch)
     at `fps`: the footage a perfect tracker films."""
-    from acdc_drake.scene.camera import camera_pose
+    from acdc_drake.core.camera import camera_pose
 
     times = np.arange(0.0, plan.duration + 1e-9, 1.0 / fps)
     p = plan.position.evaluate(times)

@@ -34,9 +34,9 @@ import scipy.sparse as sp
 from pydrake.solvers import MathematicalProgram, OsqpSolver, SolverOptions
 
 from acdc_drake.control.config import ControllerConfig
-from acdc_drake.control.dynamics import NX, QuadrotorModel
+from acdc_drake.control.dynamics import NX, QuadrotorDynamics
 from acdc_drake.control.reference import ReferencePath
-from acdc_drake.control.vehicle import VehicleParams
+from acdc_drake.core.vehicle import VehicleParams
 
 NXA = NX + 1  # + progress
 NUA = 5  # 4 thrusts + progress speed
@@ -63,7 +63,7 @@ class MpccStep:
     nominal_inputs: np.ndarray | None = None  # (N, 5) the next warm start's inputs
 
 
-def discrete_step_and_jacobians(model: QuadrotorModel, x: np.ndarray, u: np.ndarray, h: float, substeps: int,
+def discrete_step_and_jacobians(model: QuadrotorDynamics, x: np.ndarray, u: np.ndarray, h: float, substeps: int,
                                 accel_W=None, ang_accel_B=None):
     """The prediction model's RK4 step x+ = F(x, u) for every node (rows of x
     (n, 17), u (n, 4)) and its Jacobians dF/dx (n, 17, 17), dF/du (n, 17, 4),
@@ -151,7 +151,7 @@ class MpccHorizon:
         self.vehicle = vehicle
         self.config = config
         self.reference = reference
-        self.model = QuadrotorModel(vehicle)
+        self.model = QuadrotorDynamics(vehicle)
         self.N = int(config.horizon_steps)
         self.h = float(config.horizon_step_s)
         if self.N < 2 or self.h <= 0:

@@ -42,14 +42,14 @@ from pydrake.autodiffutils import ExtractGradient, ExtractValue, InitializeAutoD
 from pydrake.solvers import IpoptSolver, MathematicalProgram, SolutionResult, SolverOptions
 
 from acdc_drake.control.config import ControllerConfig, MpccWeights
-from acdc_drake.control.dynamics import NX, QuadrotorModel, quat_yaw
+from acdc_drake.control.dynamics import NX, QuadrotorDynamics, quat_yaw
 from acdc_drake.control.mpcc import (
     NUA, NXA, THETA, MpccHorizon, MpccSolver, MpccStep, add_limits_and_regularisation,
     discrete_step_and_jacobians, first_input_bounds,
 )
 from acdc_drake.control.reference import ReferencePath
-from acdc_drake.control.vehicle import VehicleParams
 from acdc_drake.core.errors import AcdcInputError
+from acdc_drake.core.vehicle import VehicleParams
 
 NY = 11  # tracking variables per node: p (3), q (4), v (3), theta
 
@@ -146,7 +146,7 @@ class ShootingDynamics:
     `defect(k, .)` is node k's constraint over (x_k, u_k, x_{k+1}); it uses
     the cache when it holds exactly its inputs."""
 
-    def __init__(self, model: QuadrotorModel, n_nodes: int, h: float, substeps: int):
+    def __init__(self, model: QuadrotorDynamics, n_nodes: int, h: float, substeps: int):
         self.model, self.N, self.h, self.substeps = model, n_nodes, h, substeps
         self.accel_W = None
         self.ang_accel_B = None

@@ -8,8 +8,8 @@ from pydrake.math import RigidTransform, RotationMatrix
 from pydrake.common.eigen_geometry import Quaternion
 from pydrake.systems.framework import BasicVector, LeafSystem, ValueProducer
 
-from acdc_drake.control.dynamics import NX, Q, QuadrotorModel
-from acdc_drake.control.vehicle import VehicleParams
+from acdc_drake.control.dynamics import NX, Q, QuadrotorDynamics
+from acdc_drake.core.vehicle import VehicleParams
 
 # Layout of the plant's `model_variation` input: mass factor, principal
 # inertia factors (3), per-rotor thrust-map gains (4).
@@ -23,10 +23,10 @@ def varied_vehicle(vehicle: VehicleParams, variation: np.ndarray) -> VehiclePara
                           inertia_kgm2=[float(j * s) for j, s in zip(vehicle.inertia_kgm2, v[1:4])])
 
 
-def flown_model(vehicle: VehicleParams, thrust_map_gain: np.ndarray) -> QuadrotorModel:
+def flown_model(vehicle: VehicleParams, thrust_map_gain: np.ndarray) -> QuadrotorDynamics:
     """The plant's dynamics: thrust limits hold for each rotor's real
     (gain-scaled) output."""
-    model = QuadrotorModel(vehicle)
+    model = QuadrotorDynamics(vehicle)
     model.t_min = vehicle.rotor_thrust_min_n * thrust_map_gain
     model.t_max = vehicle.rotor_thrust_max_n * thrust_map_gain
     return model
@@ -78,7 +78,7 @@ class QuadrotorPlant(LeafSystem):
         gain = variation[4:8].copy()
         value.set_value((flown_model(varied_vehicle(self.vehicle, variation), gain), gain))
 
-    def flown(self, context) -> tuple[QuadrotorModel, np.ndarray]:
+    def flown(self, context) -> tuple[QuadrotorDynamics, np.ndarray]:
         """(dynamics, rotor thrust-map gains) of the vehicle flown in `context`."""
         return self._flown.Eval(context)
 

@@ -4,8 +4,8 @@ from __future__ import annotations
 
 from acdc_drake.control import reference as refs
 from acdc_drake.control.reference import NamedReference, ReferencePath
-from acdc_drake.control.vehicle import VehicleParams
 from acdc_drake.core.errors import AcdcInputError
+from acdc_drake.core.vehicle import VehicleParams
 
 
 def scene_orbit(scene, vehicle: VehicleParams, speed: float = 1.2, margin_m: float = 0.3,

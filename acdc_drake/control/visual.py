@@ -21,7 +21,7 @@ from pydrake.multibody.parsing import Parser
 from pydrake.multibody.plant import MultibodyPlant
 from pydrake.systems.framework import DiagramBuilder, LeafSystem
 
-from acdc_drake.control.vehicle import VEHICLE_DIR, VehicleParams
+from acdc_drake.core.vehicle import VEHICLE_DIR, VehicleParams
 
 SHIPPED_URDF = VEHICLE_DIR / "quadrotor.urdf"
 BODY_LINK = "base_link"

@@ -9,12 +9,15 @@ since retrying cannot fix a bad request, key or model name.
 
 from __future__ import annotations
 
+import base64
 import json
 import time
 import urllib.error
 import urllib.request
 from collections.abc import Callable
 from typing import TypeVar
+
+import numpy as np
 
 from acdc_drake.core.errors import AcdcInputError, redact, register_secret
 
@@ -72,3 +75,13 @@ class ChatEndpoint:
             if attempt < self.max_retries:
                 time.sleep(self.retry_backoff_s * 2**attempt)
         raise AcdcInputError(redact(failure(last)))
+
+
+def image_data_url(color: np.ndarray) -> str:
+    """PNG data URL of an RGB uint8 image."""
+    import cv2
+
+    ok, buf = cv2.imencode(".png", np.ascontiguousarray(color[:, :, ::-1]))
+    if not ok:
+        raise AcdcInputError("could not encode a rendered view as PNG for the VLM oracle")
+    return "data:image/png;base64," + base64.b64encode(buf.tobytes()).decode("ascii")

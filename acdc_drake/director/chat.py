@@ -11,11 +11,11 @@ import json
 import os
 import re
 
-from acdc_drake.core.chat_api import ChatEndpoint
+from acdc_drake.core.chat_api import ChatEndpoint, image_data_url
+from acdc_drake.core.errors import AcdcInputError
 from acdc_drake.director.config import DirectorConfig
 from acdc_drake.director.director import OfflineDirectorModel
 from acdc_drake.director.shots import PACES, SHOT_LIST_SCHEMA, SHOT_TYPES, describe, validate_shot_list
-from acdc_drake.core.errors import AcdcInputError
 
 SYSTEM = (
     "You are the director of an indoor drone video. You plan camera waypoints inside one building "
@@ -91,8 +91,6 @@ class ChatDirectorModel:
         return self.client.ask_json(messages, validate, "shot list")
 
     def choose_and_order(self, shot_list, candidates, environment=None):
-        from acdc_drake.refinement.oracles import image_data_url
-
         descriptions = shot_list.shots
         if any(c.image is None for cands in candidates for c in cands):
             # Without images the model cannot choose; fall back honestly.

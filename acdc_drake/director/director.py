@@ -24,10 +24,9 @@ from typing import Protocol, Sequence
 
 import numpy as np
 
-from acdc_drake.director.config import DirectorConfig
+from acdc_drake.core.errors import AcdcInputError
 from acdc_drake.director.environment import EnvironmentDescription
 from acdc_drake.director.shots import Shot, ShotList
-from acdc_drake.core.errors import AcdcInputError
 
 
 @dataclass
@@ -274,13 +273,3 @@ def direct(
                                           [x.frame_index for x in candidates[k]], shot))
     shot_list.shots = shots
     return DirectorPlan(waypoints, shot_list)
-
-
-def make_director_model(config: DirectorConfig) -> DirectorModel:
-    if config.backend == "offline":
-        return OfflineDirectorModel()
-    if config.backend == "chat":
-        from acdc_drake.director.chat import ChatDirectorModel
-
-        return ChatDirectorModel.from_config(config)
-    raise AcdcInputError(f"director.backend: unknown backend {config.backend!r}; choose 'offline' or 'chat'")

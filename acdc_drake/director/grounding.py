@@ -18,10 +18,10 @@ from functools import lru_cache
 
 import numpy as np
 
+from acdc_drake.core.errors import AcdcInputError
 from acdc_drake.director.knowledge import ROOM_GROUPS, ROOMS, object_kind, passages, room_kind, usually_in
 from acdc_drake.director.parsing import STOPWORDS, Mention, ParsedPrompt, english_words, parse
 from acdc_drake.director.shots import HOLD_S, Shot, ShotList, Subject, describe
-from acdc_drake.core.errors import AcdcInputError
 
 # A clause is understood by meaning when its best knowledge sentence is at
 # least this similar (cosine, MiniLM); unrelated requests ("what's the

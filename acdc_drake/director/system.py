@@ -8,10 +8,21 @@ import sys
 from pydrake.common.value import AbstractValue
 from pydrake.systems.framework import LeafSystem
 
+from acdc_drake.core.camera import pose_from_transform
+from acdc_drake.core.errors import AcdcInputError
+from acdc_drake.core.waypoints import InitialWaypoint
 from acdc_drake.director.config import DirectorConfig
-from acdc_drake.director.director import Candidate, direct, make_director_model
-from acdc_drake.refinement.system import InitialWaypoint
-from acdc_drake.scene.camera import pose_from_transform
+from acdc_drake.director.director import Candidate, DirectorModel, OfflineDirectorModel, direct
+
+
+def make_director_model(config: DirectorConfig) -> DirectorModel:
+    if config.backend == "offline":
+        return OfflineDirectorModel()
+    if config.backend == "chat":
+        from acdc_drake.director.chat import ChatDirectorModel
+
+        return ChatDirectorModel.from_config(config)
+    raise AcdcInputError(f"director.backend: unknown backend {config.backend!r}; choose 'offline' or 'chat'")
 
 
 def direct_scan(prompt: str, scan, encoder, config: DirectorConfig, top_k: int = 3, log=None, tmap=None):

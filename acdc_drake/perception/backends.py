@@ -1,4 +1,5 @@
-"""Optional online encoder backends: OpenCLIP and Hugging Face CLIP/SigLIP.
+"""The encoder backends: `make_encoder` picks one, and the optional online
+ones, OpenCLIP and Hugging Face CLIP/SigLIP, are defined here.
 
 Both download their weights on first use (users with internet); the
 offline default is `acdc_drake.perception.lit.LitEncoder`.  Images are
@@ -9,13 +10,21 @@ needs torchvision's transforms at inference time.
 from __future__ import annotations
 
 import hashlib
+import os
 from typing import Sequence
 
 import numpy as np
 
 from acdc_drake.core.errors import AcdcInputError
 from acdc_drake.perception.config import PerceptionConfig
-from acdc_drake.perception.encoder import check_images, check_texts, normalize_rows, set_torch_threads
+from acdc_drake.perception.encoder import (
+    BACKENDS,
+    ImageTextEncoder,
+    check_images,
+    check_texts,
+    normalize_rows,
+    set_torch_threads,
+)
 
 CLIP_MEAN = (0.48145466, 0.4578275, 0.40821073)
 CLIP_STD = (0.26862954, 0.26130258, 0.27577711)
@@ -186,3 +195,23 @@ class HfClipEncoder:
             kwargs["attention_mask"] = tokens["attention_mask"]
         with torch.inference_mode():
             return normalize_rows(self._as_tensor(self._model.get_text_features(**kwargs)).float().numpy())
+
+
+def make_encoder(config: PerceptionConfig | None = None) -> ImageTextEncoder:
+    """The backend that `config.encoder` names."""
+    config = config or PerceptionConfig()
+    if config.encoder == "lit":
+        # Both towers ship on disk; never let a library ask a model hub.
+        os.environ.setdefault("HF_HUB_OFFLINE", "1")
+        from acdc_drake.perception.lit import LitEncoder
+
+        return LitEncoder.from_config(config)
+    if config.encoder == "open_clip":
+        from acdc_drake.perception.backends import OpenClipEncoder
+
+        return OpenClipEncoder.from_config(config)
+    if config.encoder == "hf":
+        from acdc_drake.perception.backends import HfClipEncoder
+
+        return HfClipEncoder.from_config(config)
+    raise AcdcInputError(f"perception.encoder: unknown backend {config.encoder!r}; choose one of {', '.join(BACKENDS)}")

@@ -6,8 +6,7 @@ import math
 from pathlib import Path
 
 from acdc_drake.core.errors import AcdcInputError
-
-REPO_ROOT = Path(__file__).resolve().parents[2]
+from acdc_drake.core.paths import REPO_ROOT
 
 
 def _load_training_config(args):
@@ -106,7 +105,7 @@ def _cmd_heatmap(args) -> int:
     check_output_file(out, "--out", (".png",))
     scenario = scenario_from_args(args)
     # Torch and the renderer once the inputs are known good.
-    from acdc_drake.perception.encoder import make_encoder
+    from acdc_drake.perception.backends import make_encoder
     from acdc_drake.perception.heatmap import plot_retrieval_heatmap
     from acdc_drake.perception.retrieval import FrameRetriever
     from acdc_drake.perception.views import render_scan

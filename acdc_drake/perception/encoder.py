@@ -1,4 +1,4 @@
-"""The image-text encoder interface and its backends.
+"""The image-text encoder interface and the input checks every backend shares.
 
 Every backend maps images and texts into one space of unit vectors, so that
 the cosine similarity of a description and a frame is a dot product.
@@ -6,13 +6,11 @@ the cosine similarity of a description and a frame is a dot product.
 
 from __future__ import annotations
 
-import os
 from typing import Protocol, Sequence, runtime_checkable
 
 import numpy as np
 
 from acdc_drake.core.errors import AcdcInputError
-from acdc_drake.perception.config import PerceptionConfig
 
 BACKENDS = ("lit", "open_clip", "hf")
 
@@ -81,23 +79,3 @@ def set_torch_threads(num_threads: int) -> None:
         import torch
 
         torch.set_num_threads(num_threads)
-
-
-def make_encoder(config: PerceptionConfig | None = None) -> ImageTextEncoder:
-    """The backend that `config.encoder` names."""
-    config = config or PerceptionConfig()
-    if config.encoder == "lit":
-        # Both towers ship on disk; never let a library ask a model hub.
-        os.environ.setdefault("HF_HUB_OFFLINE", "1")
-        from acdc_drake.perception.lit import LitEncoder
-
-        return LitEncoder.from_config(config)
-    if config.encoder == "open_clip":
-        from acdc_drake.perception.backends import OpenClipEncoder
-
-        return OpenClipEncoder.from_config(config)
-    if config.encoder == "hf":
-        from acdc_drake.perception.backends import HfClipEncoder
-
-        return HfClipEncoder.from_config(config)
-    raise AcdcInputError(f"perception.encoder: unknown backend {config.encoder!r}; choose one of {', '.join(BACKENDS)}")

@@ -24,10 +24,10 @@ from typing import Sequence
 import numpy as np
 
 from acdc_drake.core.errors import AcdcInputError
+from acdc_drake.core.paths import REPO_ROOT
 from acdc_drake.perception.config import PerceptionConfig
 from acdc_drake.perception.encoder import check_images, check_texts, set_torch_threads
 
-REPO_ROOT = Path(__file__).resolve().parents[2]
 HEADS_FILE = "lit_heads.pt"
 
 IMAGENET_MEAN = np.array([0.485, 0.456, 0.406], dtype=np.float32)

@@ -7,7 +7,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from acdc_drake.scene.camera import CameraIntrinsics, camera_pose
+from acdc_drake.core.camera import CameraIntrinsics, camera_pose
 from acdc_drake.scene.model import SceneModel
 from acdc_drake.scene.traversability import TraversabilityMap
 

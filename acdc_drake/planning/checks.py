@@ -10,8 +10,9 @@ from __future__ import annotations
 
 import numpy as np
 
+from acdc_drake.core.errors import AcdcSolverError
+from acdc_drake.core.vehicle import QuadrotorModel
 from acdc_drake.planning.quadrotor import (
-    QuadrotorModel,
     flat_to_inputs,
     transport_bounds,
     transported_frame_inputs,
@@ -132,3 +133,23 @@ def _bound_ratios(model, limits, d, speed_cap, acc_cap) -> dict:
         ratios["acceleration"] = _ratio(np.linalg.norm(d[2], axis=1), acc_cap)
     ratios = {k: max(0.0, float(v)) for k, v in ratios.items()}
     return {"ratios": ratios, "violation_ratio": max(ratios.values())}
+
+
+def check_plan_meets_constraints(plan, solver=None) -> None:
+    """AcdcSolverError when the planner fell back to its warm start because
+    no solve met the constraints and that warm start breaks one of them
+    (the piece-duration bounds, which only the nonlinear program holds)."""
+    status = str(plan.status)
+    if plan.optimal or "warm start only" not in status:
+        return
+    if "infeasible" in status.lower():
+        raise AcdcSolverError(f"planner: no solution meets the constraints ({status[:300]}); relax "
+                              "planning.solver or planning.limits")
+    if solver is not None:
+        d = np.asarray(plan.position.durations, float)
+        if d.max() > solver.max_piece_s * (1 + 1e-6) or d.min() < solver.min_piece_s * (1 - 1e-6):
+            raise AcdcSolverError(
+                f"planner: no solve met the constraints and the fallback has pieces of {d.min():.2f}-{d.max():.2f} s, "
+                f"outside planning.solver min_piece_s {solver.min_piece_s:g} / max_piece_s {solver.max_piece_s:g}; "
+                "widen that range"
+            )

@@ -8,9 +8,8 @@ from pathlib import Path
 import numpy as np
 
 from acdc_drake.core.errors import AcdcInputError
-
-REPO_ROOT = Path(__file__).resolve().parents[2]
-TOGT_DIR = REPO_ROOT / ".." / "shared" / "benchmarks" / "togt"
+from acdc_drake.core.paths import shared_dir
+from acdc_drake.planning.checks import check_plan_meets_constraints
 
 
 def _finite(value, what: str) -> float:
@@ -24,7 +23,7 @@ def _finite(value, what: str) -> float:
 
 def _read_waypoints(path: Path):
     from acdc_drake.core.errors import quote
-    from acdc_drake.planning.waypoint import Waypoint
+    from acdc_drake.core.waypoints import Waypoint
     from acdc_drake.scenario import load_yaml_file
 
     data = load_yaml_file(path, "--waypoints")
@@ -60,28 +59,6 @@ def _read_waypoints(path: Path):
             raise AcdcInputError(f"--waypoints {path}: entry {k} is malformed ({quote(str(exc))[1:-1]}); "
                                  "write {position: [x, y, z], yaw_deg: 90, description: '...'}") from None
     return out
-
-
-def check_plan_meets_constraints(plan, solver=None) -> None:
-    """AcdcSolverError when the planner fell back to its warm start because
-    no solve met the constraints and that warm start breaks one of them
-    (the piece-duration bounds, which only the nonlinear program holds)."""
-    from acdc_drake.core.errors import AcdcSolverError
-
-    status = str(plan.status)
-    if plan.optimal or "warm start only" not in status:
-        return
-    if "infeasible" in status.lower():
-        raise AcdcSolverError(f"planner: no solution meets the constraints ({status[:300]}); relax "
-                              "planning.solver or planning.limits")
-    if solver is not None:
-        d = np.asarray(plan.position.durations, float)
-        if d.max() > solver.max_piece_s * (1 + 1e-6) or d.min() < solver.min_piece_s * (1 - 1e-6):
-            raise AcdcSolverError(
-                f"planner: no solve met the constraints and the fallback has pieces of {d.min():.2f}-{d.max():.2f} s, "
-                f"outside planning.solver min_piece_s {solver.min_piece_s:g} / max_piece_s {solver.max_piece_s:g}; "
-                "widen that range"
-            )
 
 
 def _write_outputs(plan, out_dir: Path, name: str, scene=None, solver=None) -> None:
@@ -242,8 +219,9 @@ def register(subparsers) -> None:
     p.set_defaults(handler=_cmd_plan_tour)
 
     p = subparsers.add_parser("plan-race", help="time-optimal lap of a TOGT race track with its quadrotor limits")
-    p.add_argument("--track", default=str(TOGT_DIR / "race_uzh_7g_multiprisma.yaml"))
-    p.add_argument("--quad", default=str(TOGT_DIR / "cpc_quad.yaml"))
+    togt = shared_dir() / "benchmarks" / "togt"
+    p.add_argument("--track", default=str(togt / "race_uzh_7g_multiprisma.yaml"))
+    p.add_argument("--quad", default=str(togt / "cpc_quad.yaml"))
     p.add_argument("--solver", default="ipopt")
     p.add_argument("--out_dir", default="analysis/figures/planner/cli")
     p.set_defaults(handler=_cmd_plan_race)

@@ -1,4 +1,4 @@
-"""Quadrotor model and the differential-flatness map.
+"""The differential-flatness map of a quadrotor (`core.vehicle.QuadrotorModel`).
 
 A quadrotor's position and yaw are flat outputs: from the acceleration a,
 jerk j and snap s of the position and from yaw and its first two
@@ -14,55 +14,12 @@ exact derivatives of it by the complex-step method.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
 from acdc_drake.core.errors import AcdcInputError
-
-
-@dataclass
-class QuadrotorModel:
-    """Rigid-body parameters of an X-configuration quadrotor."""
-
-    mass_kg: float = 0.85
-    gravity: float = 9.8066
-    inertia: tuple[float, float, float] = (0.001, 0.001, 0.0017)  # principal (kg m^2)
-    arm_length_m: float = 0.15
-    arm_angle_deg: float = 45.0  # angle of the arms from the body x axis
-    torque_coefficient: float = 0.05  # yaw torque per newton of rotor thrust (m)
-    # Explicit rotor layout (body x, y per rotor) and spin signs; when empty
-    # the rotors sit at arm_length_m along angles +b, 180-b, 180+b, -b.
-    rotor_positions: tuple = ()
-    rotor_spin: tuple = (1.0, -1.0, 1.0, -1.0)
-
-    def allocation(self) -> np.ndarray:
-        """4x4 matrix A with [collective thrust; tau_x; tau_y; tau_z] = A @ rotor_thrusts."""
-        if len(self.rotor_positions):
-            r = np.asarray(self.rotor_positions, dtype=float)
-            x, y = r[:, 0], r[:, 1]
-        else:
-            b = np.deg2rad(self.arm_angle_deg)
-            angles = np.array([b, np.pi - b, np.pi + b, -b])
-            x = self.arm_length_m * np.cos(angles)
-            y = self.arm_length_m * np.sin(angles)
-        spin = np.asarray(self.rotor_spin, dtype=float)
-        return np.vstack([np.ones(4), y, -x, self.torque_coefficient * spin])
-
-
-def model_from_vehicle(vehicle) -> QuadrotorModel:
-    """The planner's model of a `control.vehicle.VehicleParams` (the vehicle
-    files under models/vehicle/ that the controller flies)."""
-    return QuadrotorModel(
-        mass_kg=vehicle.mass_kg,
-        gravity=vehicle.gravity_m_s2,
-        inertia=tuple(vehicle.inertia_kgm2),
-        arm_length_m=vehicle.arm_length_m,
-        torque_coefficient=vehicle.torque_coefficient_m,
-        rotor_positions=tuple(tuple(r) for r in vehicle.rotor_positions_m),
-        rotor_spin=tuple(vehicle.rotor_spin),
-    )
+from acdc_drake.core.vehicle import QuadrotorModel
 
 
 def load_cpc_quadrotor(path) -> tuple[QuadrotorModel, dict]:

@@ -14,11 +14,11 @@ import time
 
 import numpy as np
 
+from acdc_drake.core.vehicle import QuadrotorModel
 from acdc_drake.planning.config import SolverConfig
-from acdc_drake.planning.quadrotor import QuadrotorModel
+from acdc_drake.planning.legs import PlannedTrajectory
 from acdc_drake.planning.racetrack import RaceTrack
 from acdc_drake.planning.time_optimal import DynamicLimits, TimeOptimalPlanner, TraversalProblem
-from acdc_drake.planning.tour import PlannedTrajectory
 
 
 def racing_solver_config(**overrides) -> SolverConfig:

@@ -30,12 +30,12 @@ from dataclasses import dataclass
 import numpy as np
 
 from acdc_drake.core.errors import AcdcInputError, AcdcSolverError
+from acdc_drake.core.vehicle import load_vehicle, model_from_vehicle
 from acdc_drake.planning.astar import ObstacleSurface, segment_is_clear
 from acdc_drake.planning.config import PlannerConfig
 from acdc_drake.planning.corridor import build_corridor, grow_box
 from acdc_drake.planning.heading import HeadingProfile, PitchProfile, _wrap
 from acdc_drake.planning.polynomial import PiecewiseHermite
-from acdc_drake.planning.quadrotor import model_from_vehicle
 from acdc_drake.planning.sets import HPolytope
 from acdc_drake.planning.shots import (
     SMOOTHSTEP_PEAK,
@@ -47,10 +47,10 @@ from acdc_drake.planning.shots import (
     shot_from_entry,
 )
 from acdc_drake.planning.time_optimal import TimeOptimalPlanner, TraversalProblem
-from acdc_drake.planning.tour import (
+from acdc_drake.planning.legs import (
     PlannedTrajectory,
-    _describe,
     check_waypoints,
+    describe_waypoint,
     dynamic_limits,
     graph_anchor_or_fail,
     leg_polyline,
@@ -106,8 +106,6 @@ def resolve_shots(waypoints, config: PlannerConfig) -> list:
 
 def plan_shot_tour(waypoints, tmap, config: PlannerConfig | None = None, vehicle=None,
                    fov_x_deg: float = 90.0, aspect: float = 0.75) -> PlannedTrajectory:
-    from acdc_drake.control.vehicle import load_vehicle
-
     config = config or PlannerConfig()
     t_begin = time.perf_counter()
     if len(waypoints) < 1:
@@ -139,7 +137,7 @@ def plan_shot_tour(waypoints, tmap, config: PlannerConfig | None = None, vehicle
                                                                                fov_x_deg, aspect)
         geo = builder.build(wp.position, wp.yaw, shot, subject)
         for note in geo.notes:
-            log.warning("%s: %s", _describe(k, wp), note)
+            log.warning("%s: %s", describe_waypoint(k, wp), note)
         geos.append(geo)
 
     # --- pieces: transitions and shots -------------------------------------
@@ -173,7 +171,7 @@ def plan_shot_tour(waypoints, tmap, config: PlannerConfig | None = None, vehicle
                 anchor_b = graph_anchor_or_fail(tmap, surface, b, box_radius, astar_radius, config,
                                                 f"the start of shot {k} ({geo.flown_type})")
                 poly = leg_polyline(tmap, surface, a, b, anchor_a, anchor_b, config, box_radius, astar_radius,
-                                    what_a, f"{_describe(k, waypoints[k])} ({geo.flown_type})")
+                                    what_a, f"{describe_waypoint(k, waypoints[k])} ({geo.flown_type})")
             boxes = build_corridor(poly, surface, box_radius, 0.5 * res, config.max_box_half_width_m,
                                    config.box_end_extension_m)
             for i, box in enumerate(boxes):

@@ -85,7 +85,7 @@ def view_rays(yaw: float, pitch: float, fov_x_deg: float, aspect: float, window_
               n: int = 9) -> np.ndarray:
     """(n*n, 3) unit world directions over the central window (fractions of
     the frame's width and height) of a camera with this heading and pitch."""
-    from acdc_drake.scene.camera import camera_rotation
+    from acdc_drake.core.camera import camera_rotation
 
     tx = math.tan(math.radians(fov_x_deg) / 2)
     ty = tx * aspect

@@ -9,7 +9,8 @@ from pydrake.systems.framework import LeafSystem, ValueProducer
 from pydrake.trajectories import PiecewisePolynomial
 
 from acdc_drake.planning.config import PlannerConfig
-from acdc_drake.planning.tour import PlannedTrajectory, plan_tour
+from acdc_drake.planning.legs import PlannedTrajectory
+from acdc_drake.planning.tour import plan_tour
 
 
 class TrajectoryPlanner(LeafSystem):

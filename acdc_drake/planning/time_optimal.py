@@ -53,8 +53,8 @@ from acdc_drake.planning.polynomial import (
     basis_derivatives,
     basis_gram,
 )
+from acdc_drake.core.vehicle import QuadrotorModel
 from acdc_drake.planning.quadrotor import (
-    QuadrotorModel,
     fixed_heading_inputs,
     flat_to_inputs,
     transport_bounds,

@@ -7,7 +7,7 @@ from __future__ import annotations
 import numpy as np
 from scipy import ndimage
 
-from acdc_drake.planning.waypoint import Waypoint
+from acdc_drake.core.waypoints import Waypoint
 
 
 def tour_waypoints(scene, tmap, count: int, min_clearance_m: float, height_range=(1.2, 1.6),

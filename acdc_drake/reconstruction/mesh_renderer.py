@@ -34,7 +34,7 @@ from pydrake.math import RigidTransform
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.sensors import CameraInfo
 
-from acdc_drake.scene.camera import CameraIntrinsics
+from acdc_drake.core.camera import CameraIntrinsics
 from acdc_drake.scene.meshing import TriMesh, write_obj
 
 _ENGINE = "reconstruction"

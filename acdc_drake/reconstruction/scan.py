@@ -22,12 +22,12 @@ from pathlib import Path
 import numpy as np
 from scipy import ndimage
 
+from acdc_drake.core.camera import CameraIntrinsics, camera_pose
 from acdc_drake.core.errors import AcdcInputError
 from acdc_drake.core.progress import CountedProgress
 from acdc_drake.reconstruction.config import OdometryConfig, ScanConfig
 from acdc_drake.reconstruction.odometry import simulate_odometry
 from acdc_drake.reconstruction.sequence import ScanSequence
-from acdc_drake.scene.camera import CameraIntrinsics, camera_pose
 from acdc_drake.scene.model import SceneModel
 from acdc_drake.scene.traversability import TraversabilityMap
 
@@ -361,7 +361,7 @@ def lidar_view_offsets(T_WC: np.ndarray, config: ScanConfig) -> np.ndarray:
     rig pose: yaw offsets about the world vertical and absolute pitches,
     from the camera's position.  Fixed to the rig, so reused with the fused
     poses."""
-    from acdc_drake.scene.camera import pose_from_transform
+    from acdc_drake.core.camera import pose_from_transform
     from pydrake.math import RigidTransform
 
     x, y, z, yaw, _, _ = pose_from_transform(RigidTransform(T_WC))

@@ -37,9 +37,9 @@ from acdc_drake.reconstruction.connectivity import (
     unreachable_visited_regions,
     unreachable_warning,
 )
+from acdc_drake.core.camera import CameraIntrinsics
 from acdc_drake.reconstruction.pipeline import GridSpec, ReconstructionResult, reconstruct, update_stats
 from acdc_drake.reconstruction.sequence import ScanSequence
-from acdc_drake.scene.camera import CameraIntrinsics
 from acdc_drake.scene.model import SceneModel
 from acdc_drake.scene.traversability import TraversabilityMap
 

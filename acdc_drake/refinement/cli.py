@@ -90,7 +90,7 @@ def cmd_refine(args) -> int:
 
     encoder = embedder = reference = None
     if config.oracle.kind == "description":
-        from acdc_drake.perception.encoder import make_encoder
+        from acdc_drake.perception.backends import make_encoder
 
         encoder = make_encoder(scenario.perception)
     elif config.oracle.kind == "reference_view":

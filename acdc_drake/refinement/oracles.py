@@ -21,7 +21,6 @@ index (0 or 1) of the preferred view.  Scored oracles also expose
 
 from __future__ import annotations
 
-import base64
 import copy
 import json
 import os
@@ -31,7 +30,7 @@ from typing import Protocol, Sequence, runtime_checkable
 
 import numpy as np
 
-from acdc_drake.core.chat_api import ChatEndpoint
+from acdc_drake.core.chat_api import ChatEndpoint, image_data_url
 from acdc_drake.core.errors import AcdcInputError
 
 
@@ -361,16 +360,6 @@ VLM_PROMPT = (
     "not facing a wall up close)? Answer only with JSON: "
     '{{"preferred": 1 or 2, "reason": "<one short sentence>"}}'
 )
-
-
-def image_data_url(color: np.ndarray) -> str:
-    """PNG data URL of an RGB uint8 image."""
-    import cv2
-
-    ok, buf = cv2.imencode(".png", np.ascontiguousarray(color[:, :, ::-1]))
-    if not ok:
-        raise AcdcInputError("could not encode a rendered view as PNG for the VLM oracle")
-    return "data:image/png;base64," + base64.b64encode(buf.tobytes()).decode("ascii")
 
 
 def parse_vlm_answer(text: str) -> int:

@@ -193,7 +193,7 @@ def make_views(config: RefinementConfig, make_renderer, width: int, height: int,
     """The views the oracle compares, `width` x `height`: `make_renderer`
     (intrinsics -> SceneRenderer) is given `config.render_supersample`
     times that size, and RendererViews averages it down."""
-    from acdc_drake.scene.camera import CameraIntrinsics
+    from acdc_drake.core.camera import CameraIntrinsics
 
     k = int(config.render_supersample)
     renderer = make_renderer(CameraIntrinsics(int(width) * k, int(height) * k, float(fov_x_deg)))
@@ -228,7 +228,7 @@ class RendererViews:
         self.K = None
         intrinsics = getattr(renderer, "intrinsics", None)
         if intrinsics is not None:
-            from acdc_drake.scene.camera import CameraIntrinsics
+            from acdc_drake.core.camera import CameraIntrinsics
 
             k = self.supersample
             self.K = CameraIntrinsics(intrinsics.width // k, intrinsics.height // k, intrinsics.fov_x_deg).K()

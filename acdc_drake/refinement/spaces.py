@@ -5,7 +5,7 @@ A point of a space is a row of floats:
 * `YawPoseSpace` (the paper's 4-DoF camera pose): (x, y, z, yaw), roll =
   pitch = 0, yaw in (-pi, pi].
 * `SixDofPoseSpace`: (x, y, z, qw, qx, qy, qz), the unit quaternion of R_WC in
-  the camera convention of `acdc_drake.scene.camera`.
+  the camera convention of `acdc_drake.core.camera`.
 * `EuclideanSpace`: a box in R^d (synthetic benchmarks such as Hartmann-6).
 
 Each space splits a point into a translation part (squared-exponential in
@@ -25,7 +25,7 @@ import numpy as np
 from pydrake.common.eigen_geometry import Quaternion
 from pydrake.math import RigidTransform, RotationMatrix
 
-from acdc_drake.scene.camera import camera_pose, camera_rotation, pose_from_transform
+from acdc_drake.core.camera import camera_pose, camera_rotation, pose_from_transform
 
 
 def wrap_angle(a):

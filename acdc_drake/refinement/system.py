@@ -12,54 +12,17 @@ from __future__ import annotations
 
 import re
 import sys
-from dataclasses import dataclass, field
 
 import numpy as np
 from pydrake.common.value import AbstractValue
-from pydrake.math import RigidTransform
 from pydrake.systems.framework import LeafSystem
 
+from acdc_drake.core.camera import pose_from_transform
 from acdc_drake.core.errors import AcdcInputError
+from acdc_drake.core.waypoints import InitialWaypoint, RefinedWaypoint
 from acdc_drake.refinement.config import RefinementConfig
 from acdc_drake.refinement.refiner import RefinementResult, make_space, refine_pose, validate_config
 from acdc_drake.refinement.spaces import SixDofPoseSpace, YawPoseSpace
-from acdc_drake.scene.camera import camera_pose, pose_from_transform
-
-
-@dataclass
-class InitialWaypoint:
-    """A posed waypoint with the description it should show."""
-
-    description: str
-    x: float
-    y: float
-    z: float
-    yaw: float  # rad, heading of the optical axis (camera.py convention)
-    pitch: float = 0.0
-    roll: float = 0.0
-    name: str = ""
-    # The shot list's type for this waypoint ("establishing", "close",
-    # "top_down", ...); empty: the oracle's default shot type.
-    shot_type: str = ""
-    # The retrieval's other candidate poses for this waypoint, as
-    # (x, y, z, yaw) tuples: refinement duels them against this pose first.
-    alternatives: list = field(default_factory=list, repr=False)
-
-    def X_WC(self) -> RigidTransform:
-        return camera_pose(self.x, self.y, self.z, self.yaw, self.pitch, self.roll)
-
-
-@dataclass
-class RefinedWaypoint(InitialWaypoint):
-    """The refined pose plus where it started and how the duels went."""
-
-    initial: InitialWaypoint | None = None
-    comparisons: int = 0
-    challenger_wins: int = 0
-    renders: int = 0
-    incumbents: list = field(default_factory=list, repr=False)  # pose rows per iteration
-    stop_reason: str = ""  # why refinement stopped (RefinementTrace.stop_reason)
-    wall_s: float = 0.0  # refinement time of this waypoint
 
 
 def waypoint_to_row(wp: InitialWaypoint, six_dof: bool) -> np.ndarray:

@@ -1,12 +1,7 @@
 """Embedded procedural indoor scenes, rendering and traversability."""
 
+from acdc_drake.scene.kinds import DEFAULT_SEEDS, HELD_OUT_SEED_START, SCENE_KINDS  # noqa: F401
 from acdc_drake.scene.model import Light, Material, Room, SceneModel, SceneObject  # noqa: F401
-
-# The scene types the generator knows, and the fixed seed of each default
-# scene.  Seeds >= HELD_OUT_SEED_START are never used for training.
-SCENE_KINDS = ("cottage", "restaurant", "luxury")
-DEFAULT_SEEDS = {"cottage": 0, "restaurant": 0, "luxury": 0}
-HELD_OUT_SEED_START = 1000
 
 
 def load_scene(name: str, seed: int | None = None) -> SceneModel:

@@ -20,6 +20,7 @@ from acdc_drake.core.errors import AcdcInputError
 from acdc_drake.scene import rooms as R
 from acdc_drake.scene.building import FloorPlan, LayoutError, RoomLayout, build_shell
 from acdc_drake.scene.furniture import SceneBuilder
+from acdc_drake.scene.kinds import DEFAULT_SEEDS
 from acdc_drake.scene.model import Light, Room, SceneModel
 
 KINDS = ("cottage", "restaurant", "luxury")
@@ -416,8 +417,6 @@ def _build(kind: str, seed: int, rng: np.random.Generator) -> SceneModel:
     words = [style_name]
     words.append("bright" if brightness > 1.05 else "dim" if brightness < 0.88 else "softly lit")
     words.append("spacious" if sum((r.xy_max[0] - r.xy_min[0]) * (r.xy_max[1] - r.xy_min[1]) for r in plan.rooms) > {"cottage": 115, "restaurant": 180, "luxury": 215}[kind] else "compact")
-    from acdc_drake.scene import DEFAULT_SEEDS
-
     name = kind if seed == DEFAULT_SEEDS.get(kind, 0) else f"{kind}_{seed}"
     return SceneModel(
         name=name,

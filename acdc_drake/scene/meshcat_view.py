@@ -14,7 +14,7 @@ from pydrake.geometry import Meshcat, MeshcatParams, Mesh, Rgba
 from pydrake.math import RigidTransform
 from pydrake.perception import BaseField, Fields, PointCloud
 
-from acdc_drake.scene.camera import CameraIntrinsics
+from acdc_drake.core.camera import CameraIntrinsics
 from acdc_drake.scene.meshing import TriMesh, primitive_mesh, write_obj
 from acdc_drake.scene.model import SceneModel
 from acdc_drake.scene.traversability import TraversabilityMap, cache_dir

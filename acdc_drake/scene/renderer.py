@@ -44,7 +44,7 @@ from pydrake.math import RigidTransform
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.sensors import CameraInfo
 
-from acdc_drake.scene.camera import CameraIntrinsics
+from acdc_drake.core.camera import CameraIntrinsics
 from acdc_drake.scene.meshing import TriMesh, primitive_mesh, write_obj
 from acdc_drake.scene.model import SceneModel
 from acdc_drake.scene.render_layout import (

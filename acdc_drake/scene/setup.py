@@ -6,9 +6,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from acdc_drake.core.camera import CameraIntrinsics
 from acdc_drake.core.errors import AcdcInputError
 from acdc_drake.scene import load_scene
-from acdc_drake.scene.camera import CameraIntrinsics
 from acdc_drake.scene.model import SceneModel, nearest_obstacle
 from acdc_drake.scene.traversability import TraversabilityMap, load_or_compute_traversability
 

@@ -6,8 +6,8 @@ import math
 
 import numpy as np
 
+from acdc_drake.core.camera import camera_pose
 from acdc_drake.core.errors import AcdcInputError
-from acdc_drake.scene.camera import camera_pose
 from acdc_drake.scene.model import Room, SceneModel, nearest_obstacle
 from acdc_drake.scene.traversability import TraversabilityMap
 

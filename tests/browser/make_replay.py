@@ -20,8 +20,8 @@ REPO = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(REPO))
 
 from acdc_drake.control.dynamics import hover_state  # noqa: E402
-from acdc_drake.control.vehicle import VehicleParams  # noqa: E402
 from acdc_drake.control.visual import record_vehicle_animation  # noqa: E402
+from acdc_drake.core.vehicle import VehicleParams  # noqa: E402
 from acdc_drake.scene import load_scene  # noqa: E402
 from acdc_drake.scene.meshcat_replay import write_replay_html  # noqa: E402
 from acdc_drake.scene.meshcat_view import publish_scene, start_meshcat  # noqa: E402

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from acdc_drake.control.footage_metrics import ShotTruth, TruthSubject, footage_metrics, render_frames
-from acdc_drake.scene.camera import CameraIntrinsics, camera_pose
+from acdc_drake.core.camera import CameraIntrinsics, camera_pose
 
 from ..planning.conftest import two_room_scene
 

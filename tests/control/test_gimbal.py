@@ -45,9 +45,9 @@ def test_gimbal_stays_within_its_range():
 
 
 def test_footage_uses_the_gimbal_pitch():
-    from acdc_drake.control.footage import onboard_camera_poses
     from acdc_drake.control.dynamics import hover_state
-    from acdc_drake.control.vehicle import load_vehicle
+    from acdc_drake.control.footage import onboard_camera_poses
+    from acdc_drake.core.vehicle import load_vehicle
 
     class Hover:
         vehicle = load_vehicle("indoor_quad")

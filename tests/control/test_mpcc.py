@@ -8,12 +8,12 @@ from pydrake.math import RollPitchYaw
 from acdc_drake.control import reference as refs
 from acdc_drake.control.config import ControllerConfig
 from acdc_drake.control.controller import MODES, check_reference_feasible
-from acdc_drake.control.dynamics import QuadrotorModel, hover_state
+from acdc_drake.control.dynamics import QuadrotorDynamics, hover_state
 from acdc_drake.control.flight import Gust, fly, tracking_metrics
 from acdc_drake.control.mpcc import MpccSolver
 from acdc_drake.control.reference import ReferencePath
-from acdc_drake.control.vehicle import load_vehicle
 from acdc_drake.core.errors import AcdcInputError
+from acdc_drake.core.vehicle import load_vehicle
 
 
 @pytest.fixture(scope="module")
@@ -58,7 +58,7 @@ def test_hover_is_recovered_from_perturbed_starts(vehicle, offset, rpy, velocity
     x0 = hover_state(vehicle, target + np.array(offset))
     x0[3:7] = RollPitchYaw(*rpy).ToQuaternion().wxyz()
     x0[7:10] = velocity
-    xs, us = _closed_loop(solver, QuadrotorModel(vehicle), x0, 3.0, period=cfg.control_period_s)
+    xs, us = _closed_loop(solver, QuadrotorDynamics(vehicle), x0, 3.0, period=cfg.control_period_s)
     final_err = np.linalg.norm(xs[-1, :3] - target)
     assert final_err < 0.02, final_err
     assert np.linalg.norm(xs[-1, 7:10]) < 0.05
@@ -72,7 +72,7 @@ def test_program_is_built_once_and_updated_in_place(vehicle):
     solver = MpccSolver(vehicle, ControllerConfig(), path)
     prog = solver.prog
     counts = (len(prog.GetAllConstraints()), len(prog.GetAllCosts()), prog.num_vars())
-    _closed_loop(solver, QuadrotorModel(vehicle), hover_state(vehicle, path.position(0.0)), 0.3)
+    _closed_loop(solver, QuadrotorDynamics(vehicle), hover_state(vehicle, path.position(0.0)), 0.3)
     assert solver.prog is prog
     assert (len(prog.GetAllConstraints()), len(prog.GetAllCosts()), prog.num_vars()) == counts
     assert solver.N * solver.h >= 1.0  # horizon of at least one second

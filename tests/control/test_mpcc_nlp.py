@@ -16,13 +16,13 @@ from pydrake.math import RollPitchYaw
 from acdc_drake.control import reference as refs
 from acdc_drake.control.config import ControllerConfig, MpccWeights
 from acdc_drake.control.controller import MODES
-from acdc_drake.control.dynamics import NX, QuadrotorModel, hover_state
+from acdc_drake.control.dynamics import NX, QuadrotorDynamics, hover_state
 from acdc_drake.control.flight import fly, tracking_metrics
 from acdc_drake.control.mpcc import MpccSolver
 from acdc_drake.control.mpcc_nlp import MpccNlpSolver, ShootingDynamics, make_mpcc_solver, tracking_cost
 from acdc_drake.control.reference import ReferencePath
-from acdc_drake.control.vehicle import load_vehicle
 from acdc_drake.core.errors import AcdcInputError
+from acdc_drake.core.vehicle import load_vehicle
 
 
 @pytest.fixture(scope="module")
@@ -76,7 +76,7 @@ def test_tracking_cost_gradient_is_exact(vehicle):
 
 
 def test_shooting_constraints_give_the_model_and_its_jacobian(vehicle):
-    model = QuadrotorModel(vehicle)
+    model = QuadrotorDynamics(vehicle)
     shooting = ShootingDynamics(model, 3, 0.05, 2)
     shooting.set_disturbance(np.array([0.1, -0.2, 0.3]), np.zeros(3))
     rng = np.random.default_rng(0)
@@ -118,7 +118,7 @@ def test_ipopt_recovers_hover_from_a_perturbed_start(vehicle, config, seconds):
     path = _path(refs.hover_reference(tuple(target), duration=4.0))
     cfg = config
     solver = MpccNlpSolver(vehicle, cfg, path)
-    model = QuadrotorModel(vehicle)
+    model = QuadrotorDynamics(vehicle)
     x = hover_state(vehicle, target + np.array([0.2, -0.15, 0.15]))
     x[3:7] = RollPitchYaw(0.2, -0.15, 0.4).ToQuaternion().wxyz()
     u = np.full(4, vehicle.hover_thrust_n())

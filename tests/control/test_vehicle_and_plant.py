@@ -10,10 +10,10 @@ from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import ConstantVectorSource
 
-from acdc_drake.control.dynamics import NX, QuadrotorModel, hover_state
+from acdc_drake.control.dynamics import NX, QuadrotorDynamics, hover_state
 from acdc_drake.control.plant import QuadrotorPlant
-from acdc_drake.control.vehicle import VehicleParams, load_vehicle
 from acdc_drake.core.errors import AcdcInputError
+from acdc_drake.core.vehicle import VehicleParams, load_vehicle
 
 
 def _simulate(system, x0, u, t_final, accuracy=1e-10):
@@ -102,7 +102,7 @@ def test_hover_is_an_equilibrium():
 
 def test_energy_conserved_without_thrust_or_drag_and_dissipated_by_drag():
     cpc = load_vehicle("cpc_quad")  # rotor_thrust_min 0: rotors can be off
-    model_free = QuadrotorModel(cpc.scaled(linear_drag_n_s_m=[0.0, 0.0, 0.0]))
+    model_free = QuadrotorDynamics(cpc.scaled(linear_drag_n_s_m=[0.0, 0.0, 0.0]))
     x = np.zeros(NX)
     x[3:7] = RollPitchYaw(0.3, -0.2, 0.5).ToQuaternion().wxyz()
     x[7:10] = [1.0, -0.5, 2.0]

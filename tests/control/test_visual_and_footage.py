@@ -7,8 +7,8 @@ from acdc_drake.control.controller import ControllerLog
 from acdc_drake.control.dynamics import hover_state
 from acdc_drake.control.flight import FlightResult
 from acdc_drake.control.reference import ReferencePath, circle
-from acdc_drake.control.vehicle import load_vehicle
 from acdc_drake.control.visual import SHIPPED_URDF, quadrotor_urdf
+from acdc_drake.core.vehicle import load_vehicle
 
 
 def _logged_flight(seconds=1.0):
@@ -72,7 +72,7 @@ def test_onboard_video_is_rendered_at_30_fps(tmp_path):
     import imageio.v2 as imageio
 
     from acdc_drake.control.footage import onboard_camera_poses, write_onboard_video
-    from acdc_drake.scene.camera import CameraIntrinsics
+    from acdc_drake.core.camera import CameraIntrinsics
     from acdc_drake.scene.model import Light, Material, Room, SceneModel, SceneObject
 
     objs = [

@@ -12,10 +12,10 @@ from acdc_drake.director.director import (
     Candidate, OfflineDirectorModel, check_prompt_is_understood, direct, shortest_open_path, tour_order)
 from acdc_drake.director.environment import (
     EnvironmentDescription, FlightMap, SeenRoom, describe_scan, segment_places)
+from acdc_drake.core.errors import AcdcInputError
 from acdc_drake.director.grounding import shot_list_for
 from acdc_drake.director.parsing import parse
 from acdc_drake.director.shots import validate_shot_list
-from acdc_drake.core.errors import AcdcInputError
 from acdc_drake.scene.traversability import TraversabilityMap
 
 
@@ -175,8 +175,8 @@ def test_unused_words_are_warned():
 
 # ---- order ----------------------------------------------------------------------------
 def test_persons_order_is_kept_through_choose_and_order_into_planner_waypoints():
-    from acdc_drake.mission import PlannerWaypoints
     from acdc_drake.director.system import initial_waypoints
+    from acdc_drake.mission import PlannerWaypoints
 
     env = _house()
     plan = direct("Start in the bedroom, then the entrance, then the kitchen, finish in the living room", env,

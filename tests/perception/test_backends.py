@@ -8,8 +8,9 @@ import pytest
 
 from acdc_drake.core.errors import AcdcInputError
 from acdc_drake.perception.backends import HfClipEncoder, OpenClipEncoder, preprocess_square
+from acdc_drake.perception.backends import make_encoder
 from acdc_drake.perception.config import PerceptionConfig
-from acdc_drake.perception.encoder import ImageTextEncoder, make_encoder
+from acdc_drake.perception.encoder import ImageTextEncoder
 from acdc_drake.perception.retrieval import FrameRetriever
 
 

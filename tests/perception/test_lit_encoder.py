@@ -2,8 +2,9 @@ import numpy as np
 import pytest
 
 from acdc_drake.core.errors import AcdcInputError
+from acdc_drake.perception.backends import make_encoder
 from acdc_drake.perception.config import PerceptionConfig
-from acdc_drake.perception.encoder import ImageTextEncoder, make_encoder
+from acdc_drake.perception.encoder import ImageTextEncoder
 from acdc_drake.perception.lit import HEADS_FILE, REPO_ROOT, LitEncoder, load_heads, save_heads
 
 

@@ -12,8 +12,8 @@ def test_room_retrieval_beats_random_on_held_out_scene(tmp_path, monkeypatch):
     if not (REPO_ROOT / "models" / "encoder" / HEADS_FILE).exists():
         pytest.skip("no trained heads committed")
     monkeypatch.setenv("ACDC_CACHE_DIR", str(tmp_path))
+    from acdc_drake.perception.backends import make_encoder
     from acdc_drake.perception.captions import words
-    from acdc_drake.perception.encoder import make_encoder
     from acdc_drake.perception.retrieval import FrameRetriever
     from acdc_drake.perception.views import render_scan
     from acdc_drake.scene import HELD_OUT_SEED_START, load_scene

@@ -7,11 +7,11 @@ import numpy as np
 import pytest
 from numpy.polynomial import polynomial as P
 
+from acdc_drake.core.waypoints import Waypoint
 from acdc_drake.planning.config import PlannerConfig
 from acdc_drake.planning.export import CSV_COLUMNS, write_csv, write_json
 from acdc_drake.planning.system import TrajectoryPlanner
 from acdc_drake.planning.tour import plan_tour
-from acdc_drake.planning.waypoint import Waypoint
 
 WAYPOINTS = [Waypoint([1.0, 0.8, 1.4], 0.3, "a"), Waypoint([6.5, 2.0, 1.5], -1.0, "b")]
 

@@ -1,8 +1,8 @@
 import numpy as np
 import pytest
 
+from acdc_drake.core.vehicle import QuadrotorModel
 from acdc_drake.planning.quadrotor import (
-    QuadrotorModel,
     flat_to_inputs,
     transport_bounds,
     transported_frame_inputs,

@@ -8,11 +8,11 @@ import numpy as np
 import pytest
 
 from acdc_drake.core.errors import AcdcInputError
+from acdc_drake.core.waypoints import Waypoint
 from acdc_drake.planning.checks import evaluate_limits
 from acdc_drake.planning.config import PlannerConfig, ShotEntry, ShotGeometryConfig
 from acdc_drake.planning.shots import ShotPlan, place_subject
 from acdc_drake.planning.tour import plan_tour
-from acdc_drake.planning.waypoint import Waypoint
 
 SUBJECT = np.array([6.0, 1.5, 1.0])  # the middle of the empty room b
 

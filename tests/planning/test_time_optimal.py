@@ -2,11 +2,11 @@ import numpy as np
 import pytest
 
 from acdc_drake.core.errors import AcdcInputError, AcdcSolverError
+from acdc_drake.core.vehicle import QuadrotorModel
 from acdc_drake.planning.checks import evaluate_limits
 from acdc_drake.planning.config import SolverConfig
 from acdc_drake.planning.corridor import Box
 from acdc_drake.planning.polynomial import PiecewiseHermite
-from acdc_drake.planning.quadrotor import QuadrotorModel
 from acdc_drake.planning.sets import Ball
 from acdc_drake.planning.time_optimal import DynamicLimits, TimeOptimalPlanner, TraversalProblem, _time_scaled
 

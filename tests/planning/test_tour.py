@@ -2,9 +2,9 @@ import numpy as np
 import pytest
 
 from acdc_drake.core.errors import AcdcInputError
+from acdc_drake.core.waypoints import Waypoint
 from acdc_drake.planning.config import PlannerConfig
 from acdc_drake.planning.tour import plan_tour
-from acdc_drake.planning.waypoint import Waypoint
 from acdc_drake.scene.traversability import compute_traversability
 
 from .conftest import two_room_scene
@@ -81,7 +81,7 @@ def test_unreachable_waypoint_is_an_input_error():
 
 
 def test_vehicle_that_cannot_hover_is_an_input_error(tmap):
-    from acdc_drake.control.vehicle import load_vehicle
+    from acdc_drake.core.vehicle import load_vehicle
 
     heavy = load_vehicle("indoor_quad")
     heavy.mass_kg = 0.7  # hover needs 0.7 kg x 9.81 / 4 = 1.72 N per rotor ...

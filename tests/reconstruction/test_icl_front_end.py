@@ -7,6 +7,7 @@ import pytest
 from pydrake.math import RigidTransform
 from pydrake.systems.framework import DiagramBuilder
 
+from acdc_drake.core.camera import CameraIntrinsics
 from acdc_drake.reconstruction.config import ReconstructionConfig, SfmConfig
 from acdc_drake.reconstruction.geometry import ate_rmse
 from acdc_drake.reconstruction.mapping import fuse_traversability, map_iou
@@ -14,7 +15,6 @@ from acdc_drake.reconstruction.odometry import simulate_odometry
 from acdc_drake.reconstruction.pipeline import reconstruct
 from acdc_drake.reconstruction.sequence import ScanSequence, load_icl_livingroom, pinhole_K, read_open3d_log
 from acdc_drake.reconstruction.system import ReconstructionFrontEnd
-from acdc_drake.scene.camera import CameraIntrinsics
 
 
 @pytest.fixture(scope="module")

@@ -5,12 +5,12 @@ and the LIDAR-like sweeps fill in what the camera alone misses."""
 import numpy as np
 import pytest
 
+from acdc_drake.core.camera import CameraIntrinsics, camera_pose
 from acdc_drake.reconstruction.config import MapConfig, OdometryConfig, ScanConfig
 from acdc_drake.reconstruction.mapping import fuse_traversability, map_iou
+from acdc_drake.reconstruction.odometry import simulate_odometry
 from acdc_drake.reconstruction.scan import render_lidar_sweeps, render_scan
 from acdc_drake.reconstruction.sequence import LidarSweeps, ScanSequence
-from acdc_drake.reconstruction.odometry import simulate_odometry
-from acdc_drake.scene.camera import CameraIntrinsics, camera_pose
 from acdc_drake.scene.model import Light, Material, Room, SceneModel, SceneObject
 from acdc_drake.scene.traversability import compute_traversability
 

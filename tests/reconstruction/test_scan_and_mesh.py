@@ -4,10 +4,10 @@ import numpy as np
 import pytest
 from pydrake.math import RigidTransform
 
+from acdc_drake.core.camera import pose_from_transform
 from acdc_drake.reconstruction.config import ScanConfig
 from acdc_drake.reconstruction.mesh_renderer import _CELL, bake_vertex_colors
 from acdc_drake.reconstruction.scan import astar_2d, scan_trajectory
-from acdc_drake.scene.camera import pose_from_transform
 
 
 def test_astar_goes_around_a_wall_and_reports_unreachable():

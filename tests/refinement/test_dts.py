@@ -91,7 +91,7 @@ def test_six_dof_mode_runs():
 
     class YawOracle(UtilityOracle):
         def score(self, view, description):
-            from acdc_drake.scene.camera import pose_from_transform
+            from acdc_drake.core.camera import pose_from_transform
 
             x, y, z, yaw, pitch, roll = pose_from_transform(SixDofPoseSpace.to_transform(view.pose))
             return utility(np.array([x, y, z, yaw])) - abs(roll)

@@ -168,7 +168,7 @@ def test_parse_rejects_malformed_answers(text):
 def floor_view(height_m, yaw=0.3, pitch=0.0, w=64, h=48, wall_m=6.0):
     """Depth of a level floor `height_m` below the camera (a wall `wall_m`
     ahead where the floor is farther), cast ray by ray."""
-    from acdc_drake.scene.camera import CameraIntrinsics, camera_rotation
+    from acdc_drake.core.camera import CameraIntrinsics, camera_rotation
 
     K = CameraIntrinsics(w, h, 90.0).K()
     R = camera_rotation(yaw, pitch)
@@ -217,9 +217,9 @@ def test_bad_height_settings_are_clear_errors():
 
 
 def test_supersampled_views_average_blocks_and_keep_the_view_camera():
+    from acdc_drake.core.camera import CameraIntrinsics
     from acdc_drake.refinement.refiner import RendererViews, box_downsample
     from acdc_drake.refinement.spaces import YawPoseSpace
-    from acdc_drake.scene.camera import CameraIntrinsics
 
     class CheckerRenderer:
         intrinsics = CameraIntrinsics(8, 6, 90.0)
@@ -243,10 +243,10 @@ def test_supersampled_views_average_blocks_and_keep_the_view_camera():
 
 
 def test_make_views_renders_at_the_supersampled_size_and_reports_the_view_size():
+    from acdc_drake.core.camera import CameraIntrinsics
     from acdc_drake.refinement.config import RefinementConfig
     from acdc_drake.refinement.refiner import make_views
     from acdc_drake.refinement.spaces import YawPoseSpace
-    from acdc_drake.scene.camera import CameraIntrinsics
 
     asked = []
 

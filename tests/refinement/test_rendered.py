@@ -4,12 +4,13 @@ import numpy as np
 import pytest
 from pydrake.systems.framework import DiagramBuilder
 
+from acdc_drake.core.camera import CameraIntrinsics
+from acdc_drake.core.waypoints import InitialWaypoint
 from acdc_drake.refinement.config import RefinementConfig
 from acdc_drake.refinement.oracles import DescriptionOracle, ReferenceViewOracle
 from acdc_drake.refinement.refiner import RendererViews
 from acdc_drake.refinement.spaces import YawPoseSpace
-from acdc_drake.refinement.system import InitialWaypoint, PoseRefiner
-from acdc_drake.scene.camera import CameraIntrinsics
+from acdc_drake.refinement.system import PoseRefiner
 from acdc_drake.scene.model import Light, Material, Room, SceneModel, SceneObject
 from acdc_drake.scene.traversability import compute_traversability
 

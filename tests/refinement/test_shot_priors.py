@@ -7,12 +7,12 @@ import math
 import numpy as np
 import pytest
 
+from acdc_drake.core.camera import CameraIntrinsics, camera_pose
 from acdc_drake.core.errors import AcdcInputError
 from acdc_drake.refinement.config import RefinementConfig
 from acdc_drake.refinement.oracles import View, horizon_tilt, median_depth, visible_floor_area
 from acdc_drake.refinement.refiner import make_oracle, refine_pose, validate_config
 from acdc_drake.refinement.spaces import YawPoseSpace
-from acdc_drake.scene.camera import CameraIntrinsics, camera_pose
 
 ROOM = (np.array([0.0, 0.0, 0.0]), np.array([6.0, 5.0, 2.6]))  # floor at z = 0
 

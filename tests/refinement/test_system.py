@@ -5,9 +5,10 @@ import pytest
 from pydrake.systems.framework import DiagramBuilder
 
 from acdc_drake.core.errors import AcdcInputError
+from acdc_drake.core.waypoints import InitialWaypoint, RefinedWaypoint
 from acdc_drake.refinement.config import RefinementConfig
 from acdc_drake.refinement.oracles import View
-from acdc_drake.refinement.system import InitialWaypoint, PoseRefiner, RefinedWaypoint
+from acdc_drake.refinement.system import PoseRefiner
 
 GOALS = {"the fireplace": np.array([2.8, 1.2, 1.4, 0.5]), "the window": np.array([1.0, 3.0, 1.1, 2.5])}
 
@@ -75,7 +76,8 @@ def test_waypoint_in_collision_is_reported(box_map):
 
 
 def test_shot_type_from_the_field_or_the_directors_name():
-    from acdc_drake.refinement.system import InitialWaypoint, shot_type_of
+    from acdc_drake.core.waypoints import InitialWaypoint
+    from acdc_drake.refinement.system import shot_type_of
 
     assert shot_type_of(InitialWaypoint("d", 0, 0, 1, 0, name="wp3_close_frame120")) == "close"
     assert shot_type_of(InitialWaypoint("d", 0, 0, 1, 0, name="wp0_top_down_frame7")) == "top_down"

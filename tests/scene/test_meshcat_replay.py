@@ -35,8 +35,8 @@ def test_building_view_looks_down_on_the_floor_plan_from_outside_it():
 
 def test_mission_replay_draws_the_flight_and_pauses_the_animation(tmp_path):
     from acdc_drake.control.dynamics import hover_state
-    from acdc_drake.control.vehicle import VehicleParams
     from acdc_drake.control.visual import record_vehicle_animation
+    from acdc_drake.core.vehicle import VehicleParams
     from acdc_drake.scene.meshcat_view import publish_scene, start_meshcat
 
     scene = _two_rooms()

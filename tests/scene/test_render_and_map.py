@@ -5,8 +5,8 @@ import math
 import numpy as np
 import pytest
 
+from acdc_drake.core.camera import CameraIntrinsics, camera_pose, pose_from_transform
 from acdc_drake.core.errors import AcdcInputError
-from acdc_drake.scene.camera import CameraIntrinsics, camera_pose, pose_from_transform
 from acdc_drake.scene.model import Light, Material, Room, SceneModel, SceneObject
 from acdc_drake.scene.traversability import compute_traversability, load_or_compute_traversability
 from acdc_drake.scene.views import check_free_position

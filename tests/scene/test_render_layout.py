@@ -4,7 +4,7 @@ pictures as the per-material layout it replaces."""
 import numpy as np
 import pytest
 
-from acdc_drake.scene.camera import CameraIntrinsics, camera_pose
+from acdc_drake.core.camera import CameraIntrinsics, camera_pose
 from acdc_drake.scene.model import Light, Material, Room, SceneModel, SceneObject
 from acdc_drake.scene.render_layout import (
     ATLAS_PADDING_PX,

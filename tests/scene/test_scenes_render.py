@@ -5,8 +5,8 @@ import math
 import numpy as np
 import pytest
 
+from acdc_drake.core.camera import CameraIntrinsics, camera_pose
 from acdc_drake.scene import SCENE_KINDS, load_scene
-from acdc_drake.scene.camera import CameraIntrinsics, camera_pose
 from acdc_drake.scene.traversability import load_or_compute_traversability
 
 # Classes that must be visible from inside each room type.

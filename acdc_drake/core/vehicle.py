@@ -1,6 +1,9 @@
-"""Vehicle parameter files (`models/vehicle/*.yaml`) and the rotor mixer."""
+"""The vehicle: its parameter files (`models/vehicle/*.yaml`, `VehicleParams`,
+what the controller flies) and `QuadrotorModel`, the rigid-body parameters
+the planner's flatness map needs, with the rotor mixer both share.
 
-
+No `from __future__ import annotations` here: Drake's typed YAML loader
+reads the dataclass field types at run time."""
 
 import dataclasses
 from dataclasses import dataclass, field
@@ -9,8 +12,15 @@ from pathlib import Path
 import numpy as np
 
 from acdc_drake.core.errors import AcdcInputError
+from acdc_drake.core.paths import REPO_ROOT
 
-VEHICLE_DIR = Path(__file__).resolve().parents[2] / "models" / "vehicle"
+VEHICLE_DIR = REPO_ROOT / "models" / "vehicle"
+
+
+def rotor_mixer(x, y, spin, torque_coefficient: float) -> np.ndarray:
+    """4x4 matrix taking the thrusts of rotors at body (x, y) with spin
+    signs `spin` to [total thrust, tau_x, tau_y, tau_z]."""
+    return np.vstack([np.ones(4), y, -x, torque_coefficient * np.asarray(spin, dtype=float)])
 
 
 @dataclass
@@ -75,9 +85,7 @@ class VehicleParams:
     def mixer(self) -> np.ndarray:
         """4x4 matrix taking rotor thrusts to [total thrust, tau_x, tau_y, tau_z]."""
         r = np.asarray(self.rotor_positions_m, dtype=float)
-        return np.vstack(
-            [np.ones(4), r[:, 1], -r[:, 0], self.torque_coefficient_m * np.asarray(self.rotor_spin, dtype=float)]
-        )
+        return rotor_mixer(r[:, 0], r[:, 1], self.rotor_spin, self.torque_coefficient_m)
 
     def hover_thrust_n(self) -> float:
         return self.mass_kg * self.gravity_m_s2 / 4.0
@@ -110,3 +118,44 @@ def load_vehicle(vehicle: str = "indoor_quad") -> VehicleParams:
         raise AcdcInputError(f"vehicle file {path}: {exc}") from None
     params.validate()
     return params
+
+
+@dataclass
+class QuadrotorModel:
+    """Rigid-body parameters of an X-configuration quadrotor."""
+
+    mass_kg: float = 0.85
+    gravity: float = 9.8066
+    inertia: tuple[float, float, float] = (0.001, 0.001, 0.0017)  # principal (kg m^2)
+    arm_length_m: float = 0.15
+    arm_angle_deg: float = 45.0  # angle of the arms from the body x axis
+    torque_coefficient: float = 0.05  # yaw torque per newton of rotor thrust (m)
+    # Explicit rotor layout (body x, y per rotor) and spin signs; when empty
+    # the rotors sit at arm_length_m along angles +b, 180-b, 180+b, -b.
+    rotor_positions: tuple = ()
+    rotor_spin: tuple = (1.0, -1.0, 1.0, -1.0)
+
+    def allocation(self) -> np.ndarray:
+        """4x4 matrix A with [collective thrust; tau_x; tau_y; tau_z] = A @ rotor_thrusts."""
+        if len(self.rotor_positions):
+            r = np.asarray(self.rotor_positions, dtype=float)
+            x, y = r[:, 0], r[:, 1]
+        else:
+            b = np.deg2rad(self.arm_angle_deg)
+            angles = np.array([b, np.pi - b, np.pi + b, -b])
+            x = self.arm_length_m * np.cos(angles)
+            y = self.arm_length_m * np.sin(angles)
+        return rotor_mixer(x, y, self.rotor_spin, self.torque_coefficient)
+
+
+def model_from_vehicle(vehicle: VehicleParams) -> QuadrotorModel:
+    """The planner's model of a vehicle file that the controller flies."""
+    return QuadrotorModel(
+        mass_kg=vehicle.mass_kg,
+        gravity=vehicle.gravity_m_s2,
+        inertia=tuple(vehicle.inertia_kgm2),
+        arm_length_m=vehicle.arm_length_m,
+        torque_coefficient=vehicle.torque_coefficient_m,
+        rotor_positions=tuple(tuple(r) for r in vehicle.rotor_positions_m),
+        rotor_spin=tuple(vehicle.rotor_spin),
+    )
