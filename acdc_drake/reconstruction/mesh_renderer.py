@@ -16,26 +16,22 @@ from pathlib import Path
 
 import numpy as np
 from pydrake.geometry import (
-    ClippingRange,
     ColorRenderCamera,
-    DepthRange,
-    DepthRenderCamera,
     GeometryInstance,
     LightParameter,
     MakeRenderEngineVtk,
     Mesh,
     PerceptionProperties,
-    RenderCameraCore,
     RenderEngineVtkParams,
     RenderLabel,
     SceneGraph,
 )
 from pydrake.math import RigidTransform
 from pydrake.systems.framework import DiagramBuilder
-from pydrake.systems.sensors import CameraInfo
 
 from acdc_drake.core.camera import CameraIntrinsics
 from acdc_drake.scene.meshing import TriMesh, write_obj
+from acdc_drake.scene.renderer import camera_core, depth_camera, depth_metres
 
 _ENGINE = "reconstruction"
 _NEAR, _FAR = 0.02, 40.0
@@ -136,11 +132,8 @@ class MeshRenderer:
         self._context = self._diagram.CreateDefaultContext()
         self._sg_ctx = self._sg.GetMyContextFromRoot(self._context)
         self._world = self._sg.world_frame_id()
-        K = self.intrinsics.K()
-        info = CameraInfo(self.intrinsics.width, self.intrinsics.height, K[0, 0], K[1, 1], K[0, 2], K[1, 2])
-        core = RenderCameraCore(_ENGINE, info, ClippingRange(_NEAR, _FAR), RigidTransform())
-        self._color_camera = ColorRenderCamera(core)
-        self._depth_camera = DepthRenderCamera(core, DepthRange(_NEAR + 1e-3, _FAR - 1))
+        self._color_camera = ColorRenderCamera(camera_core(_ENGINE, self.intrinsics, _NEAR, _FAR))
+        self._depth_camera = depth_camera(_ENGINE, self.intrinsics, _NEAR, _FAR)
 
     def render_color(self, X_WC: RigidTransform) -> np.ndarray:
         """(H, W, 3) uint8 RGB."""
@@ -151,7 +144,4 @@ class MeshRenderer:
     def render_depth(self, X_WC: RigidTransform) -> np.ndarray:
         """(H, W) float32 metres along the optical axis; inf where nothing."""
         query = self._sg.get_query_output_port().Eval(self._sg_ctx)
-        image = query.RenderDepthImage(self._depth_camera, self._world, X_WC)
-        depth = np.array(image.data[:, :, 0], dtype=np.float32, copy=True)
-        depth[~np.isfinite(depth) | (depth <= 0)] = np.inf
-        return depth
+        return depth_metres(query.RenderDepthImage(self._depth_camera, self._world, X_WC))

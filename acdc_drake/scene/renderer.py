@@ -81,6 +81,24 @@ MAX_LIGHTS_PER_ROOM = 2
 _MAX_INSTANCES = 30000
 
 
+def camera_core(engine: str, intrinsics: CameraIntrinsics, near_m: float, far_m: float) -> RenderCameraCore:
+    """A camera of `intrinsics` on render engine `engine`, clipped to [near_m, far_m]."""
+    K = intrinsics.K()
+    info = CameraInfo(intrinsics.width, intrinsics.height, K[0, 0], K[1, 1], K[0, 2], K[1, 2])
+    return RenderCameraCore(engine, info, ClippingRange(near_m, far_m), RigidTransform())
+
+
+def depth_camera(engine: str, intrinsics: CameraIntrinsics, near_m: float, far_m: float) -> DepthRenderCamera:
+    return DepthRenderCamera(camera_core(engine, intrinsics, near_m, far_m), DepthRange(near_m + 1e-3, far_m - 1))
+
+
+def depth_metres(image) -> np.ndarray:
+    """(H, W) float32 metres along the optical axis of a Drake depth image; inf where nothing."""
+    depth = np.array(image.data[:, :, 0], dtype=np.float32, copy=True)
+    depth[~np.isfinite(depth) | (depth <= 0)] = np.inf
+    return depth
+
+
 def _tinted_texture(texture_name: str, rgba, out_dir: Path) -> Path:
     """The procedural texture multiplied by the material colour, cached."""
     import cv2
@@ -334,21 +352,13 @@ class SceneRenderer:
     # ---- cameras -------------------------------------------------------
     def set_intrinsics(self, intrinsics: CameraIntrinsics) -> None:
         self.intrinsics = intrinsics
-        K = intrinsics.K()
-        info = CameraInfo(intrinsics.width, intrinsics.height, K[0, 0], K[1, 1], K[0, 2], K[1, 2])
-        clip = ClippingRange(NEAR_M, FAR_M)
         engines = list(self._engine_sg)
-        self._color_cameras = {
-            e: ColorRenderCamera(RenderCameraCore(e, info, clip, RigidTransform())) for e in engines
-        }
+        self._color_cameras = {e: ColorRenderCamera(camera_core(e, intrinsics, NEAR_M, FAR_M)) for e in engines}
         # Depth does not depend on lights, but the room's engine draws in the
         # cheap order for this camera.
-        self._depth_cameras = {
-            e: DepthRenderCamera(RenderCameraCore(e, info, clip, RigidTransform()), DepthRange(NEAR_M + 1e-3, FAR_M - 1))
-            for e in engines
-        }
+        self._depth_cameras = {e: depth_camera(e, intrinsics, NEAR_M, FAR_M) for e in engines}
         self._default_engine = engines[0]
-        self._label_camera = ColorRenderCamera(RenderCameraCore(LABEL_RENDERER, info, clip, RigidTransform()))
+        self._label_camera = ColorRenderCamera(camera_core(LABEL_RENDERER, intrinsics, NEAR_M, FAR_M))
 
     def _engine_for(self, X_WC: RigidTransform) -> str:
         """The colour engine of the room the camera is in (or nearest to)."""
@@ -379,10 +389,7 @@ class SceneRenderer:
     def render_depth(self, X_WC: RigidTransform) -> np.ndarray:
         """(H, W) float32 metres along the optical axis; inf where nothing."""
         engine = self._engine_for(X_WC)
-        image = self._query(engine).RenderDepthImage(self._depth_cameras[engine], self._world, X_WC)
-        depth = np.array(image.data[:, :, 0], dtype=np.float32, copy=True)
-        depth[~np.isfinite(depth) | (depth <= 0)] = np.inf
-        return depth
+        return depth_metres(self._query(engine).RenderDepthImage(self._depth_cameras[engine], self._world, X_WC))
 
     def render_label(self, X_WC: RigidTransform) -> np.ndarray:
         """(H, W) int32: index into `instances`, or -1 where no object."""
