@@ -418,13 +418,5 @@ def _build(kind: str, seed: int, rng: np.random.Generator) -> SceneModel:
     words.append("bright" if brightness > 1.05 else "dim" if brightness < 0.88 else "softly lit")
     words.append("spacious" if sum((r.xy_max[0] - r.xy_min[0]) * (r.xy_max[1] - r.xy_min[1]) for r in plan.rooms) > {"cottage": 115, "restaurant": 180, "luxury": 215}[kind] else "compact")
     name = kind if seed == DEFAULT_SEEDS.get(kind, 0) else f"{kind}_{seed}"
-    return SceneModel(
-        name=name,
-        kind=kind,
-        seed=seed,
-        rooms=plan.rooms,
-        objects=b.objects,
-        materials=b.materials,
-        lights=lights,
-        style=words,
-    )
+    return SceneModel(name=name, kind=kind, seed=seed, rooms=plan.rooms, objects=b.objects, materials=b.materials,
+                      lights=lights, style=words)

@@ -157,16 +157,56 @@ def _table_group_footprint(w, d, yaw, round_top=False):
     return ext
 
 
-# ================================================================= rooms ==
-def furnish_entrance(L: RoomLayout, lights, look, luxury=False):
-    pal, rng = L.pal, L.rng
-    add_windows(L, 1, width=(0.6, 0.9))
-    # Doormat inside the front door.
+def _longest_free_span(L: RoomLayout, depth: float):
+    """(side, start, end) of the longest stretch of wall without doors or
+    tall pieces for units `depth` deep; None when no wall has one."""
+    best = None
+    for side in SIDES:
+        for a, c in L.free_spans(side, depth, ("door", "tall")):
+            if best is None or c - a > best[2] - best[1]:
+                best = (side, a, c)
+    return best
+
+
+def _free_spot(L: RoomLayout, cx, cy, fw, fd, clearance, tries: int):
+    """(cx, cy) if an fw x fd footprint is free there, else the first free
+    one of random centres inside the room, `tries` checks in all; None
+    when none is free."""
+    for _ in range(tries):
+        if L.free_rect(cx, cy, fw, fd, clearance):
+            return cx, cy
+        cx = float(L.rng.uniform(L.x0 + fw / 2, max(L.x0 + fw / 2, L.x1 - fw / 2)))
+        cy = float(L.rng.uniform(L.y0 + fd / 2, max(L.y0 + fd / 2, L.y1 - fd / 2)))
+    return None
+
+
+def _wall_spot(preferred, sizes, fits):
+    """The first spot `fits(side, size)` finds on a wall, trying each size in
+    order and for each the preferred sides before the others: (spot with
+    its side appended, the size), or (None, the last size)."""
+    for size in sizes:
+        for side in preferred + [s for s in SIDES if s not in preferred]:
+            spot = fits(side, size)
+            if spot:
+                return spot + (side,), size
+    return None, size
+
+
+def _doormat(L: RoomLayout, along: float, across: float):
+    """A rug inside the front door: `along` the wall, `across` into the room."""
     for side in SIDES:
         for o in L.plan.openings_of(L.name, side):
             if o.kind == "front_door":
                 p = L.wall_point(side, o.center, 0.45)
-                _rug(L, p[0], p[1], 0.9 if side in ("S", "N") else 0.6, 0.6 if side in ("S", "N") else 0.9, pal["rug_b"], cls="rug")
+                w, d = (along, across) if side in ("S", "N") else (across, along)
+                _rug(L, p[0], p[1], w, d, L.pal["rug_b"])
+
+
+# ================================================================= rooms ==
+def furnish_entrance(L: RoomLayout, lights, look, luxury=False):
+    pal, rng = L.pal, L.rng
+    add_windows(L, 1, width=(0.6, 0.9))
+    _doormat(L, 0.9, 0.6)
     ct = _wall_piece(L, "console_table", 1.0, 0.38, 0.8, lambda p: fu.table(p, 1.0, 0.38, 0.8, pal["wood"], pal["wood_dark"]))
     if ct:
         x, y, yaw, s, side = ct
@@ -201,15 +241,8 @@ def furnish_living_room(L: RoomLayout, lights, look, fireplace=False):
     sides = ["S", "N"] if w_room >= d_room else ["W", "E"]
     if rng.random() < 0.5:
         sides = sides[::-1]
-    sofa = None
-    for sofa_w, margin in ((float(rng.uniform(1.8, 2.3)), 0.35), (1.8, 0.1), (1.5, 0.05)):
-        for side in sides + [s for s in SIDES if s not in sides]:
-            sofa = L.on_wall(side, sofa_w, 0.92, 0.86, margin=margin)
-            if sofa:
-                sofa = sofa + (side,)
-                break
-        if sofa:
-            break
+    sofa, (sofa_w, _) = _wall_spot(sides, ((float(rng.uniform(1.8, 2.3)), 0.35), (1.8, 0.1), (1.5, 0.05)),
+                                   lambda side, size: L.on_wall(side, size[0], 0.92, 0.86, margin=size[1]))
     x, y, yaw, s, side = _need(sofa, "sofa", L)
     p = L.b.piece(L.name, "sofa", x, y, yaw)
     fu.sofa(p, sofa_w, pal["fabric_sofa"], pal["cushion"], pal["wood_dark"], pillows=pal["fabric_accent"])
@@ -278,13 +311,9 @@ def furnish_dining_room(L: RoomLayout, lights, look):
         ends = long_room - tw > 3.0
         fw, fd = _table_group_footprint(tw + (0.7 if ends else 0.0), td, yaw)
         cx, cy = (L.x0 + L.x1) / 2 + float(rng.uniform(-0.2, 0.2)), (L.y0 + L.y1) / 2 + float(rng.uniform(-0.2, 0.2))
-        for _ in range(25):
-            if L.free_rect(cx, cy, fw, fd, 1.0):
-                placed = True
-                break
-            cx = float(rng.uniform(L.x0 + fw / 2, max(L.x0 + fw / 2, L.x1 - fw / 2)))
-            cy = float(rng.uniform(L.y0 + fd / 2, max(L.y0 + fd / 2, L.y1 - fd / 2)))
-        if placed:
+        spot = _free_spot(L, cx, cy, fw, fd, 1.0, tries=25)
+        if spot:
+            (cx, cy), placed = spot, True
             break
     _need(placed or None, "dining table", L)
     style = ["four", "trestle", "four"][int(rng.integers(0, 3))]
@@ -310,12 +339,7 @@ def _kitchen_run(L, lights, modern=False, extra_tall=False):
     pal, rng = L.pal, L.rng
     body, front, top, handle = pal["cabinet"], pal["cabinet_front"], pal["counter_top"], pal["metal"]
     # The longest stretch of wall without doors (windows are fine: low units).
-    best = None
-    for side in SIDES:
-        for a, c in L.free_spans(side, 0.65, ("door", "tall")):
-            if best is None or c - a > best[2] - best[1]:
-                best = (side, a, c)
-    side, a, c = _need(best, "counter wall", L)
+    side, a, c = _need(_longest_free_span(L, 0.65), "counter wall", L)
     length = c - a - 0.1
     mods = [("counter", 0.6), ("sink", 0.8), ("counter", 0.5), ("stove", 0.6), ("counter", 0.6)]
     if length < sum(w for _, w in mods):
@@ -402,14 +426,7 @@ def furnish_kitchen(L: RoomLayout, lights, look, modern=False, island=False):
         if side in ("S", "W"):
             yaw += math.pi
         fw, fd = (iw + 0.2, idd + 1.2) if along_x else (idd + 1.2, iw + 0.2)
-        ok = False
-        for _ in range(20):
-            if L.free_rect(cx, cy, fw, fd, 0.95):
-                ok = True
-                break
-            cx = float(rng.uniform(L.x0 + fw / 2, max(L.x0 + fw / 2, L.x1 - fw / 2)))
-            cy = float(rng.uniform(L.y0 + fd / 2, max(L.y0 + fd / 2, L.y1 - fd / 2)))
-        _need(ok or None, "kitchen island", L)
+        cx, cy = _need(_free_spot(L, cx, cy, fw, fd, 0.95, tries=20), "kitchen island", L)
         p = L.b.piece(L.name, "kitchen_island", cx, cy, yaw)
         fu.kitchen_island(p, iw, idd, pal["cabinet"], pal["cabinet_front"], pal["counter_top"], pal["metal"])
         R = fu.rot_z(yaw)
@@ -443,13 +460,9 @@ def furnish_breakfast_nook(L: RoomLayout, lights, look):
     for kind, tw, td, n in options:
         fw, fd = _table_group_footprint(tw, td, 0.0, kind == "round")
         cx, cy = (L.x0 + L.x1) / 2 + float(rng.uniform(-0.3, 0.3)), (L.y0 + L.y1) / 2
-        for _ in range(30):
-            if L.free_rect(cx, cy, fw, fd, 1.0):
-                placed = (kind, tw, td, n)
-                break
-            cx = float(rng.uniform(L.x0 + fw / 2, max(L.x0 + fw / 2, L.x1 - fw / 2)))
-            cy = float(rng.uniform(L.y0 + fd / 2, max(L.y0 + fd / 2, L.y1 - fd / 2)))
-        if placed:
+        spot = _free_spot(L, cx, cy, fw, fd, 1.0, tries=30)
+        if spot:
+            (cx, cy), placed = spot, (kind, tw, td, n)
             break
     kind, tw, td, n = _need(placed, "breakfast table", L)
     if kind == "round":
@@ -678,11 +691,7 @@ def furnish_study(L: RoomLayout, lights, look):
 def furnish_entrance_restaurant(L: RoomLayout, lights, look):
     pal, rng = L.pal, L.rng
     add_windows(L, 1, width=(0.8, 1.2))
-    for side in SIDES:
-        for o in L.plan.openings_of(L.name, side):
-            if o.kind == "front_door":
-                p = L.wall_point(side, o.center, 0.45)
-                _rug(L, p[0], p[1], 1.2 if side in "SN" else 0.7, 0.7 if side in "SN" else 1.2, pal["rug_b"])
+    _doormat(L, 1.2, 0.7)
     placed = False
     for side in [SIDES[i] for i in rng.permutation(4)]:
         spot = L.on_wall(side, 0.65, 0.5, 1.15, margin=0.3)
@@ -786,15 +795,8 @@ def furnish_bar(L: RoomLayout, lights, look):
     # Back bar on one wall; the counter parallel to it, stools in front.
     w_room, d_room = L.size
     sides = ["E", "W"] if d_room >= w_room else ["N", "S"]
-    bb = None
-    for blen in (min(max(w_room, d_room) - 1.6, 4.5), 3.5, 2.6):
-        for side in sides + [s for s in SIDES if s not in sides]:
-            bb = L.on_wall(side, blen, 0.45, 2.0, margin=0.3, avoid=("door", "window"))
-            if bb:
-                bb = bb + (side,)
-                break
-        if bb:
-            break
+    bb, blen = _wall_spot(sides, (min(max(w_room, d_room) - 1.6, 4.5), 3.5, 2.6),
+                          lambda side, size: L.on_wall(side, size, 0.45, 2.0, margin=0.3, avoid=("door", "window")))
     x, y, yaw, s, side = _need(bb, "back bar", L)
     p = L.b.piece(L.name, "shelf", x, y, yaw)
     fu.back_bar(p, rng, blen, pal["wood_dark"], pal["counter_top"], pal["wood_dark"], pal["bottles"], pal["mirror"])
@@ -843,12 +845,7 @@ def furnish_commercial_kitchen(L: RoomLayout, lights, look):
     for _ in range(2):
         _wall_piece(L, "shelf", 1.2, 0.5, 1.8, lambda p: fu.shelf_rack(p, rng, 1.2, 0.5, 1.8, steel, steel, [pal["steel"], pal["ceramic"], pal["cardboard"], pal["black"]], levels=4, item_kind="mixed"))
     # The longest free wall: sinks, stoves, counters.
-    best = None
-    for side in SIDES:
-        for a, c in L.free_spans(side, 0.75, ("door", "tall")):
-            if best is None or c - a > best[2] - best[1]:
-                best = (side, a, c)
-    side, a, c = _need(best, "line wall", L)
+    side, a, c = _need(_longest_free_span(L, 0.75), "line wall", L)
     mods = [("steel_counter", 1.0), ("stove", 0.9), ("stove", 0.9), ("steel_counter", 0.8), ("sink", 1.2), ("steel_counter", 1.0)]
     while sum(w for _, w in mods) > c - a - 0.1 and len(mods) > 3:
         mods.pop(next(i for i in range(len(mods) - 1, -1, -1) if mods[i][0] == "steel_counter"))
