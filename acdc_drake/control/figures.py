@@ -11,8 +11,17 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 from acdc_drake.control.flight import FlightResult  # noqa: E402
+from acdc_drake.core.figures import save_figure  # noqa: E402
 
 COLORS = {"ideal": "tab:blue", "hardware": "tab:red"}
+
+
+def _label(ax, xlabel: str, ylabel: str, title: str, **legend) -> None:
+    """Axis labels, title and a legend (`legend`: its keyword arguments)."""
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
+    ax.set_title(title)
+    ax.legend(**legend)
 
 
 def plot_flights(flights: list[FlightResult], path: Path, title: str = "") -> Path:
@@ -27,18 +36,12 @@ def plot_flights(flights: list[FlightResult], path: Path, title: str = "") -> Pa
     for f in flights:
         ax.plot(f.positions[:, 0], f.positions[:, 1], color=COLORS.get(f.label), lw=1.2, label=f.label)
     ax.set_aspect("equal")
-    ax.set_xlabel("x [m]")
-    ax.set_ylabel("y [m]")
-    ax.set_title("top-down")
-    ax.legend(loc="best")
+    _label(ax, "x [m]", "y [m]", "top-down", loc="best")
     ax = axes[0, 1]
     ax.plot(t_plan - ref.t_start, p_plan[:, 2], "k--", lw=2, label="plan")
     for f in flights:
         ax.plot(f.times, f.positions[:, 2], color=COLORS.get(f.label), lw=1.2, label=f.label)
-    ax.set_xlabel("t [s]")
-    ax.set_ylabel("z [m]")
-    ax.set_title("altitude")
-    ax.legend(loc="best")
+    _label(ax, "t [s]", "z [m]", "altitude", loc="best")
     ax = axes[1, 0]
     for f in flights:
         err = np.linalg.norm(f.positions - ref.position(ref.t_start + f.times), axis=1)
@@ -48,10 +51,7 @@ def plot_flights(flights: list[FlightResult], path: Path, title: str = "") -> Pa
         d = np.linalg.norm(flights[0].positions[:n] - flights[1].positions[:n], axis=1)
         ax.plot(flights[0].times[:n], 100 * d, color="tab:purple", ls=":", label="ideal vs hardware")
     ax.axvline(ref.duration, color="gray", lw=0.8, ls="--")
-    ax.set_xlabel("t [s]")
-    ax.set_ylabel("position error [cm]")
-    ax.set_title("tracking error (plan ends at dashed line)")
-    ax.legend(loc="best")
+    _label(ax, "t [s]", "position error [cm]", "tracking error (plan ends at dashed line)", loc="best")
     ax = axes[1, 1]
     for f in flights:
         style = "-" if f.label == "hardware" else "--"
@@ -60,17 +60,9 @@ def plot_flights(flights: list[FlightResult], path: Path, title: str = "") -> Pa
     v = flights[0].vehicle
     ax.axhline(v.rotor_thrust_max_n, color="k", lw=1.5)
     ax.axhline(v.rotor_thrust_min_n, color="k", lw=1.5)
-    ax.set_xlabel("t [s]")
-    ax.set_ylabel("rotor thrust [N]")
-    ax.set_title("rotor thrusts and limits (black)")
-    ax.legend(loc="best", fontsize=6, ncol=2)
+    _label(ax, "t [s]", "rotor thrust [N]", "rotor thrusts and limits (black)", loc="best", fontsize=6, ncol=2)
     fig.suptitle(title)
-    fig.tight_layout()
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
+    return save_figure(fig, path, dpi=110)
 
 
 def plot_hil_summary(rows: list[dict], path: Path) -> Path:

@@ -9,6 +9,7 @@ from typing import Sequence
 
 import numpy as np
 
+from acdc_drake.core.figures import save_figure
 from acdc_drake.scene.model import SceneModel
 
 # Obstacles whose footprint is drawn on the plan (floors and ceilings would cover everything).
@@ -84,11 +85,7 @@ def plot_retrieval_heatmap(
         for s in iax.spines.values():
             s.set_edgecolor("red")
         iax.set_title(f"{rank + 1}: frame {i}, cos {sims[i]:.3f}", fontsize=9)
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=100)
-    plt.close(fig)
-    return path
+    return save_figure(fig, path, dpi=100, tight=False)
 
 
 def plot_top_frames(path: Path, rows: list[tuple[str, list[tuple[str, np.ndarray, float]]]], title: str = "") -> Path:
@@ -113,9 +110,4 @@ def plot_top_frames(path: Path, rows: list[tuple[str, list[tuple[str, np.ndarray
                 ax.set_ylabel(f'"{description}"', fontsize=9)
     if title:
         fig.suptitle(title, fontsize=11)
-    fig.tight_layout()
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=90)
-    plt.close(fig)
-    return path
+    return save_figure(fig, path, dpi=90)

@@ -7,6 +7,7 @@ from pathlib import Path
 
 import numpy as np
 
+from acdc_drake.core.figures import save_figure
 from acdc_drake.scene.traversability import TraversabilityMap
 
 
@@ -63,9 +64,4 @@ def save_topdown_comparison(
     if metrics:
         title = title + "\n" + ", ".join(f"{k} = {v:.3g}" if isinstance(v, float) else f"{k} = {v}" for k, v in metrics.items())
     fig.suptitle(title, fontsize=11)
-    fig.tight_layout()
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
+    return save_figure(fig, path, dpi=110)

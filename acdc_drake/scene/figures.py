@@ -6,6 +6,7 @@ from pathlib import Path
 
 import numpy as np
 
+from acdc_drake.core.figures import save_figure
 from acdc_drake.scene.model import SceneModel
 from acdc_drake.scene.traversability import TraversabilityMap
 
@@ -34,12 +35,7 @@ def save_montage(views: list[tuple[str, np.ndarray]], path: Path, title: str, co
         ax.imshow(image)
         ax.set_title(name.replace("_", " "), fontsize=10)
     fig.suptitle(title, fontsize=12)
-    fig.tight_layout()
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=90)
-    plt.close(fig)
-    return path
+    return save_figure(fig, path, dpi=90)
 
 
 def save_topdown_map(scene: SceneModel, tmap: TraversabilityMap, path: Path, height_m: float = 1.4) -> Path:
@@ -76,9 +72,4 @@ def save_topdown_map(scene: SceneModel, tmap: TraversabilityMap, path: Path, hei
     ax.set_xlabel("x (m)")
     ax.set_ylabel("y (m)")
     ax.set_title(f"{scene.name} (seed {scene.seed}): traversability at {height_m} m")
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig.tight_layout()
-    fig.savefig(path, dpi=100)
-    plt.close(fig)
-    return path
+    return save_figure(fig, path, dpi=100)
