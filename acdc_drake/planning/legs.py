@@ -1,5 +1,6 @@
 """What the planners of tours share: the planned trajectory, the checks that
-put each waypoint in open space and the A* legs between waypoints."""
+put each waypoint in open space, the A* legs between waypoints, and slowing
+a plan down until it keeps every limit."""
 
 from __future__ import annotations
 
@@ -8,7 +9,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from acdc_drake.core.errors import AcdcInputError
+from acdc_drake.core.errors import AcdcInputError, AcdcSolverError
 from acdc_drake.core.vehicle import QuadrotorModel
 from acdc_drake.core.waypoints import Waypoint
 from acdc_drake.planning.astar import ObstacleSurface, PathNotFound, astar, segment_is_clear, shortcut
@@ -216,3 +217,23 @@ def _graph_anchor(tmap, surface, p, radius: float, graph_radius: float):
         if segment_is_clear(surface, p, cand[i], radius):
             return cand[i]
     return None
+
+
+def stretched(traj: PiecewiseHermite, lam: float) -> PiecewiseHermite:
+    """`traj` flown `lam` times slower: the k-th derivative knots scale by lam^-k."""
+    return PiecewiseHermite(traj.knots * (1.0 / lam) ** np.arange(4)[None, :, None], traj.durations * lam)
+
+
+def slow_down(plan, retime, rate_hz: float, what: str, failure: str):
+    """Uniformly slower, 3 % a step up to about 3x, until the dense check at
+    `rate_hz` passes; `retime(lam)` rebuilds the plan `lam` times slower
+    than it was.  AcdcSolverError(`failure`) when even 3x slower fails."""
+    lam = 1.0
+    for _ in range(40):
+        lam *= 1.03
+        retime(lam)
+        if plan.samples(rate_hz)["violation_ratio"] == 0:
+            plan.status += f"; slowed down x{lam:.3f} for {what}"
+            plan.optimal = False
+            return plan
+    raise AcdcSolverError(failure)

@@ -60,6 +60,20 @@ def _dot(u, v):
     return np.sum(u * v, axis=-1)
 
 
+def _thrust_axis(model: QuadrotorModel, acc, jerk, snap):
+    """Collective acceleration c (thrust / mass) and the thrust axis z with
+    its first two time derivatives, from the position's acceleration, jerk
+    and snap.  Complex-step safe."""
+    f = acc + np.array([0.0, 0.0, model.gravity])
+    c = np.sqrt(_dot(f, f))
+    z = f / c[..., None]
+    c_d = _dot(z, jerk)
+    z_d = (jerk - c_d[..., None] * z) / c[..., None]
+    c_dd = _dot(z_d, jerk) + _dot(z, snap)
+    z_dd = (snap - c_dd[..., None] * z - 2.0 * c_d[..., None] * z_d) / c[..., None]
+    return c, z, z_d, z_dd
+
+
 def _cross(u, v):
     return np.stack(
         [
@@ -110,13 +124,7 @@ def flat_to_inputs(model: QuadrotorModel, acc, jerk, snap, yaw, yaw_rate, yaw_ac
     "body_rates" (..., 3), "angular_acc" (..., 3), "rotor_thrusts" (..., 4).
     Body rates follow the Drake/ROS body frame (x forward, z up).
     """
-    f = acc + np.array([0.0, 0.0, model.gravity])
-    c = np.sqrt(_dot(f, f))
-    z = f / c[..., None]
-    c_d = _dot(z, jerk)
-    z_d = (jerk - c_d[..., None] * z) / c[..., None]
-    c_dd = _dot(z_d, jerk) + _dot(z, snap)
-    z_dd = (snap - c_dd[..., None] * z - 2.0 * c_d[..., None] * z_d) / c[..., None]
+    c, z, z_d, z_dd = _thrust_axis(model, acc, jerk, snap)
 
     zero = np.zeros_like(yaw)
     cy, sy = np.cos(yaw), np.sin(yaw)
@@ -189,13 +197,7 @@ def transport_bounds(model: QuadrotorModel, acc, jerk, snap) -> dict:
     split.  These are sufficient conditions, singular only in free fall
     (zero thrust).  Complex-step safe.
     """
-    f = acc + np.array([0.0, 0.0, model.gravity])
-    c = np.sqrt(_dot(f, f))
-    z = f / c[..., None]
-    c_d = _dot(z, jerk)
-    z_d = (jerk - c_d[..., None] * z) / c[..., None]
-    c_dd = _dot(z_d, jerk) + _dot(z, snap)
-    z_dd = (snap - c_dd[..., None] * z - 2.0 * c_d[..., None] * z_d) / c[..., None]
+    c, z, z_d, z_dd = _thrust_axis(model, acc, jerk, snap)
     rate2 = _dot(z_d, z_d)
     z_dd_n = z_dd - _dot(z, z_dd)[..., None] * z
     ang2 = _dot(z_dd_n, z_dd_n)

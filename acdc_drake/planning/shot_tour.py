@@ -54,6 +54,8 @@ from acdc_drake.planning.legs import (
     dynamic_limits,
     graph_anchor_or_fail,
     leg_polyline,
+    slow_down,
+    stretched,
 )
 
 log = logging.getLogger(__name__)
@@ -306,17 +308,9 @@ def _rebuild(plan, traj, modes, yaw_knots, piece_pitch):
 def _slow_down(plan, modes, yaw_knots, piece_pitch, rate_hz):
     """Uniformly slower until the 1 kHz check with the real heading passes."""
     base = plan.position
-    lam = 1.0
-    for _ in range(40):
-        lam *= 1.03
-        traj = PiecewiseHermite(base.knots * (1.0 / lam) ** np.arange(4)[None, :, None], base.durations * lam)
-        _rebuild(plan, traj, modes, yaw_knots, piece_pitch)
-        if plan.samples(rate_hz)["violation_ratio"] == 0:
-            plan.status += f"; slowed down x{lam:.3f} for the heading"
-            plan.optimal = False
-            return plan
-    raise AcdcSolverError("the shot flight breaks a limit once its heading is added, even 3x slower: "
-                          "raise the limits or choose a calmer shot")
+    return slow_down(plan, lambda lam: _rebuild(plan, stretched(base, lam), modes, yaw_knots, piece_pitch), rate_hz,
+                     "the heading", "the shot flight breaks a limit once its heading is added, even 3x slower: "
+                     "raise the limits or choose a calmer shot")
 
 
 def _meet_duration(plan, pieces, target_s, modes, yaw_knots, piece_pitch, rate_hz):
@@ -334,13 +328,12 @@ def _meet_duration(plan, pieces, target_s, modes, yaw_knots, piece_pitch, rate_h
         return plan
     holds = [i for i, p in enumerate(pieces) if p.region is None and p.yaw[0] != "ramp"]
     traj = plan.position
-    durations = traj.durations.copy()
     if holds:
+        durations = traj.durations.copy()
         durations[holds] += extra / len(holds)
         new = PiecewiseHermite(traj.knots.copy(), durations)
     else:
-        lam = target_s / T
-        new = PiecewiseHermite(traj.knots * (1.0 / lam) ** np.arange(4)[None, :, None], durations * lam)
+        new = stretched(traj, target_s / T)
     _rebuild(plan, new, modes, yaw_knots, piece_pitch)
     if plan.samples(rate_hz)["violation_ratio"] > 0:
         raise AcdcSolverError(f"stretching the flight to {target_s:g} s broke a limit; this is a planner bug")

@@ -15,8 +15,7 @@ from acdc_drake.planning.astar import ObstacleSurface, segment_is_clear
 from acdc_drake.planning.config import PlannerConfig
 from acdc_drake.planning.corridor import build_corridor
 from acdc_drake.planning.legs import PlannedTrajectory, check_waypoints, describe_waypoint, dynamic_limits
-from acdc_drake.planning.legs import graph_anchor_or_fail, leg_polyline
-from acdc_drake.planning.polynomial import PiecewiseHermite
+from acdc_drake.planning.legs import graph_anchor_or_fail, leg_polyline, slow_down, stretched
 from acdc_drake.planning.sets import Ball, HPolytope
 from acdc_drake.planning.shot_tour import plan_shot_tour
 from acdc_drake.planning.time_optimal import TimeOptimalPlanner, TraversalProblem
@@ -163,16 +162,12 @@ def _solve_tour(waypoints, nudges, polyline, waypoint_vertex, boxes, model, limi
 
 def _slow_down_with_yaw(plan: PlannedTrajectory, yaws, rate_hz) -> PlannedTrajectory:
     base, base_times = plan.position, plan.pass_times
-    lam = 1.0
-    for _ in range(40):
-        lam *= 1.03
-        plan.position = PiecewiseHermite(base.knots * (1.0 / lam) ** np.arange(4)[None, :, None],
-                                         base.durations * lam)
+
+    def retime(lam: float) -> None:
+        plan.position = stretched(base, lam)
         plan.pass_times = base_times * lam
         plan.yaw = YawSpline(plan.pass_times, yaws)
-        if plan.samples(rate_hz)["violation_ratio"] == 0:
-            plan.status += f"; slowed down x{lam:.3f} for the yaw motion"
-            plan.optimal = False
-            return plan
-    raise AcdcSolverError("the trajectory breaks a limit once the yaw motion is added, even 3x slower: "
-                          "raise the limits or smooth the waypoint yaws")
+
+    return slow_down(plan, retime, rate_hz, "the yaw motion",
+                     "the trajectory breaks a limit once the yaw motion is added, even 3x slower: "
+                     "raise the limits or smooth the waypoint yaws")
