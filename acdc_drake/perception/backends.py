@@ -58,9 +58,9 @@ def _weights_digest(model) -> str:
     return h.hexdigest()[:16]
 
 
-class OpenClipEncoder:
-    """Any OpenCLIP model (`open_clip.create_model_and_transforms(name,
-    pretrained=tag)`)."""
+class _TorchDualEncoder:
+    """A torch model with an image and a text tower; a subclass says how
+    its image tower is called."""
 
     def __init__(self, model, tokenizer, image_size: int, mean, std, name: str, batch_size: int = 32):
         self._model = model.eval()
@@ -68,6 +68,32 @@ class OpenClipEncoder:
         self.image_size, self.mean, self.std = int(image_size), tuple(mean), tuple(std)
         self.name = name
         self.batch_size = batch_size
+
+    def identity(self) -> str:
+        return self._id
+
+    def _encode_images(self, x):
+        """Features of a normalised (N, 3, S, S) torch image batch."""
+        raise NotImplementedError
+
+    def embed_images(self, images) -> np.ndarray:
+        import torch
+
+        images = check_images(images)
+        out = []
+        with torch.inference_mode():
+            for s in range(0, len(images), self.batch_size):
+                x = torch.from_numpy(preprocess_square(images[s : s + self.batch_size], self.image_size, self.mean, self.std))
+                out.append(self._encode_images(x).float().numpy())
+        return normalize_rows(np.concatenate(out))
+
+
+class OpenClipEncoder(_TorchDualEncoder):
+    """Any OpenCLIP model (`open_clip.create_model_and_transforms(name,
+    pretrained=tag)`)."""
+
+    def __init__(self, model, tokenizer, image_size: int, mean, std, name: str, batch_size: int = 32):
+        super().__init__(model, tokenizer, image_size, mean, std, name, batch_size)
         self.dim = int(self._embed_text_tokens(self._tokenizer(["a"])).shape[1])
         self._id = f"open_clip:{name}:{_weights_digest(self._model)}:{self.image_size}"
 
@@ -98,40 +124,25 @@ class OpenClipEncoder:
         name = f"{config.open_clip_model}/{config.open_clip_pretrained}"
         return OpenClipEncoder(model, tokenizer, size, mean, std, name, config.batch_size)
 
-    def identity(self) -> str:
-        return self._id
-
     def _embed_text_tokens(self, tokens) -> np.ndarray:
         import torch
 
         with torch.inference_mode():
             return normalize_rows(self._model.encode_text(tokens).float().numpy())
 
-    def embed_images(self, images) -> np.ndarray:
-        import torch
-
-        images = check_images(images)
-        out = []
-        with torch.inference_mode():
-            for s in range(0, len(images), self.batch_size):
-                x = torch.from_numpy(preprocess_square(images[s : s + self.batch_size], self.image_size, self.mean, self.std))
-                out.append(self._model.encode_image(x).float().numpy())
-        return normalize_rows(np.concatenate(out))
+    def _encode_images(self, x):
+        return self._model.encode_image(x)
 
     def embed_texts(self, texts) -> np.ndarray:
         texts = check_texts(texts)
         return self._embed_text_tokens(self._tokenizer(texts))
 
 
-class HfClipEncoder:
+class HfClipEncoder(_TorchDualEncoder):
     """A Hugging Face `CLIPModel` or `SiglipModel` with its tokenizer."""
 
     def __init__(self, model, tokenizer, image_size: int, mean, std, name: str, batch_size: int = 32):
-        self._model = model.eval()
-        self._tokenizer = tokenizer
-        self.image_size, self.mean, self.std = int(image_size), tuple(mean), tuple(std)
-        self.name = name
-        self.batch_size = batch_size
+        super().__init__(model, tokenizer, image_size, mean, std, name, batch_size)
         # SigLIP was trained on texts padded to a fixed length.
         self._is_siglip = "siglip" in type(model).__name__.lower()
         self.dim = int(self.embed_texts(["a"]).shape[1])
@@ -163,25 +174,14 @@ class HfClipEncoder:
         size = model.config.vision_config.image_size
         return HfClipEncoder(model, tokenizer, size, mean, std, config.hf_model, config.batch_size)
 
-    def identity(self) -> str:
-        return self._id
-
     @staticmethod
     def _as_tensor(output):
         # transformers 5 returns model outputs whose pooler_output is the
         # projected embedding; older releases return the tensor itself.
         return output if hasattr(output, "shape") else output.pooler_output
 
-    def embed_images(self, images) -> np.ndarray:
-        import torch
-
-        images = check_images(images)
-        out = []
-        with torch.inference_mode():
-            for s in range(0, len(images), self.batch_size):
-                x = torch.from_numpy(preprocess_square(images[s : s + self.batch_size], self.image_size, self.mean, self.std))
-                out.append(self._as_tensor(self._model.get_image_features(pixel_values=x)).float().numpy())
-        return normalize_rows(np.concatenate(out))
+    def _encode_images(self, x):
+        return self._as_tensor(self._model.get_image_features(pixel_values=x))
 
     def embed_texts(self, texts) -> np.ndarray:
         import torch

@@ -340,9 +340,17 @@ def simulate_scan(
     if max_frames is not None:
         T_WC = T_WC[:max_frames]
     names, depth_paths = render_scan(scene, T_WC, out_dir, intrinsics, renderer)
+    return _simulated_sequence(scene, T_WC, Path(out_dir) / "image", names, depth_paths, intrinsics, scan_config,
+                               odometry_config)
+
+
+def _simulated_sequence(scene, T_WC, image_dir, names, depth_paths, intrinsics, scan_config, odometry_config,
+                        lidar=None) -> ScanSequence:
+    """The rendered frames of a simulated scan, ground-truth poses kept as
+    the reference and odometry simulated from them."""
     return ScanSequence(
         name=f"{scene.name}_scan",
-        image_dir=Path(out_dir) / "image",
+        image_dir=image_dir,
         image_names=names,
         K=intrinsics.K(),
         width=intrinsics.width,
@@ -353,6 +361,7 @@ def simulate_scan(
         reference_T_WC=T_WC,
         depth_paths=depth_paths,
         depth_scale=1000.0,
+        lidar=lidar,
     )
 
 
@@ -444,18 +453,6 @@ def load_or_simulate_scan(
                 frames=data["frames"], T_C_view=data["T_C_view"], K=data["K"], depth_dir=lidar_entry / "depth"
             )
     names = sorted(p.name for p in (entry / "image").iterdir())
-    return ScanSequence(
-        name=f"{scene.name}_scan",
-        image_dir=entry / "image",
-        image_names=names,
-        K=intrinsics.K(),
-        width=intrinsics.width,
-        height=intrinsics.height,
-        rate_hz=scan_config.rate_hz,
-        odometry=simulate_odometry(T_WC, scan_config.rate_hz, odometry_config),
-        T_W0=T_WC[0].copy(),
-        reference_T_WC=T_WC,
-        depth_paths=[entry / "depth" / n.replace(".jpg", ".png") for n in names],
-        depth_scale=1000.0,
-        lidar=lidar,
-    )
+    return _simulated_sequence(scene, T_WC, entry / "image", names,
+                               [entry / "depth" / n.replace(".jpg", ".png") for n in names], intrinsics, scan_config,
+                               odometry_config, lidar)

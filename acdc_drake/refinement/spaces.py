@@ -53,14 +53,19 @@ class EuclideanSpace:
         return 0.0
 
 
-class YawPoseSpace:
-    """(x, y, z, yaw): the paper's 4-DoF waypoint pose."""
+class _CameraPoseSpace:
+    """A camera pose row: the position (x, y, z), then its rotation."""
 
-    dim = 4
     trans_dims = 3
 
     def trans(self, X: np.ndarray) -> np.ndarray:
         return X[:, :3]
+
+
+class YawPoseSpace(_CameraPoseSpace):
+    """(x, y, z, yaw): the paper's 4-DoF waypoint pose."""
+
+    dim = 4
 
     def rot_sqdist(self, A: np.ndarray, B: np.ndarray) -> np.ndarray:
         # |(cos a, sin a) - (cos b, sin b)|^2 = 2 - 2 cos(a - b)
@@ -89,14 +94,10 @@ class YawPoseSpace:
         return np.array([x, y, z, yaw])
 
 
-class SixDofPoseSpace:
+class SixDofPoseSpace(_CameraPoseSpace):
     """(x, y, z, qw, qx, qy, qz): full camera pose (config flag `six_dof`)."""
 
     dim = 7
-    trans_dims = 3
-
-    def trans(self, X: np.ndarray) -> np.ndarray:
-        return X[:, :3]
 
     def rot_sqdist(self, A: np.ndarray, B: np.ndarray) -> np.ndarray:
         # |sqrt(2) (q q^T - p p^T)|_F^2 = 4 (1 - <q, p>^2) = 4 sin^2(theta/2)
