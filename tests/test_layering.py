@@ -11,7 +11,9 @@ REPO_ROOT = Path(__file__).resolve().parents[1]
 
 # Layers from the bottom up.  A unit may import itself and any unit of a lower
 # layer; a unit of the same layer (a sibling) or a higher one is forbidden.
-# A module belongs to the longest unit that prefixes its name.
+# A module belongs to the longest unit that prefixes its name; the package
+# itself is a unit of its __init__ alone, so a new top-level module must be
+# given a layer here.
 LAYERS: list[list[str]] = [
     ["acdc_drake.core"],
     ["acdc_drake.scene"],
@@ -26,7 +28,7 @@ LAYERS: list[list[str]] = [
     ["acdc_drake.cli", "acdc_drake.reconstruction.cli", "acdc_drake.perception.cli",
      "acdc_drake.refinement.cli", "acdc_drake.planning.cli", "acdc_drake.control.cli"],
     ["acdc_drake.__main__"],
-    # The package's __init__ (it imports nothing).
+    # The package's __init__.
     ["acdc_drake"],
 ]
 
@@ -65,7 +67,7 @@ def imports_of(name: str, path: Path, modules: dict[str, Path]) -> list[tuple[in
 
 
 def unit_of(module: str, units: list[str]) -> str | None:
-    matches = [u for u in units if module == u or module.startswith(u + ".")]
+    matches = [u for u in units if module == u or ("." in u and module.startswith(u + "."))]
     return max(matches, key=len) if matches else None
 
 
@@ -165,8 +167,10 @@ def test_checker_finds_backward_imports_sibling_imports_and_cycles(tmp_path):
     assert "import cycle among pkg.high.b, pkg.low.a" in problems
     assert not any("pkg/high/b.py" in p and "layer" in p for p in problems)
     assert not any("pkg/mid1/x.py:1" in p for p in problems)
+    assert "pkg/stray.py: module pkg.stray is in no declared layer" in problems
     # With no backward import, sibling import or cycle, nothing is reported.
     (pkg / "low/a.py").write_text("")
     (pkg / "low/d.py").write_text("")
     (pkg / "mid1/x.py").write_text("from pkg.low import a\n")
+    (pkg / "stray.py").unlink()
     assert layering_violations(pkg, layers) == []
