@@ -1,3 +1,4 @@
 """The lowest layer, imported by every stage and importing none: errors,
-outputs, progress lines, command-line argument checks, the chat endpoint, and
-the types that pass between stages (waypoints, shots, the vehicle)."""
+outputs, progress lines, command-line argument checks, paths, the chat
+endpoint, figure saving, and the types that pass between stages (the camera
+convention, waypoints, the vehicle)."""
