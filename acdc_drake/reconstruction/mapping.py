@@ -5,7 +5,8 @@ Traversability by voxel fusion: a voxel is *free* when some depth image saw
 through it (its centre projects onto a valid depth reading that lies more
 than `free_margin_m` behind it) and it is not a surface voxel.  A surface
 voxel holds at least `min_surface_hits` depth points (within
-`surface_hit_radius_voxels` of its centre), unless, near the path the
+`surface_hit_radius_voxels` of its centre, or within
+`surface_hit_tolerance_m` of its cube), unless, near the path the
 scanner walked, at least `free_to_hit_ratio` times as many views saw
 clearly through its centre (the surface `free_overrule_margin_m` or more
 behind it) as put a point in it: free observations overrule a few noisy
@@ -101,11 +102,7 @@ def fuse_depth_views(
         # Surface points -> hit counts, only within `hit_radius` voxels of
         # the centre of the voxel they fall in.
         pts = backproject(depth, K, T, config.pixel_stride, config.max_depth_m)
-        rel = (pts - origin) / res
-        vox = np.floor(rel).astype(int)
-        near_centre = np.linalg.norm(rel - vox - 0.5, axis=1) < hit_radius
-        ok = near_centre & np.all((vox >= 0) & (vox < np.array(shape)), axis=1)
-        flat = np.ravel_multi_index(tuple(vox[ok].T), shape)
+        flat = _hit_voxels(pts, origin, res, shape, hit_radius, config.surface_hit_tolerance_m)
         np.add.at(hits.reshape(-1), flat, 1)
         hit_views.reshape(-1)[np.unique(flat)] += 1
         # Free space: voxel centres in front of the measured surface.  Only
@@ -155,6 +152,33 @@ def fuse_depth_views(
     occupied[:, :, [0, -1]] = True
     distance = ndimage.distance_transform_edt(~occupied).astype(np.float32) * res
     return TraversabilityMap(origin=origin, resolution=float(res), occupied=occupied, distance_m=distance)
+
+
+def _hit_voxels(pts, origin, res, shape, hit_radius, tolerance_m) -> np.ndarray:
+    """Flat indices of the voxels each point counts as a hit for: the voxel
+    it falls in (when within `hit_radius` voxel edges of its centre) and,
+    with `tolerance_m` > 0, every neighbour whose cube grown by that much
+    holds it, so that a face on a voxel boundary marks both voxels, as the
+    reference rule does, whichever side the pose error puts its points."""
+    rel = (pts - origin) / res
+    vox = np.floor(rel).astype(int)
+    keep = np.linalg.norm(rel - vox - 0.5, axis=1) < hit_radius
+    cells = [vox[keep]]
+    if tolerance_m > 0:
+        t = tolerance_m / res
+        frac = rel - vox
+        # Per axis: -1 / +1 where the point lies within t of the lower /
+        # upper face, 0 elsewhere; every combination of those shifts.
+        step = np.where(frac < t, -1, np.where(frac > 1 - t, 1, 0))
+        for shift in np.ndindex(2, 2, 2):
+            if shift == (0, 0, 0):
+                continue
+            use = np.all((np.array(shift) == 0) | (step != 0), axis=1)
+            if np.any(use):
+                cells.append(vox[use] + step[use] * np.array(shift))
+    cells = np.concatenate(cells)
+    ok = np.all((cells >= 0) & (cells < np.array(shape)), axis=1)
+    return np.ravel_multi_index(tuple(cells[ok].T), shape)
 
 
 def _near_path_columns(path_points, origin, res, shape, radius) -> np.ndarray:

@@ -96,3 +96,22 @@ def test_frustum_culling_changes_nothing(setup):
     finally:
         mapping._frustum_block = original
     np.testing.assert_array_equal(culled.occupied, full.occupied)
+
+
+def test_points_near_a_voxel_face_hit_both_voxels():
+    """A surface point within the tolerance of a voxel face counts for the
+    voxel on each side (a wall face on a voxel boundary occupies both, as
+    the reference map's rule does); one well inside a voxel counts once."""
+    from acdc_drake.reconstruction.mapping import _hit_voxels
+
+    shape = (4, 4, 4)
+    origin = np.zeros(3)
+    on_face = np.array([[0.2004, 0.15, 0.15]])  # x just past the face between voxels 1 and 2
+    inside = np.array([[0.15, 0.15, 0.15]])
+    corner = np.array([[0.199, 0.201, 0.15]])  # near an edge: four voxels
+    cells = lambda p, tol: sorted(np.unravel_index(_hit_voxels(p, origin, 0.1, shape, 0.87, tol), shape)[0].tolist())
+    assert cells(on_face, 0.0) == [2]
+    assert cells(on_face, 0.015) == [1, 2]
+    assert cells(inside, 0.015) == [1]
+    assert len(_hit_voxels(corner, origin, 0.1, shape, 0.87, 0.015)) == 4
+    assert len(_hit_voxels(corner, origin, 0.1, shape, 0.87, 0.0)) == 1
