@@ -30,6 +30,7 @@ from pydrake.systems.framework import DiagramBuilder, LeafSystem, ValueProducer
 from pydrake.systems.primitives import LogVectorOutput
 
 from acdc_drake.core.errors import AcdcInputError, AcdcSolverError
+from acdc_drake.core.progress import CountedProgress
 
 
 def _log(message: str) -> None:
@@ -444,12 +445,13 @@ def run_mission(scenario, setup, out_dir: Path, meshcat=None) -> MissionResult:
              f"filming at {execution.footage_fps:g} fps")
         t1 = time.time()
         simulator.Initialize()
+        progress = CountedProgress("acdc", "flight", int(np.ceil(duration)), unit="s simulated")
         t = 0.0
         while t < duration:
             t = min(duration, t + 2.0)
             simulator.AdvanceTo(t)
-            print(f"\r[acdc] flight {t:5.1f} / {duration:.1f} s", end="", file=sys.stderr, flush=True)
-        print(file=sys.stderr)
+            progress.update(int(np.ceil(t)))
+        progress.close()
         timings["flight_and_footage"] = time.time() - t1
     finally:
         writer.close()
