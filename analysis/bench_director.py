@@ -402,6 +402,9 @@ def main() -> None:
                     help="also score the description on held-out seeds from every N-th frame of their scan "
                          "trajectory, rendered here, with true poses and the ground-truth map (no SfM)")
     args = ap.parse_args()
+    from provenance import finish, start
+
+    prov = start()
 
     from acdc_drake.director.environment import describe_scan, ground_truth_environment
     from acdc_drake.director.grounding import default_meaning_model
@@ -479,6 +482,7 @@ def main() -> None:
         report["description_held_out_quick"] = quick_descriptions(
             scenes, [int(s) for s in args.description_seeds.split(",") if s], args.quick_description_stride, encoder)
     report["rows"] = all_rows
+    report["provenance"] = finish(prov)
     Path(args.out).write_text(json.dumps(report, indent=1, default=str))
     brief = {k: report[k] for k in ("real_scan", "quick_scan", "real_or_quick_scan", "ground_truth") if k in report}
     brief["description_held_out"] = report.get("description_held_out")
