@@ -280,11 +280,14 @@ class MapConfig:
     # width through `free_to_hit_ratio` below instead.
     surface_hit_radius_voxels: float = 0.87
     # A depth point also counts for a neighbouring voxel when it lies within
-    # this distance (m) of that voxel's cube.  A face on or near a voxel
-    # boundary then occupies the voxels on both sides, as the reference
-    # rule does, whichever way the fused poses' error (about as large as
-    # this) moves its points; much more narrows doorways by a voxel.  0
-    # counts the voxel a point falls in only.
+    # this distance (m) of that voxel's cube, except within
+    # `free_overrule_path_radius_m` of the scanner's path.  A face on or
+    # near a voxel boundary then occupies the voxels on both sides, as the
+    # reference rule does, whichever way the fused poses' error (about as
+    # large as this) moves its points.  Near the path, where doorways are,
+    # the extra hits would outnumber the free views through a doorway's
+    # edge voxels and narrow a 1 m door by a voxel a side.  0 counts the
+    # voxel a point falls in only.
     surface_hit_tolerance_m: float = 0.015
     # A voxel is occupied when it holds at least this many such points.
     min_surface_hits: int = 2

@@ -97,12 +97,20 @@ def fuse_depth_views(
     # ray that grazes a surface voxel's centre rarely goes on that far.
     clear_count = np.zeros(shape, dtype=np.int32)
     hit_radius = config.surface_hit_radius_voxels
+    # Where free observations may overrule hits (near the scanner's path,
+    # where doorways are passed through) a point counts for its own voxel
+    # only: its neighbours' extra hits would outnumber the views through a
+    # doorway's edge voxels and narrow it by a voxel a side.
+    near_path = None
+    if config.free_to_hit_ratio > 0 and config.free_overrule_path_radius_m > 0:
+        near_path = _near_path_columns(path_points, origin, res, shape, config.free_overrule_path_radius_m)
+    tolerance_where = None if near_path is None else ~near_path
     for depth, K, T in views:
         H, W = depth.shape
         # Surface points -> hit counts, only within `hit_radius` voxels of
         # the centre of the voxel they fall in.
         pts = backproject(depth, K, T, config.pixel_stride, config.max_depth_m)
-        flat = _hit_voxels(pts, origin, res, shape, hit_radius, config.surface_hit_tolerance_m)
+        flat = _hit_voxels(pts, origin, res, shape, hit_radius, config.surface_hit_tolerance_m, tolerance_where)
         np.add.at(hits.reshape(-1), flat, 1)
         hit_views.reshape(-1)[np.unique(flat)] += 1
         # Free space: voxel centres in front of the measured surface.  Only
@@ -133,8 +141,8 @@ def fuse_depth_views(
         # Free observations overrule a few noisy hits, near the path the
         # scanner walked (where doorways are passed through).
         overruled = clear_count >= config.free_to_hit_ratio * hit_views
-        if config.free_overrule_path_radius_m > 0:
-            overruled &= _near_path_columns(path_points, origin, res, shape, config.free_overrule_path_radius_m)
+        if near_path is not None:
+            overruled &= near_path
         surface &= ~overruled
     free = (free_count >= config.min_free_observations) & ~surface
     # The space the scanner itself moved through is free.
@@ -154,11 +162,12 @@ def fuse_depth_views(
     return TraversabilityMap(origin=origin, resolution=float(res), occupied=occupied, distance_m=distance)
 
 
-def _hit_voxels(pts, origin, res, shape, hit_radius, tolerance_m) -> np.ndarray:
+def _hit_voxels(pts, origin, res, shape, hit_radius, tolerance_m, tolerance_where=None) -> np.ndarray:
     """Flat indices of the voxels each point counts as a hit for: the voxel
     it falls in (when within `hit_radius` voxel edges of its centre) and,
     with `tolerance_m` > 0, every neighbour whose cube grown by that much
-    holds it, so that a face on a voxel boundary marks both voxels, as the
+    holds it (only where the bool grid `tolerance_where` is True, if
+    given), so that a face on a voxel boundary marks both voxels, as the
     reference rule does, whichever side the pose error puts its points."""
     rel = (pts - origin) / res
     vox = np.floor(rel).astype(int)
@@ -176,8 +185,13 @@ def _hit_voxels(pts, origin, res, shape, hit_radius, tolerance_m) -> np.ndarray:
             use = np.all((np.array(shift) == 0) | (step != 0), axis=1)
             if np.any(use):
                 cells.append(vox[use] + step[use] * np.array(shift))
+    own = len(cells[0])
     cells = np.concatenate(cells)
     ok = np.all((cells >= 0) & (cells < np.array(shape)), axis=1)
+    if tolerance_where is not None:
+        extra = ok.copy()
+        extra[:own] = False
+        ok[extra] = tolerance_where[tuple(cells[extra].T)]
     return np.ravel_multi_index(tuple(cells[ok].T), shape)
 
 
