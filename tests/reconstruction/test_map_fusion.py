@@ -115,3 +115,8 @@ def test_points_near_a_voxel_face_hit_both_voxels():
     assert cells(inside, 0.015) == [1]
     assert len(_hit_voxels(corner, origin, 0.1, shape, 0.87, 0.015)) == 4
     assert len(_hit_voxels(corner, origin, 0.1, shape, 0.87, 0.0)) == 1
+    # Where the tolerance is switched off (near the scanner's path), the
+    # point counts for its own voxel alone.
+    off = np.ones(shape, dtype=bool)
+    off[1] = False
+    assert sorted(np.unravel_index(_hit_voxels(on_face, origin, 0.1, shape, 0.87, 0.015, off), shape)[0].tolist()) == [2]
