@@ -395,6 +395,8 @@ def main() -> None:
     ap.add_argument("--seed", type=int, default=0, help="scene seed of the suite's runs")
     ap.add_argument("--description-seeds", default="1000", help="held-out seeds for the description scores")
     ap.add_argument("--cached-only", action="store_true", help="skip scenes whose scan is not cached")
+    ap.add_argument("--description-only", action="store_true",
+                    help="only score the environment description on the held-out seeds (no prompt suite)")
     ap.add_argument("--quick-scan-stride", type=int, default=0,
                     help="run the suite of a scene whose scan is not cached on every N-th pose of its scan "
                          "trajectory, rendered here, with true poses and the ground-truth map")
@@ -422,7 +424,7 @@ def main() -> None:
     report = {"suite": os.path.relpath(args.suite, REPO), "seed": args.seed, "scenes": {}, "load": os.getloadavg(),
               "threads": 1, "knowledge_warmup_s": round(warmup_s, 2)}
     all_rows = {"real_scan": [], "ground_truth": []}
-    for kind in scenes:
+    for kind in ([] if args.description_only else scenes):
         prompts = [p for p in suite if p["scene"] == kind]
         scene, result = load_scan(kind, args.seed, args.cached_only)
         if result is None and args.quick_scan_stride > 0:

@@ -100,7 +100,7 @@ def poses_cache_key(sequence: ScanSequence, config: ReconstructionConfig) -> str
 
 # Bump when the map fusion (mapping.py) makes different maps from the same
 # settings (part of the map cache key).
-MAP_FUSION_VERSION = "3"
+MAP_FUSION_VERSION = "4"
 
 
 def cache_key(sequence: ScanSequence, config: ReconstructionConfig, grid: GridSpec | None, build_mesh: bool) -> str:
