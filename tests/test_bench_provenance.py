@@ -13,9 +13,9 @@ sys.path.insert(0, str(REPO / "analysis"))
 
 import provenance  # noqa: E402
 
-# Benches that still write their own provenance fields instead of
+# A bench that still writes its own provenance fields instead of
 # analysis/provenance.py's record.
-OWN_FIELDS = {"bench_director.py", "bench_montecarlo.py"}
+OWN_FIELDS = {"bench_montecarlo.py"}
 
 
 def test_record_names_commit_date_load_and_command():
