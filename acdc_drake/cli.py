@@ -217,10 +217,9 @@ def main(argv: list[str] | None = None) -> int:
 def _main(args, debug: bool) -> int:
     try:
         from acdc_drake.core.outputs import sweep_stale_cache_entries
+        from acdc_drake.core.paths import cache_dir
 
-        # scene.traversability.cache_dir(), without importing scipy for it.
-        cache = os.environ.get("ACDC_CACHE_DIR") or str(Path(__file__).resolve().parents[1] / ".cache")
-        sweep_stale_cache_entries(Path(cache))
+        sweep_stale_cache_entries(cache_dir())
         return int(args.handler(args) or 0)
     except AcdcInputError as e:
         if debug:

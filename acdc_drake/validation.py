@@ -19,6 +19,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from acdc_drake.core.errors import AcdcInputError, is_secret_field, quote
+from acdc_drake.core.paths import REPO_ROOT
 
 # The embedded scenes' narrowest doors are 1.0 m wide (scene/generator.py),
 # so a path through every room keeps at most 0.5 m from both jambs.
@@ -511,7 +512,7 @@ def validate_scenario_values(scenario) -> None:
 
         heads = Path(scenario.perception.lit_heads_dir)
         if not heads.is_absolute():
-            heads = Path(__file__).resolve().parents[1] / heads
+            heads = REPO_ROOT / heads
         if not heads.is_dir():
             _fail("perception.lit_heads_dir", scenario.perception.lit_heads_dir,
                   f"is not a folder ({heads}); point it at the trained LiT heads, e.g. models/encoder")

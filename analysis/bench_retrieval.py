@@ -68,7 +68,7 @@ def load_or_render_scan(scene, tmap, n_frames: int, seed: int):
 
     from acdc_drake.perception.views import ViewPose, render_scan
     from acdc_drake.scene.renderer import RENDER_APPEARANCE_VERSION
-    from acdc_drake.scene.traversability import cache_dir
+    from acdc_drake.core.paths import cache_dir
 
     # A renderer whose images change re-renders, as the reconstruction's scan cache does.
     settings = (scene.content_hash(), n_frames, seed, 640, 480, 1, RENDER_APPEARANCE_VERSION)

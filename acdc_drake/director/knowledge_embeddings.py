@@ -17,7 +17,9 @@ from typing import Callable, Sequence
 
 import numpy as np
 
-SHIPPED = Path(__file__).resolve().parents[2] / "models" / "director" / "knowledge_embeddings.npz"
+from acdc_drake.core.paths import REPO_ROOT
+
+SHIPPED = REPO_ROOT / "models" / "director" / "knowledge_embeddings.npz"
 
 
 def texts_digest(texts: Sequence[str]) -> str:

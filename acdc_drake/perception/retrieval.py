@@ -21,7 +21,7 @@ import numpy as np
 from acdc_drake.core.errors import AcdcInputError
 from acdc_drake.core.progress import heartbeat
 from acdc_drake.perception.encoder import ImageTextEncoder, check_images, check_texts
-from acdc_drake.scene.traversability import cache_dir
+from acdc_drake.core.paths import cache_dir
 
 
 @dataclass

@@ -43,7 +43,7 @@ from acdc_drake.perception.lit import (
     save_heads,
     write_json,
 )
-from acdc_drake.scene.traversability import cache_dir
+from acdc_drake.core.paths import cache_dir
 
 # Probability of sampling each kind of caption for an image in a batch.
 KIND_WEIGHTS = {"room": 0.35, "object": 0.35, "attribute": 0.2, "pair": 0.1}

@@ -16,7 +16,7 @@ import uuid
 from contextlib import contextmanager
 from pathlib import Path
 
-from acdc_drake.scene.traversability import cache_dir
+from acdc_drake.core.paths import cache_dir
 
 
 def reconstruction_cache_root() -> Path:

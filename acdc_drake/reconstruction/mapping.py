@@ -5,8 +5,8 @@ Traversability by voxel fusion: a voxel is *free* when some depth image saw
 through it (its centre projects onto a valid depth reading that lies more
 than `free_margin_m` behind it) and it is not a surface voxel.  A surface
 voxel holds at least `min_surface_hits` depth points (within
-`surface_hit_radius_voxels` of its centre, or within
-`surface_hit_tolerance_m` of its cube), unless, near the path the
+`surface_hit_radius_voxels` of its centre, or, away from the scanner's
+path, within `surface_hit_tolerance_m` of its cube), unless, near the path the
 scanner walked, at least `free_to_hit_ratio` times as many views saw
 clearly through its centre (the surface `free_overrule_margin_m` or more
 behind it) as put a point in it: free observations overrule a few noisy
@@ -102,13 +102,12 @@ def fuse_depth_views(
     # only: its neighbours' extra hits would outnumber the views through a
     # doorway's edge voxels and narrow it by a voxel a side.
     near_path = None
-    if config.free_to_hit_ratio > 0 and config.free_overrule_path_radius_m > 0:
+    if config.free_overrule_path_radius_m > 0:
         near_path = _near_path_columns(path_points, origin, res, shape, config.free_overrule_path_radius_m)
     tolerance_where = None if near_path is None else ~near_path
     for depth, K, T in views:
         H, W = depth.shape
-        # Surface points -> hit counts, only within `hit_radius` voxels of
-        # the centre of the voxel they fall in.
+        # Surface points -> hit counts (see _hit_voxels).
         pts = backproject(depth, K, T, config.pixel_stride, config.max_depth_m)
         flat = _hit_voxels(pts, origin, res, shape, hit_radius, config.surface_hit_tolerance_m, tolerance_where)
         np.add.at(hits.reshape(-1), flat, 1)

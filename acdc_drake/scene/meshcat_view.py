@@ -17,7 +17,8 @@ from pydrake.perception import BaseField, Fields, PointCloud
 from acdc_drake.core.camera import CameraIntrinsics
 from acdc_drake.scene.meshing import TriMesh, primitive_mesh, write_obj
 from acdc_drake.scene.model import SceneModel
-from acdc_drake.scene.traversability import TraversabilityMap, cache_dir
+from acdc_drake.core.paths import cache_dir
+from acdc_drake.scene.traversability import TraversabilityMap
 
 CEILING_CLASSES = {"ceiling", "ceiling_light"}
 

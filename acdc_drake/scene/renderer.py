@@ -56,7 +56,7 @@ from acdc_drake.scene.render_layout import (
     object_meshes,
     room_face_order,
 )
-from acdc_drake.scene.traversability import cache_dir
+from acdc_drake.core.paths import cache_dir
 from acdc_drake.scene.uv_tiles import wrap_uvs_into_tiles
 
 # Bump whenever rendered colour images change: other stages cache renders on

@@ -358,7 +358,7 @@ def texture_image(texture_name: str) -> np.ndarray:
 
 def texture_path(texture_name: str) -> Path:
     """The cached PNG of `texture_name`, generated on first use."""
-    from acdc_drake.scene.traversability import cache_dir
+    from acdc_drake.core.paths import cache_dir
 
     if texture_name not in _GENERATORS:
         raise AcdcInputError(f"unknown texture {texture_name!r}: choose one of {', '.join(TEXTURE_NAMES)}")

@@ -16,6 +16,7 @@ from pathlib import Path
 import numpy as np
 from scipy import ndimage
 
+from acdc_drake.core.paths import cache_dir
 from acdc_drake.scene.model import SceneModel
 
 
@@ -162,14 +163,6 @@ def interior_mask(scene: SceneModel, origin: np.ndarray, shape, resolution: floa
     underside = np.where(has_ceiling, np.argmax(ceilings, axis=2), -1)
     return ((k > top_of_floor[..., None]) & (k < underside[..., None])
             & (has_floor & has_ceiling)[..., None])
-
-
-def cache_dir() -> Path:
-    """Where derived data is cached (override with ACDC_CACHE_DIR)."""
-    root = os.environ.get("ACDC_CACHE_DIR")
-    if root:
-        return Path(root)
-    return Path(__file__).resolve().parents[2] / ".cache"
 
 
 def load_or_compute_traversability(scene: SceneModel, resolution: float = 0.1) -> TraversabilityMap:
