@@ -53,6 +53,11 @@ CONTEXT_OBJECT_MIN = 0.30
 # Requests that are not about a video ("tell me a joke", "play some music")
 # stay below both.
 STYLE_FLOOR, STYLE_FLOOR_WITH_VIDEO_WORD = 0.36, 0.27
+# A mood of the whole building ("a cosy video of the home") is shown in at
+# least this many rooms, and in every room it fits within the margin of the
+# best: one room and a close-up of its window is not a video of a house.
+BUILDING_MOOD_MIN_ROOMS = 3
+BUILDING_MOOD_MARGIN = 0.10
 # Total video lengths (s) that set the pace when no pace word does.
 QUICK_BELOW_S, SLOW_ABOVE_S = 45.0, 90.0
 # Style words the encoder's captions use; passed through to descriptions.
@@ -369,6 +374,8 @@ class Grounder:
                     picks += [_Pick(Subject(name), None, len(mentions)) for name in rooms if name not in excluded_rooms]
         elif not picks and not tour and content_clauses:
             rooms, _ = self._by_meaning(content_clauses, roles_only=parsed.weak_tour, sentence=parsed.text)
+            if parsed.building and not parsed.weak_tour:
+                rooms = self._building_mood(content_clauses, parsed, rooms)
             if rooms:
                 meaning_used = True
                 for name in rooms:
@@ -462,6 +469,46 @@ class Grounder:
         rooms = [r.name for k in chosen
                  for r in (self._guest_room(self.kinds[k]) if self.role_instance else self.kinds[k])]
         return rooms, best
+
+    def _building_mood(self, texts: list[str], parsed: ParsedPrompt, rooms: list[str]) -> list[str]:
+        """The rooms that show a mood of the whole building ("how spacious
+        this house feels", "a cosy video of the home"); `rooms` are those
+        `_by_meaning` chose.  A role or activity ("where you'd cook in this
+        house") keeps them.  A mood of the building is more than its one
+        best room: the rooms it fits within a wider margin, at least
+        BUILDING_MOOD_MIN_ROOMS of them; a feeling of size is shown by the
+        larger half of the rooms, by the area the map measures."""
+        kinds = list(self.kinds)
+        whole = " ".join(texts)
+        queries = texts + ([whole] if len(texts) > 1 else []) + [parsed.text]
+        roles = self.meaning.room_scores(queries, kinds, ("activity", "people", "object"), top=MEANING_TOP)
+        if rooms and float(roles.max()) >= ROLE_FLOOR:
+            return rooms
+        candidates = [r for r in self.env.rooms if r.area_m2 > 0]
+        if self._asks_for_size(parsed) and len(candidates) >= 2:
+            by_area = sorted(candidates, key=lambda r: -r.area_m2)
+            keep = max(BUILDING_MOOD_MIN_ROOMS, (len(by_area) + 1) // 2)
+            return [r.name for r in by_area[:keep]]
+        if not rooms:
+            return []  # nothing fits: a tour of every room
+        scores = self.meaning.room_scores(queries, kinds, top=MEANING_TOP).max(axis=0)
+        ranked = [kinds[k] for k in np.argsort(-scores)]
+        best = float(scores.max())
+        chosen = [k for n, k in enumerate(ranked)
+                  if n < BUILDING_MOOD_MIN_ROOMS or scores[kinds.index(k)] >= best - BUILDING_MOOD_MARGIN]
+        out = []
+        for kind in chosen:
+            for r in self.kinds[kind]:
+                if r.name not in out and len(out) < max(BUILDING_MOOD_MIN_ROOMS, len(rooms)):
+                    out.append(r.name)
+        return out or rooms
+
+    @staticmethod
+    def _asks_for_size(parsed: ParsedPrompt) -> bool:
+        """The prompt says how large the place should feel."""
+        from acdc_drake.director.knowledge import SIZE_WORDS
+
+        return re.search(rf"(?<![a-z])(?:{SIZE_WORDS})(?![a-z])", parsed.text) is not None
 
     def _unused_words(self, parsed: ParsedPrompt, meaning_used: bool) -> list[str]:
         out = []

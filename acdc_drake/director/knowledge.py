@@ -363,6 +363,17 @@ STYLE_SENTENCES: tuple[str, ...] = (
     "an atmosphere or vibe",
 )
 
+# Words that say how large a place feels ("how spacious it feels", "the
+# sense of space", "open and airy"): such a mood is shown by the biggest
+# rooms, whose size the map measures.  A lexicon, as the style words are:
+# the sentence encoder rates "the rooms of a house" as close to "spacious
+# rooms" as "big" is.  "Open on" orders a shot, "a wide view" frames one.
+SIZE_WORDS = (r"spacious(?:ness)?|roomy|roominess|open[- ]plan|open(?! (?:on|with))|airy|big(?:ger|gest)?|"
+              r"large(?:r|st)?|huge|vast|expansive|expanse|sprawling|generous|wide(?! (?:shot|view|angle))|lofty|"
+              r"high ceilings?|grand|size|sized|proportions|"
+              r"square (?:feet|footage|metres|meters)|room to breathe|how much room|"
+              r"(?:sense|lots|plenty|amount|feeling) of (?:space|room)")
+
 # Groups of rooms people name by role ("the back of house").
 ROOM_GROUPS: dict[str, tuple[str, ...]] = {
     "back of house": ("commercial kitchen", "storage room"),

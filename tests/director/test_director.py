@@ -449,3 +449,38 @@ def test_a_name_ending_in_s_is_not_a_plural():
 def test_a_second_room_the_building_lacks_is_said():
     shots, sl = _shots("show the second bedroom")
     assert shots[0][0] == "bedroom" and any("not a second one" in w for w in sl.warnings)
+
+
+def _sized_house() -> EnvironmentDescription:
+    """Entrance 8 m2, living room 40, kitchen 25, bedroom 18, bedroom 14,
+    bathroom 6, study 9."""
+    from acdc_drake.director.environment import _finish
+
+    spec = [("entrance", ["console table"], 8.0), ("living room", ["sofa", "window"], 40.0),
+            ("kitchen", ["stove"], 25.0), ("bedroom", ["bed"], 18.0), ("bedroom", ["bed"], 14.0),
+            ("bathroom", ["bathtub"], 6.0), ("study", ["desk"], 9.0)]
+    rooms = [SeenRoom("", kind, list(range(10 * k, 10 * k + 10)), objs, area, np.array([3.0 * k, 0.0, 1.4]),
+                      {o: 0.5 for o in objs}) for k, (kind, objs, area) in enumerate(spec)]
+    positions = np.array([[3.0 * (i // 10), 0.0, 1.4] for i in range(70)])
+    return _finish(rooms, 70, positions, None)
+
+
+def test_a_feeling_of_space_films_the_larger_rooms():
+    env = _sized_house()
+    for prompt in ("Shoot a video that shows how spacious this house feels",
+                   "show off how big and open the place is", "the sense of space in this flat"):
+        shots, _ = _shots(prompt, env)
+        rooms = {s[0] for s in shots}
+        assert rooms == {"living room", "kitchen", "bedroom", "bedroom 2"}, (prompt, shots)
+        assert all(s[2] == "establishing" for s in shots)
+
+
+def test_a_mood_of_the_whole_house_is_more_than_one_room():
+    env = _sized_house()
+    shots, _ = _shots("a cosy video of the home", env)
+    rooms = [s[0] for s in shots]
+    assert len(set(rooms)) >= 3 and "living room" in rooms and not any(s[1] for s in shots)
+    assert "bathroom" not in rooms
+    # A role or activity in the building keeps its rooms.
+    shots, _ = _shots("where would you cook in this house", env)
+    assert {s[0] for s in shots} == {"kitchen"}
