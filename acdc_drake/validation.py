@@ -174,7 +174,7 @@ RULES: dict[str, object] = {
     # perception
     "perception.encoder": Choice(("lit", "open_clip", "hf")),
     "perception.top_k": between(1, 50),
-    "perception.lit_tower_dtype": Choice(("bfloat16", "float32")),
+    "perception.lit_tower_dtype": Choice(("auto", "bfloat16", "float32")),
     "perception.batch_size": between(1, 4096),
     "perception.num_threads": between(0, 256, why="0 leaves torch's default"),
     # director

@@ -136,7 +136,8 @@ def register(subparsers) -> None:
     p.add_argument("--out_dir", default=str(REPO_ROOT / "models" / "encoder"), help="where heads, config and metrics go")
     p.add_argument("--config", default=None, help="YAML file of EncoderTrainingConfig fields")
     p.add_argument("--config_text", default=None, help="YAML overrides, e.g. '{epochs: 10}'")
-    p.add_argument("--tower_dtype", default="bfloat16", choices=["bfloat16", "float32"])
+    p.add_argument("--tower_dtype", default="bfloat16", choices=["auto", "bfloat16", "float32"],
+                   help="precision the heads are trained on (the committed heads: bfloat16)")
     p.add_argument("--threads", type=int, default=2, help="torch CPU threads")
     p.set_defaults(handler=_cmd_train_encoder)
 

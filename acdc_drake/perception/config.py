@@ -15,10 +15,12 @@ class PerceptionConfig:
     # Directory with the trained LiT heads (`lit_heads.pt`); relative paths
     # are taken from the repository root.
     lit_heads_dir: str = "models/encoder"
-    # Precision of the frozen image tower: "bfloat16" (fast on CPUs with
-    # AMX/AVX512-BF16; the committed heads were trained on its features) or
-    # "float32".
-    lit_tower_dtype: str = "bfloat16"
+    # Precision of the frozen image tower: "bfloat16" (the committed heads
+    # were trained on its features; fast only on CPUs with AMX/AVX512-BF16,
+    # elsewhere torch emulates it several times slower), "float32", or
+    # "auto": bfloat16 where the CPU has it natively, else float32 (features
+    # within a cosine of 0.99 of bfloat16's).
+    lit_tower_dtype: str = "auto"
     # Images per forward pass of the image tower.
     batch_size: int = 32
     # Torch CPU threads for the encoders; 0 leaves torch's default.

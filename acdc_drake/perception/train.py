@@ -40,6 +40,7 @@ from acdc_drake.perception.lit import (
     MiniLmTower,
     load_heads,
     make_heads,
+    resolve_tower_dtype,
     save_heads,
     write_json,
 )
@@ -257,6 +258,7 @@ def train_heads(cfg: EncoderTrainingConfig, out_dir: Path, tower_dtype: str = "b
     import torch
 
     validate_training_config(cfg)
+    tower_dtype = resolve_tower_dtype(tower_dtype)
     if num_threads > 0:
         torch.set_num_threads(num_threads)
     t_start = time.time()

@@ -94,3 +94,15 @@ def test_committed_heads_load():
     t = enc.embed_texts(["the kitchen", "a sofa"])
     assert t.shape == (2, enc.dim)
     np.testing.assert_allclose(np.linalg.norm(t, axis=1), 1.0, atol=1e-5)
+
+
+def test_auto_precision_is_bfloat16_only_where_the_cpu_has_it(monkeypatch, random_heads_dir):
+    from acdc_drake.perception import lit
+
+    monkeypatch.setattr(lit, "native_bfloat16", lambda: False)
+    assert lit.resolve_tower_dtype("auto") == "float32"
+    assert lit.LitEncoder(random_heads_dir / lit.HEADS_FILE, "auto").identity().endswith(":float32")
+    monkeypatch.setattr(lit, "native_bfloat16", lambda: True)
+    assert lit.resolve_tower_dtype("auto") == "bfloat16"
+    assert lit.LitEncoder(random_heads_dir / lit.HEADS_FILE, "auto").identity().endswith(":bfloat16")
+    assert lit.resolve_tower_dtype("float32") == "float32"
