@@ -24,7 +24,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from acdc_drake.director.knowledge import OBJECTS, ROOMS, Lexicon, usually_in
+from acdc_drake.director.knowledge import OBJECTS, ROOMS, Lexicon, kind_in_setting, usually_in
 
 
 @dataclass
@@ -313,6 +313,11 @@ def describe_scan(
         centre = np.array([centre_xy[0], centre_xy[1], float(np.median(positions[frames, 2]))])
         variants = {"master": float(master[frames].mean())} if kind == "bedroom" else {}
         rooms.append(SeenRoom("", kind, frames.tolist(), objs, area, centre, {o: scores[o] for o in objs}, variants))
+    # A room read as a kind of the other setting (a "dining room" among a
+    # bar and a commercial kitchen) takes that setting's kind.
+    read = [r.kind for r in rooms]
+    for k, r in enumerate(rooms):
+        r.kind = kind_in_setting(r.kind, read[:k] + read[k + 1:])
     env = _finish(rooms, len(positions), positions, FlightMap(tmap))
     name_of = {}
     for r in env.rooms:

@@ -388,6 +388,30 @@ ROOM_GROUPS: dict[str, tuple[str, ...]] = {
 }
 
 
+# Where a kind of room belongs: a home's or a business's.  A restaurant's
+# eating room is its dining hall and a house's its dining room, whatever a
+# single view of the tables suggests; the rest of the building says which.
+# Kinds not listed (entrance, bathroom, hallway, storage) belong to both.
+ROOM_SETTINGS: dict[str, str] = {
+    "living room": "home", "open living area": "home", "dining room": "home", "kitchen": "home",
+    "breakfast nook": "home", "bedroom": "home", "study": "home",
+    "dining hall": "business", "commercial kitchen": "business", "bar": "business",
+}
+
+
+def kind_in_setting(kind: str, other_kinds: list[str]) -> str:
+    """`kind`, or its stand-in of the other setting when most of the other
+    rooms (`other_kinds`) that belong to one setting belong to that one."""
+    own = ROOM_SETTINGS.get(kind)
+    if own is None:
+        return kind
+    votes = [ROOM_SETTINGS[k] for k in other_kinds if k in ROOM_SETTINGS]
+    other = "business" if own == "home" else "home"
+    if votes.count(other) <= votes.count(own):
+        return kind
+    return next((a for a in room_kind(kind).stand_ins if ROOM_SETTINGS.get(a) == other), kind)
+
+
 def room_kind(name: str) -> RoomKind:
     for r in ROOMS:
         if r.name == name:

@@ -484,3 +484,17 @@ def test_a_mood_of_the_whole_house_is_more_than_one_room():
     # A role or activity in the building keeps its rooms.
     shots, _ = _shots("where would you cook in this house", env)
     assert {s[0] for s in shots} == {"kitchen"}
+
+
+def test_a_room_takes_the_kind_its_building_has():
+    from acdc_drake.director.knowledge import kind_in_setting
+
+    restaurant = ["entrance", "bar", "commercial kitchen", "storage room", "bathroom"]
+    assert kind_in_setting("dining room", restaurant) == "dining hall"
+    house = ["entrance", "living room", "bedroom", "kitchen", "bathroom"]
+    assert kind_in_setting("dining hall", house) == "dining room"
+    assert kind_in_setting("dining room", house) == "dining room"
+    # A tie, or rooms of neither setting, keep what the views read.
+    assert kind_in_setting("commercial kitchen", ["bar", "dining room"]) == "commercial kitchen"
+    assert kind_in_setting("dining room", ["entrance", "bathroom"]) == "dining room"
+    assert kind_in_setting("bathroom", restaurant) == "bathroom"
