@@ -121,6 +121,10 @@ def _cmd_run(args) -> int:
     print(f"outputs in {outputs.output_dir.resolve()}:")
     for name, path in outputs.files.items():
         print(f"  {name}: {path}")
+    if outputs.timings_s:
+        print("time by stage:")
+        for stage, seconds in outputs.timings_s.items():
+            print(f"  {stage.replace('_', ' '):<22}{seconds:8.1f} s")
     return 0
 
 

@@ -428,6 +428,7 @@ def run_mission(scenario, setup, out_dir: Path, meshcat=None) -> MissionResult:
             t1 = time.time()
             port.Eval(port.get_system().GetMyContextFromRoot(context))
             timings[stage] = time.time() - t1
+            _log(f"{stage}: done in {timings[stage]:.1f} s")
         plan = h.planner.GetOutputPort("plan").Eval(h.planner.GetMyContextFromRoot(context))
         waypoints = h.planner_waypoints.GetOutputPort("waypoints").Eval(h.planner_waypoints.GetMyContextFromRoot(context))
         _log(f"plan: {plan.duration:.1f} s through {len(waypoints)} waypoints ({plan.status})")
@@ -453,6 +454,7 @@ def run_mission(scenario, setup, out_dir: Path, meshcat=None) -> MissionResult:
             progress.update(int(np.ceil(t)))
         progress.close()
         timings["flight_and_footage"] = time.time() - t1
+        _log(f"flight and footage: done in {timings['flight_and_footage']:.1f} s")
     finally:
         writer.close()
     footage_path.with_suffix(".tmp.mp4").replace(footage_path)
@@ -475,6 +477,7 @@ def run_mission(scenario, setup, out_dir: Path, meshcat=None) -> MissionResult:
         (out_dir / "metrics.json").write_text(json.dumps(metrics, indent=1))
         files["metrics"] = out_dir / "metrics.json"
         timings["footage_metrics"] = time.time() - t1
+        _log(f"footage metrics: done in {timings['footage_metrics']:.1f} s")
     if meshcat is not None:
         meshcat.StopRecording()
         meshcat.PublishRecording()

@@ -28,6 +28,8 @@ from acdc_drake.scenario import Scenario
 class RunOutputs:
     output_dir: Path
     files: dict[str, Path] = field(default_factory=dict)
+    # Seconds by stage, in the order they ran, and the whole run's "total".
+    timings_s: dict[str, float] = field(default_factory=dict)
 
 
 def _log(message: str) -> None:
@@ -53,7 +55,7 @@ def run(scenario: Scenario, serve_meshcat: bool = True) -> RunOutputs:
     final = Path(scenario.output_dir)
     with run_folder(final) as staged:
         out = _run_into(scenario, staged, serve_meshcat)
-    return RunOutputs(final, {k: final_path(v, staged, final.absolute()) for k, v in out.files.items()})
+    return RunOutputs(final, {k: final_path(v, staged, final.absolute()) for k, v in out.files.items()}, out.timings_s)
 
 
 def _run_into(scenario: Scenario, staged: Path, serve_meshcat: bool) -> RunOutputs:
@@ -65,7 +67,8 @@ def _run_into(scenario: Scenario, staged: Path, serve_meshcat: bool) -> RunOutpu
     t0 = time.time()
     _log(f"scene {scenario.scene!r}: generating and computing the traversability map")
     setup = build_scene(scenario)
-    _log(f"scene ready: {len(setup.scene.objects)} primitives, {len(setup.scene.rooms)} rooms ({time.time() - t0:.1f} s)")
+    scene_s = time.time() - t0
+    _log(f"scene ready: {len(setup.scene.objects)} primitives, {len(setup.scene.rooms)} rooms ({scene_s:.1f} s)")
     out.files["map"] = save_topdown_map(setup.scene, setup.tmap, out.output_dir / "map_topdown.png")
 
     meshcat = None
@@ -81,6 +84,7 @@ def _run_into(scenario: Scenario, staged: Path, serve_meshcat: bool) -> RunOutpu
             _log(f"Meshcat at {meshcat.web_url()} (closes when the run ends)")
 
     result = run_mission(scenario, setup, out.output_dir, meshcat)
+    t_outputs = time.time()
     out.files.update(result.files)
     samples = result.plan.samples(1000.0)  # 1 kHz check, shared by the outputs and the summary
     out.files.update(_write_mission_outputs(scenario, setup, result, samples, out.output_dir, meshcat))
@@ -94,6 +98,8 @@ def _run_into(scenario: Scenario, staged: Path, serve_meshcat: bool) -> RunOutpu
     final_files = {k: final_path(v, staged, Path(scenario.output_dir).absolute()) for k, v in out.files.items()}
     summary = _summary(scenario, setup, result, samples, time.time() - t0, final_files)
     path.write_text(json.dumps(summary, indent=2))
+    out.timings_s = {"scene": scene_s, **{k: v for k, v in result.timings_s.items() if k != "total"},
+                     "outputs": time.time() - t_outputs, "total": time.time() - t0}
     return out
 
 

@@ -32,3 +32,8 @@ def test_acdc_run_produces_a_safe_flight_and_footage(tmp_path):
     assert summary["footage_frames"] >= 10 * summary["plan"]["duration_s"] * 0.9
     for key in ("footage", "waypoint_map", "plan_figure", "tracking_figure", "trajectory_csv", "meshcat_html"):
         assert Path(summary["files"][key]).stat().st_size > 1000, key
+    # A line per stage as it ends, and the table at the end.
+    for stage in ("reconstruction", "direction", "refinement", "planning", "flight and footage"):
+        assert f"[acdc] {stage}: done in " in proc.stderr, stage
+    table = proc.stdout[proc.stdout.index("time by stage:"):].splitlines()
+    assert any(row.split()[0] == "total" for row in table[1:])
