@@ -58,6 +58,9 @@ STYLE_FLOOR, STYLE_FLOOR_WITH_VIDEO_WORD = 0.36, 0.27
 # best: one room and a close-up of its window is not a video of a house.
 BUILDING_MOOD_MIN_ROOMS = 3
 BUILDING_MOOD_MARGIN = 0.10
+# Things a second view of a room is not about: a close-up of a window or a
+# rug says nothing of the room; a pan across it does.
+BACKDROP_OBJECTS = frozenset({"window", "rug", "mirror", "painting", "clock", "lamp", "plant"})
 # Total video lengths (s) that set the pace when no pace word does.
 QUICK_BELOW_S, SLOW_ABOVE_S = 45.0, 90.0
 # Style words the encoder's captions use; passed through to descriptions.
@@ -564,7 +567,8 @@ class Grounder:
         while len(shots) < target and k < 2 * target:
             base = shots[k % len(shots)]
             room = self.env.room(base.room)
-            objs = [o for o in (room.objects if room else []) if all(o != s.subjects[0].object for s in shots)]
+            objs = [o for o in (room.objects if room else []) if all(o != s.subjects[0].object for s in shots)
+                    and o not in BACKDROP_OBJECTS]
             if objs:
                 extra = Shot([Subject(base.room, objs[0])], "close", base.pace, base.hold_s, 0, "free", "")
             else:
