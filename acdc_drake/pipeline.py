@@ -164,5 +164,8 @@ def _summary(scenario, setup, result, samples: dict, seconds: float, files: dict
         "unreachable_visited_rooms": result.unreachable_visited_rooms,
         "timings_s": {k: round(v, 1) for k, v in result.timings_s.items()},
         "seconds": round(seconds, 1),
+        # CPU time of this process, all its threads (the footage encoder's
+        # ffmpeg process aside).
+        "cpu_seconds": round(time.process_time(), 1),
         "files": {k: str(v) for k, v in files.items()},
     }

@@ -104,6 +104,9 @@ def run_once(label: str, args, cache: Path, out_dir: Path, profile: Path | None,
         out["error"] = f"acdc run exited {rc}; see {log_path}"
         return out
     summary = json.loads(summary_path.read_text())
+    # The run's own CPU time: under py-spy the children's time does not
+    # reach this process's rusage.
+    out["cpu_seconds"] = summary.get("cpu_seconds", out["cpu_seconds"] if profile is None else None)
     out["stages_s"] = summary.get("timings_s", {})
     out["refined_waypoints"] = summary.get("refined_waypoints", [])
     out["dropped_waypoints"] = summary.get("dropped_waypoints", [])
