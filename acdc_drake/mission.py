@@ -423,7 +423,7 @@ def run_mission(scenario, setup, out_dir: Path, meshcat=None) -> MissionResult:
         # The plan, pulled through the agent stage by stage (direction
         # refuses a prompt whose subjects the scan does not show before any
         # refinement), timing each; the flight's length is the plan's.
-        _log("reconstruction front end: exploration scan, SfM + pose graph, traversability (cached)")
+        _log("reconstruction front end: exploration scan, SfM + pose graph, traversability (computed once per scan, then cached)")
         for stage, port in h.upstream_ports():
             t1 = time.time()
             port.Eval(port.get_system().GetMyContextFromRoot(context))
