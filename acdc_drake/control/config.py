@@ -4,6 +4,7 @@ controller and the hardware-in-the-loop-style test rig.
 All fields have defaults and load with `pydrake.common.yaml.yaml_load_typed`.
 """
 
+import typing
 from dataclasses import dataclass, field
 
 
@@ -62,7 +63,11 @@ class ControllerConfig:
     thrust_slew_n_per_s: float = 80.0  # rotor-command rate limit
     # Compensate a known actuation latency by predicting the state forward
     # with the model and the commands already sent (0: no compensation).
-    latency_compensation_s: float = 0.0
+    # None: the rig's nominal command latency (hardware.latency_s) on the
+    # hardware-like plant, as a real rig knows its own, and 0 on the ideal
+    # plant; uncompensated, flights at the top of the latency spread drift
+    # off the plan.
+    latency_compensation_s: typing.Optional[float] = None
     # Time constant of the force/torque disturbance observer (integral
     # action against mass or thrust-map errors and wind); 0 disables it.
     disturbance_observer_time_constant_s: float = 0.25

@@ -3,6 +3,7 @@ safe hover-and-land fallback."""
 
 from __future__ import annotations
 
+import dataclasses
 import logging
 import math
 from dataclasses import dataclass, field
@@ -242,6 +243,8 @@ class MpccController(LeafSystem):
         from pydrake.common.value import AbstractValue
         from pydrake.systems.framework import ValueProducer
 
+        if config.latency_compensation_s is None:  # no rig to take it from (add_closed_loop resolves it)
+            config = dataclasses.replace(config, latency_compensation_s=0.0)
         self.vehicle = vehicle
         self.config = config
         self.observer = StateObserver(vehicle, config)

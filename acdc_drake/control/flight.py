@@ -5,6 +5,7 @@ metrics that compare a flight to the plan."""
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass, field
 
@@ -345,6 +346,8 @@ def add_closed_loop(builder: DiagramBuilder, vehicle: VehicleParams, config: Con
                                                          float(start_at_rest[1]))
     plant = builder.AddNamedSystem("quadrotor_plant", QuadrotorPlant(true_vehicle, thrust_map_gain=gain, initial_state=x0))
     estimator = builder.AddNamedSystem("state_estimator", MocapImuEstimator(config.control_period_s, hardware))
+    if config.latency_compensation_s is None:
+        config = dataclasses.replace(config, latency_compensation_s=0.0 if hardware is None else hardware.latency_s)
     controller = builder.AddNamedSystem("mpcc_controller", MpccController(vehicle, config, reference, solver=solver))
     builder.Connect(plant.GetOutputPort("state"), estimator.GetInputPort("true_state"))
     builder.Connect(estimator.GetOutputPort("estimated_state"), controller.GetInputPort("estimated_state"))

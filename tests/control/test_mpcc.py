@@ -214,3 +214,22 @@ def test_controller_takes_the_plan_from_trajectory_ports(vehicle):
     assert flight.log.mode[0] == "tracking" and all(m == "tracking" for m in flight.log.mode)
     # One record per control step, the last one (3.28 s) included.
     assert np.allclose(np.diff(flight.log.times), 0.02) and flight.log.times[-1] == pytest.approx(3.28)
+
+
+def test_the_controller_compensates_the_rigs_nominal_latency_unless_told(vehicle):
+    from pydrake.systems.framework import DiagramBuilder
+
+    from acdc_drake.control.config import HardwareConfig
+    from acdc_drake.control.flight import add_closed_loop
+
+    path = _path(refs.minimum_jerk(duration=2.0, start=(0, 0, 1), goal=(1.0, 0.0, 1.0)))
+
+    def compensation(config, hardware):
+        loop = add_closed_loop(DiagramBuilder(), vehicle, config, hardware, reference=path)
+        return loop.controller.config.latency_compensation_s
+
+    rig = HardwareConfig(latency_s=0.02)
+    assert compensation(ControllerConfig(), rig) == 0.02
+    assert compensation(ControllerConfig(), None) == 0.0
+    assert compensation(ControllerConfig(latency_compensation_s=0.0), rig) == 0.0
+    assert compensation(ControllerConfig(latency_compensation_s=0.01), rig) == 0.01
