@@ -495,15 +495,12 @@ class Grounder:
         if not rooms:
             return []  # nothing fits: a tour of every room
         scores = self.meaning.room_scores(queries, kinds, top=MEANING_TOP).max(axis=0)
-        ranked = [kinds[k] for k in np.argsort(-scores)]
         best = float(scores.max())
-        chosen = [k for n, k in enumerate(ranked)
-                  if n < BUILDING_MOOD_MIN_ROOMS or scores[kinds.index(k)] >= best - BUILDING_MOOD_MARGIN]
-        out = []
-        for kind in chosen:
-            for r in self.kinds[kind]:
-                if r.name not in out and len(out) < max(BUILDING_MOOD_MIN_ROOMS, len(rooms)):
-                    out.append(r.name)
+        out: list[str] = []
+        for k in np.argsort(-scores):  # best kind first
+            if scores[k] < best - BUILDING_MOOD_MARGIN and len(out) >= BUILDING_MOOD_MIN_ROOMS:
+                break
+            out += [r.name for r in self.kinds[kinds[k]] if r.name not in out]
         return out or rooms
 
     @staticmethod
