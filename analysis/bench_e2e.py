@@ -42,10 +42,10 @@ REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO / "analysis"))
 
 TARGET_COLD_S, TARGET_WARM_S = 600.0, 150.0
-# What the warm run recomputes: every cache entry made after the
-# reconstruction (the scan, its poses and maps, and the scene's render
-# assets stay).
-RECOMPUTED_IN_WARM = ("embeddings", "refinement")
+# What the warm run recomputes: the cache entries made after the
+# reconstruction, the frame embeddings (the scan, its poses and maps, and
+# the scene's render assets stay; refinement keeps no cache).
+RECOMPUTED_IN_WARM = ("embeddings",)
 PROFILE_RATE_HZ = 20
 
 

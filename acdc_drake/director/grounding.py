@@ -61,6 +61,8 @@ BUILDING_MOOD_MARGIN = 0.10
 # Things a second view of a room is not about: a close-up of a window or a
 # rug says nothing of the room; a pan across it does.
 BACKDROP_OBJECTS = frozenset({"window", "rug", "mirror", "painting", "clock", "lamp", "plant"})
+# Texts whose embeddings MeaningModel keeps before starting afresh.
+EMBEDDING_MEMO_SIZE = 4096
 # Total video lengths (s) that set the pace when no pace word does.
 QUICK_BELOW_S, SLOW_ABOVE_S = 45.0, 90.0
 # Style words the encoder's captions use; passed through to descriptions.
@@ -77,11 +79,22 @@ class MeaningModel:
         self.passages = passages()
         self._P = None
         self._style = None  # embeddings of knowledge.STYLE_SENTENCES, on first use
+        self._rows: dict[str, np.ndarray] = {}  # text -> embedding, for repeated queries
 
     def embed(self, texts: list[str]) -> np.ndarray:
+        """Unit rows of `texts`; a prompt's queries are scored several times
+        (all facets, roles, the building's mood), so rows are kept."""
         if self._embed is None:
             self._embed = _shared_tower().features
-        return np.asarray(self._embed(list(texts)), dtype=np.float32)
+        texts = list(texts)
+        new = [t for t in dict.fromkeys(texts) if t not in self._rows]
+        if new:
+            if len(self._rows) > EMBEDDING_MEMO_SIZE:
+                self._rows.clear()
+            self._rows.update(zip(new, np.asarray(self._embed(new), dtype=np.float32)))
+        if not texts:
+            return np.asarray(self._embed([]), dtype=np.float32)
+        return np.stack([self._rows[t] for t in texts])
 
     @property
     def passage_embeddings(self) -> np.ndarray:
@@ -451,11 +464,7 @@ class Grounder:
         kinds = list(self.kinds)
         if not kinds:
             return [], 0.0
-        # Each clause's words, all of them together, and the prompt as the
-        # person wrote it (the encoder reads whole sentences best: "coming
-        # home after a long day" means more than its content words).
-        whole = " ".join(texts)
-        queries = texts + ([whole] if len(texts) > 1 else []) + ([sentence] if sentence else [])
+        queries = _meaning_queries(texts, sentence)
         scores = self.meaning.room_scores(queries, kinds, top=MEANING_TOP).max(axis=0)
         roles = self.meaning.room_scores(queries, kinds, ("activity", "people", "object"), top=MEANING_TOP).max(axis=0)
         best = float(scores.max())
@@ -482,8 +491,7 @@ class Grounder:
         BUILDING_MOOD_MIN_ROOMS of them; a feeling of size is shown by the
         larger half of the rooms, by the area the map measures."""
         kinds = list(self.kinds)
-        whole = " ".join(texts)
-        queries = texts + ([whole] if len(texts) > 1 else []) + [parsed.text]
+        queries = _meaning_queries(texts, parsed.text)
         roles = self.meaning.room_scores(queries, kinds, ("activity", "people", "object"), top=MEANING_TOP)
         if rooms and float(roles.max()) >= ROLE_FLOOR:
             return rooms
@@ -651,6 +659,13 @@ def is_style_request(parsed: ParsedPrompt, meaning: "MeaningModel") -> bool:
     video_word = bool(re.search(rf"(?<![a-z])(?:{VIDEO_WORDS}|make it|feel|vibe|style)(?![a-z])", parsed.text)) \
         or parsed.building
     return float(sims.max()) >= (STYLE_FLOOR_WITH_VIDEO_WORD if video_word else STYLE_FLOOR)
+
+
+def _meaning_queries(texts: list[str], sentence: str = "") -> list[str]:
+    """Each clause's words, all of them together, and the prompt as the
+    person wrote it (the encoder reads whole sentences best: "coming home
+    after a long day" means more than its content words)."""
+    return texts + ([" ".join(texts)] if len(texts) > 1 else []) + ([sentence] if sentence else [])
 
 
 def _only_clause(parsed: ParsedPrompt, index: int) -> ParsedPrompt:
