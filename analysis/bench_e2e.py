@@ -12,7 +12,8 @@ Records the wall and CPU seconds of each run, the run's own stage timings
 (`summary.json` `timings_s`) and the reconstruction's sub-stages (its
 `stats.json`), the load at the start, the refined waypoints and the
 flight's collisions and clearance.  The cold run is sampled by py-spy
-(`pip install py-spy`; a sampling profiler, so the run is timed as it is):
+(`.venv/bin/pip install -e '.[bench]'`; a sampling profiler, so the run is timed
+as it is; without it the bench says so and runs unprofiled):
 the JSON lists the top ten functions by own time and by time including
 callees.  The reconstruction figures of the cold run's scan are re-checked
 by `bench_reconstruction.py` against that cache.  With `--reference F.json`
@@ -201,7 +202,7 @@ def main() -> None:
     prov = start()
     profile_ok = not args.no_profile and (shutil.which("py-spy") or Path(sys.executable).with_name("py-spy").exists())
     if not args.no_profile and not profile_ok:
-        log("py-spy is not installed (pip install py-spy): the cold run is not profiled")
+        log("py-spy is not installed (.venv/bin/pip install -e '.[bench]'): the cold run is not profiled")
     work = Path(args.keep) if args.keep else Path(tempfile.mkdtemp(prefix="acdc_e2e_"))
     work.mkdir(parents=True, exist_ok=True)
     cache = work / "cache"
