@@ -15,12 +15,12 @@ import argparse
 import importlib
 import math
 import os
-import signal
 import sys
 from pathlib import Path
 
 from acdc_drake.core.args import check_number, check_port, parse_pose
-from acdc_drake.core.errors import AcdcInputError, AcdcInterrupted, redact, register_secret
+from acdc_drake.core.errors import (AcdcInputError, install_interrupt_handlers, interrupt_received, redact,
+                                    register_secret)
 from acdc_drake.scenario import add_scenario_arguments, scenario_from_args
 
 STAGE_CLI_MODULES = (
@@ -177,14 +177,6 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
-_signal_received: list[str] = []
-
-
-def _raise_interrupt(signum, frame):
-    _signal_received.append(signal.Signals(signum).name)
-    raise AcdcInterrupted(signal.Signals(signum).name)
-
-
 def _register_env_secrets() -> None:
     for name, value in os.environ.items():
         if any(w in name.upper() for w in ("API_KEY", "TOKEN", "SECRET", "PASSWORD")) and len(value) >= 8:
@@ -199,10 +191,7 @@ def _one_line(text: str, limit: int = 600) -> str:
 def main(argv: list[str] | None = None) -> int:
     os.environ.setdefault("HF_HUB_OFFLINE", "1")  # no model hub on our machines
     _register_env_secrets()
-    # SIGTERM unwinds like Ctrl-C, so temporary outputs and cache entries
-    # are removed by the code that made them.
-    signal.signal(signal.SIGTERM, _raise_interrupt)
-    signal.signal(signal.SIGINT, _raise_interrupt)
+    install_interrupt_handlers()
     parser = build_parser()
     args = parser.parse_args(argv)
     debug = getattr(args, "debug", False) or getattr(args, "debug_top", False)
@@ -211,8 +200,8 @@ def main(argv: list[str] | None = None) -> int:
     except Exception:
         # An interrupt raised inside an import or a C extension can surface
         # as another exception (ImportError: initialization failed).
-        if _signal_received:
-            print(f"\nacdc {args.command}: interrupted ({_signal_received[0]}); nothing was kept of this run",
+        if interrupt_received():
+            print(f"\nacdc {args.command}: interrupted ({interrupt_received()}); nothing was kept of this run",
                   file=sys.stderr)
             return 130
         raise
@@ -239,7 +228,7 @@ def _main(args, debug: bool) -> int:
     except (OSError, UnicodeError, MemoryError) as e:
         # The file system or the machine refused (disk full, permissions, a
         # path under a file): the user can act on it.
-        if _signal_received:
+        if interrupt_received():
             raise
         if debug:
             import traceback
@@ -251,7 +240,7 @@ def _main(args, debug: bool) -> int:
               file=sys.stderr)
         return 2
     except Exception as e:  # a bug: one line, the traceback only with --debug
-        if _signal_received:
+        if interrupt_received():
             raise  # an interrupt in disguise; main() reports it
         if debug:
             import traceback

@@ -29,7 +29,7 @@ from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder, LeafSystem, ValueProducer
 from pydrake.systems.primitives import LogVectorOutput
 
-from acdc_drake.core.errors import AcdcInputError, AcdcSolverError
+from acdc_drake.core.errors import AcdcInputError, AcdcSolverError, raise_if_interrupted
 from acdc_drake.core.progress import CountedProgress
 
 
@@ -72,10 +72,8 @@ def planning_with_asked_length(planning, prompt: str):
 
     if planning.total_duration_s > 0:
         return planning
-    try:
-        from acdc_drake.director.parsing import parse
-    except ImportError:  # a director without the prompt parser
-        return planning
+    from acdc_drake.director.parsing import parse
+
     asked = float(parse(prompt).duration_s)
     if asked <= 0:
         return planning
@@ -428,6 +426,7 @@ def run_mission(scenario, setup, out_dir: Path, meshcat=None) -> MissionResult:
             t1 = time.time()
             port.Eval(port.get_system().GetMyContextFromRoot(context))
             timings[stage] = time.time() - t1
+            raise_if_interrupted()
             _log(f"{stage}: done in {timings[stage]:.1f} s")
         plan = h.planner.GetOutputPort("plan").Eval(h.planner.GetMyContextFromRoot(context))
         waypoints = h.planner_waypoints.GetOutputPort("waypoints").Eval(h.planner_waypoints.GetMyContextFromRoot(context))

@@ -11,6 +11,7 @@ cleans up (exit code 130).  Internal bugs stay ordinary exceptions (exit 1).
 from __future__ import annotations
 
 import re
+import signal
 
 # Longest piece of a user's input an error message quotes.
 MAX_QUOTED_CHARS = 200
@@ -36,6 +37,38 @@ class AcdcInterrupted(KeyboardInterrupt):
     def __init__(self, signal_name: str = "SIGINT"):
         super().__init__(signal_name)
         self.signal_name = signal_name
+
+
+# The signals received so far, oldest first.  Kept because an exception
+# raised by a signal handler can be swallowed on its way up (a `__del__`, a
+# weakref or C callback prints "Exception ignored" and goes on), and the run
+# must still stop: `raise_if_interrupted` raises it again at the next check.
+_signals_received: list[str] = []
+
+
+def _raise_interrupt(signum, frame):
+    name = signal.Signals(signum).name
+    _signals_received.append(name)
+    raise AcdcInterrupted(name)
+
+
+def install_interrupt_handlers() -> None:
+    """SIGINT and SIGTERM raise `AcdcInterrupted`, so that `finally` blocks
+    remove temporary outputs and cache entries; SIGTERM unwinds like Ctrl-C."""
+    signal.signal(signal.SIGTERM, _raise_interrupt)
+    signal.signal(signal.SIGINT, _raise_interrupt)
+
+
+def interrupt_received() -> str | None:
+    """The name of the first signal received, or None."""
+    return _signals_received[0] if _signals_received else None
+
+
+def raise_if_interrupted() -> None:
+    """Raise `AcdcInterrupted` if a signal arrived: called by progress
+    reports and between stages, which long work reaches often."""
+    if _signals_received:
+        raise AcdcInterrupted(_signals_received[0])
 
 
 def quote(value, limit: int = MAX_QUOTED_CHARS) -> str:

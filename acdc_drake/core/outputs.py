@@ -17,7 +17,7 @@ import uuid
 from contextlib import contextmanager
 from pathlib import Path
 
-from acdc_drake.core.errors import AcdcInputError, quote
+from acdc_drake.core.errors import AcdcInputError, quote, raise_if_interrupted
 
 # Marks a folder written by `run_folder`; only such a folder (or an empty
 # one) is ever replaced, never a folder of someone's own files.
@@ -133,6 +133,7 @@ def run_folder(final: Path):
         tmp.mkdir()
         (tmp / RUN_MARKER).write_text(f"written by acdc, pid {os.getpid()}\n")
         yield tmp
+        raise_if_interrupted()  # a swallowed interrupt must not publish the run
         old = None
         if final.exists():
             if not is_run_folder(final):

@@ -14,6 +14,8 @@ import sys
 import threading
 import time
 
+from acdc_drake.core.errors import raise_if_interrupted
+
 # First report after this long, then every this long: a stage that ends
 # sooner prints nothing extra.
 DEFAULT_EVERY_S = 10.0
@@ -42,6 +44,7 @@ class CountedProgress:
         self.reported = False
 
     def update(self, done: int) -> None:
+        raise_if_interrupted()
         self.done = int(done)
         now = time.monotonic()
         if now >= self.next_report:
@@ -82,3 +85,4 @@ def heartbeat(prefix: str, label: str, every_s: float = HEARTBEAT_EVERY_S, first
     finally:
         stop.set()
         thread.join()
+    raise_if_interrupted()
