@@ -258,6 +258,11 @@ def shot_flight(sb: SceneBench, shot_type: str, args) -> dict:
     }
     if "in_frame_fraction" in m["shots"][0]:
         out["in_frame_fraction"] = m["shots"][0]["in_frame_fraction"]
+    if classes:
+        # How far the subject point the planner placed from the map lies
+        # from the object's true centre (evaluation only).
+        out["subject_error_m"] = float(np.linalg.norm(truth.center - subject))
+        out["subject_error_xy_m"] = float(np.linalg.norm((truth.center - subject)[:2]))
     if pace == "slow" and flight is not None:
         t = flight.times
         shot_mask = (t >= rec["t_start"]) & (t <= rec["t_end"])

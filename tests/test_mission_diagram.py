@@ -94,12 +94,13 @@ def test_direction_runs_once_per_context(monkeypatch):
     assert len(calls) == 2
 
 
-def _loop_diagram(variation=None):
+def _loop_diagram(variation=None, hardware=None):
     vehicle = load_vehicle("indoor_quad")
     named = refs.circle()
     path = ReferencePath(named.position, named.yaw)
     builder = DiagramBuilder()
-    loop = add_closed_loop(builder, vehicle, ControllerConfig(), HardwareConfig(), reference=path, variation=variation)
+    loop = add_closed_loop(builder, vehicle, ControllerConfig(), hardware or HardwareConfig(), reference=path,
+                           variation=variation)
     diagram = builder.Build()
     return diagram, loop, path
 
@@ -177,3 +178,34 @@ def test_command_latency_matches_drakes_discrete_time_delay():
     simulator.AdvanceTo(0.2)
     a, b = log_ours.FindLog(context).data(), log_drake.FindLog(context).data()
     assert a.shape == b.shape and np.array_equal(a, b)
+
+
+def test_an_injected_flight_computer_stall_hands_over_to_the_fallback_which_lands():
+    variation = FlightVariationConfig(solver_stall_probability=1.0, solver_stall_window_s=[1.0, 1.0],
+                                      solver_stall_s=0.5)
+    # The slowest command latency the Monte Carlo bench draws: the fallback
+    # must land through it.
+    diagram, loop, path = _loop_diagram(variation, HardwareConfig(latency_s=0.025))
+    config = ControllerConfig()
+    start_z = path.position(path.t_start)[2]
+    seconds = 1.5 + config.hover_before_land_s + (start_z + 0.5 - config.floor_z_m) / config.land_speed_m_s + 1.0
+    flight = _fly(diagram, loop, path, seconds, RandomGenerator(3))
+    assert flight.variation["solver_stall_at_s"] == pytest.approx(1.0) and flight.variation["solver_stall_s"] == 0.5
+    modes = np.asarray(flight.log.mode)
+    times = np.asarray(flight.log.times)
+    handover = float(times[np.argmax(modes != "tracking")])
+    # Three failed steps after the stall begins, not before.
+    assert 1.0 < handover <= 1.0 + (config.max_consecutive_solver_failures + 1) * config.control_period_s
+    assert "stalled" in flight.log.fallback_reason
+    assert modes[-1] == "landed"
+    # The plant has no ground contact: the landing is judged at touchdown,
+    # when the vehicle comes within its radius of the floor, descending as
+    # slowly as the fallback asks and not drifting sideways.
+    low = (flight.times > handover) & (
+        flight.positions[:, 2] <= config.floor_z_m + flight.vehicle.collision_radius_m + 0.05)
+    assert low.any()
+    velocity = flight.states[int(np.argmax(low)), 7:10]
+    assert -velocity[2] <= config.land_speed_m_s + 0.05 and np.linalg.norm(velocity[:2]) < 0.05
+    # Without the fault the same draw flies on.
+    calm, loop2, _ = _loop_diagram(FlightVariationConfig())
+    assert _fly(calm, loop2, path, 1.6, RandomGenerator(3)).log.mode[-1] == "tracking"

@@ -145,3 +145,11 @@ class FlightVariationConfig:
     # fraction, drawn in `degraded_rotor_thrust`, of its thrust.
     degraded_rotor_probability: float = 0.0
     degraded_rotor_thrust: list[float] = field(default_factory=lambda: [0.8, 0.9])
+    # With this probability the flight computer stalls once, at a time drawn
+    # uniformly in `solver_stall_window_s` (s from the start), for
+    # `solver_stall_s`: no control step completes, so the MPCC counts
+    # failures and the hover-and-land fallback takes over.  A fault to
+    # exercise that fallback under the other variations.
+    solver_stall_probability: float = 0.0
+    solver_stall_window_s: list[float] = field(default_factory=lambda: [2.0, 10.0])
+    solver_stall_s: float = 0.5

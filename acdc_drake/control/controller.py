@@ -221,8 +221,10 @@ def plan_signature(position) -> tuple:
 class MpccController(LeafSystem):
     """MPCC with an update every control period.
 
-    Input `estimated_state` (13: p, q, v, w_B from the state estimator).
-    Outputs `rotor_thrust_command` (4, N), `flight_mode` (1: index into
+    Input `estimated_state` (13: p, q, v, w_B from the state estimator);
+    optional input `solver_stall` (2: start time, s, and duration of an
+    injected flight-computer stall, during which no step completes; from
+    FlightVariation).  Outputs `rotor_thrust_command` (4, N), `flight_mode` (1: index into
     MODES), `progress` (1: plan time the controller is at), `step_record`
     (RECORD_SIZE: what the last step did, for a logger) and
     `fallback_reason` (abstract str, empty while tracking).
@@ -249,6 +251,7 @@ class MpccController(LeafSystem):
         self.config = config
         self.observer = StateObserver(vehicle, config)
         self.input_port = self.DeclareVectorInputPort("estimated_state", 13)
+        self.stall_port = self.DeclareVectorInputPort("solver_stall", 2)
         self._fixed_plan = None
         if reference is None:
             from pydrake.trajectories import PiecewisePolynomial
@@ -332,12 +335,17 @@ class MpccController(LeafSystem):
             x_pred = self.observer.predict_through_latency(obs, x)
             plan_time = reference.t_start + (t - start_time) + self.config.latency_compensation_s
             core.set_warm_start(warm)
-            try:
-                step = core.solve(x_pred, u_prev, accel_W=obs.accel, ang_accel_B=obs.ang_accel, plan_time=plan_time)
-                ok = step.success and np.all(np.isfinite(step.command))
-                status = step.status
-            except (RuntimeError, ValueError, np.linalg.LinAlgError) as exc:
-                step, ok, status = None, False, f"{type(exc).__name__}: {exc}"
+            stall = self.stall_port.Eval(context) if self.stall_port.HasValue(context) else (np.inf, 0.0)
+            if stall[0] <= t < stall[0] + stall[1]:
+                step, ok, status = None, False, "flight computer stalled (injected fault)"
+            else:
+                try:
+                    step = core.solve(x_pred, u_prev, accel_W=obs.accel, ang_accel_B=obs.ang_accel,
+                                      plan_time=plan_time)
+                    ok = step.success and np.all(np.isfinite(step.command))
+                    status = step.status
+                except (RuntimeError, ValueError, np.linalg.LinAlgError) as exc:
+                    step, ok, status = None, False, f"{type(exc).__name__}: {exc}"
             warm = core.warm_start()
             failures = 0 if ok else failures + 1
             command = step.command if ok else u_prev
@@ -363,8 +371,11 @@ class MpccController(LeafSystem):
         else:
             theta = prev[5]
         if fallback is not None:
+            # The geometric controller acts on the state its command will
+            # meet, as the MPCC does: on the state as measured, the command
+            # latency drives its attitude loop unstable.
             landing = HoverAndLand(self.vehicle, *fallback)
-            command = landing.thrusts(t, x)
+            command = landing.thrusts(t, self.observer.predict_through_latency(obs, x))
             mode = MODES.index(landing.phase(t))
         else:
             mode = 0

@@ -224,10 +224,11 @@ def latency_steps(latency_s: float) -> int:
 # Uniform draws per flight: mass, inertia (3), latency, gust seed, noise
 # seed, noise scale, degraded-rotor chance, which rotor, its thrust.
 _DRAWS = ("mass", "inertia_x", "inertia_y", "inertia_z", "latency", "gust_seed", "noise_seed", "noise_scale",
-          "degraded", "rotor", "rotor_thrust")
+          "degraded", "rotor", "rotor_thrust", "stall", "stall_time")
 _D = {name: i for i, name in enumerate(_DRAWS)}
 # Layout of FlightVariation's state (and outputs).
-_MODEL, _LATENCY, _GUST, _NOISE, _ROTOR = slice(0, 8), 8, 9, slice(10, 15), slice(15, 17)
+_MODEL, _LATENCY, _GUST, _NOISE, _ROTOR, _STALL = slice(0, 8), 8, 9, slice(10, 15), slice(15, 17), slice(17, 19)
+_N_VALUES = 19
 
 
 class FlightVariation(LeafSystem):
@@ -241,7 +242,8 @@ class FlightVariation(LeafSystem):
     they are the hardware's own.  Outputs `model_variation` (8, to the
     plant), `latency_steps` (1), `gust_seed` (1), `noise_variation` (5, to
     the estimator), `degraded_rotor` (2: rotor index or -1, its thrust
-    fraction)."""
+    fraction), `solver_stall` (2: start time, s, or inf, and duration, to
+    the controller)."""
 
     def __init__(self, hardware: HardwareConfig, config: FlightVariationConfig):
         super().__init__()
@@ -250,8 +252,8 @@ class FlightVariation(LeafSystem):
         self._values = self.DeclareDiscreteState(self.parameters(None))
         self.DeclareInitializationDiscreteUpdateEvent(self._latch)
         for name, index in (("model_variation", _MODEL), ("latency_steps", _LATENCY), ("gust_seed", _GUST),
-                            ("noise_variation", _NOISE), ("degraded_rotor", _ROTOR)):
-            size = len(range(17)[index]) if isinstance(index, slice) else 1
+                            ("noise_variation", _NOISE), ("degraded_rotor", _ROTOR), ("solver_stall", _STALL)):
+            size = len(range(_N_VALUES)[index]) if isinstance(index, slice) else 1
             self.DeclareVectorOutputPort(name, size, self._output(index), {self.xd_ticket()})
 
     def _output(self, index):
@@ -284,8 +286,12 @@ class FlightVariation(LeafSystem):
         noise_seed = int(mid[_D["noise_seed"]] * 2**31) if random_seeds else hw.seed + 1
         lo, hi = cfg.noise_scale_range
         noise_scale = lo + (hi - lo) * mid[_D["noise_scale"]]
+        stall = np.array([np.inf, 0.0])
+        if u is not None and mid[_D["stall"]] < cfg.solver_stall_probability:
+            lo, hi = cfg.solver_stall_window_s
+            stall = np.array([lo + (hi - lo) * mid[_D["stall_time"]], cfg.solver_stall_s])
         return np.concatenate([model, [latency_steps(latency), gust_seed, noise_seed, noise_scale],
-                               gyro_bias(hw, noise_seed), rotor])
+                               gyro_bias(hw, noise_seed), rotor, stall])
 
     def _latch(self, context, discrete_state):
         u = self.draw_port.Eval(context) if self.draw_port.HasValue(context) else None
@@ -360,6 +366,7 @@ def add_closed_loop(builder: DiagramBuilder, vehicle: VehicleParams, config: Con
         builder.Connect(draw.get_output_port(), loop_variation.GetInputPort("uniform_draw"))
         builder.Connect(loop_variation.GetOutputPort("model_variation"), plant.GetInputPort("model_variation"))
         builder.Connect(loop_variation.GetOutputPort("noise_variation"), estimator.GetInputPort("noise_variation"))
+        builder.Connect(loop_variation.GetOutputPort("solver_stall"), controller.GetInputPort("solver_stall"))
         max_steps = loop_variation.max_latency_steps()
         if max_steps > 0:
             latency = builder.AddNamedSystem("command_latency", CommandLatency(
@@ -426,7 +433,9 @@ def flight_result(loop: ClosedLoop, context, label: str | None = None) -> Flight
                      "thrust_map_gain": values[4:8].tolist(), "latency_s": float(values[_LATENCY] * LATENCY_STEP_S),
                      "gust_seed": int(values[_GUST]), "noise_seed": int(values[_NOISE][0]),
                      "noise_scale": float(values[_NOISE][1]), "degraded_rotor": int(values[_ROTOR][0]),
-                     "degraded_rotor_thrust": float(values[_ROTOR][1])}
+                     "degraded_rotor_thrust": float(values[_ROTOR][1]),
+                     "solver_stall_at_s": float(values[_STALL][0]) if np.isfinite(values[_STALL][0]) else None,
+                     "solver_stall_s": float(values[_STALL][1])}
     return FlightResult(
         label=label or ("ideal" if loop.hardware is None else "hardware"),
         times=log.sample_times().copy(),

@@ -62,3 +62,24 @@ def write_json(path, traj: PiecewiseHermite, yaw=None, model=None, chart: str = 
         data.update(extra)
     path.write_text(json.dumps(data, indent=1))
     return path
+
+
+def read_json(path):
+    """The (3x1 position, 1x1 yaw or None) Drake PiecewisePolynomials of a
+    trajectory JSON that `write_json` wrote."""
+    from pydrake.polynomial import Polynomial
+    from pydrake.trajectories import PiecewisePolynomial
+
+    data = json.loads(Path(path).read_text())
+    pos = data["position"]
+    coeffs = np.asarray(pos["coefficients"], float)  # [piece][power][xyz]
+    position = PiecewisePolynomial([np.array([[Polynomial(c[:, i])] for i in range(3)]) for c in coeffs],
+                                   list(pos["breaks"]))
+    yaw = data.get("yaw")
+    if yaw is None:
+        return position, None
+    if "constant" in yaw:
+        t = [position.start_time(), position.end_time()]
+        return position, PiecewisePolynomial.ZeroOrderHold(t, np.full((1, 2), float(yaw["constant"])))
+    rows = np.asarray(yaw["coefficients"], float)
+    return position, PiecewisePolynomial([np.array([[Polynomial(r)]]) for r in rows], list(yaw["breaks"]))

@@ -111,3 +111,16 @@ def test_trajectory_planner_system_plans_once(tmap, plan, monkeypatch):
     builder = DiagramBuilder()
     builder.AddSystem(system)
     builder.Build()
+
+
+def test_json_reads_back_as_the_plan_drake_trajectories(plan, tmp_path):
+    from acdc_drake.planning.export import read_json
+
+    js = write_json(tmp_path / "t.json", plan.position, plan.yaw, plan.model, plan.chart)
+    position, yaw = read_json(js)
+    want_p, want_yaw = plan.position_trajectory(), plan.yaw_trajectory()
+    assert position.start_time() == want_p.start_time() and position.end_time() == want_p.end_time()
+    for t in np.linspace(want_p.start_time(), want_p.end_time(), 97):
+        assert np.allclose(position.value(t), want_p.value(t), atol=1e-12)
+        assert np.allclose(position.EvalDerivative(t, 2), want_p.EvalDerivative(t, 2), atol=1e-9)
+        assert abs(yaw.value(t)[0, 0] - want_yaw.value(t)[0, 0]) < 1e-9
