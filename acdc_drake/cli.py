@@ -114,9 +114,18 @@ def _cmd_show(args) -> int:
 
 
 def _cmd_run(args) -> int:
-    from acdc_drake.pipeline import run
+    from acdc_drake.pipeline import follow_up_scenario, run
 
-    scenario = scenario_from_args(args)
+    if (args.follow_up is None) != (args.from_dir is None):
+        raise AcdcInputError("--follow_up and --from go together: acdc run --follow_up 'slower' --from outputs/default")
+    if args.follow_up is not None:
+        scenario = follow_up_scenario(args.from_dir, args.follow_up, args.scenario_text, args.output_dir)
+    else:
+        if args.output_dir is not None:
+            import json
+
+            args.scenario_text = (args.scenario_text or []) + [json.dumps({"output_dir": args.output_dir})]
+        scenario = scenario_from_args(args)
     outputs = run(scenario, serve_meshcat=not args.no_meshcat)
     print(f"outputs in {outputs.output_dir.resolve()}:")
     for name, path in outputs.files.items():
@@ -149,6 +158,14 @@ def build_parser() -> argparse.ArgumentParser:
         help="do not announce a live Meshcat page (the replay is still written as static HTML; "
         "set visualization: {meshcat: false} to skip Meshcat entirely)",
     )
+    p.add_argument("--follow_up", default=None,
+                   help="change an earlier run's plan as this says ('slower, and skip the washroom'), replan and "
+                        "refly; the scan and unchanged refinements come from the cache")
+    p.add_argument("--from", dest="from_dir", default=None,
+                   help="with --follow_up: the earlier run's output folder (its plan.json and summary.json)")
+    p.add_argument("--output_dir", default=None,
+                   help="where the outputs go (default: the scenario's output_dir; with --follow_up "
+                        "<--from>_turn<N>)")
     p.set_defaults(handler=_cmd_run)
 
     p = sub.add_parser("render", help="render one view of the scenario's scene")

@@ -81,6 +81,19 @@ def planning_with_asked_length(planning, prompt: str):
     return dataclasses.replace(planning, total_duration_s=asked)
 
 
+def moved_by_follow_up(waypoint, shot):
+    """The refined waypoint moved as a follow-up asked of its shot (camera
+    higher or lower by `raise_m`, closer or farther along its view by
+    `approach_m`); the planner's waypoint check keeps it clear."""
+    import dataclasses
+
+    up, ahead = float(getattr(shot, "raise_m", 0.0) or 0.0), float(getattr(shot, "approach_m", 0.0) or 0.0)
+    if not (up or ahead):
+        return waypoint
+    return dataclasses.replace(waypoint, x=waypoint.x + ahead * math.cos(waypoint.yaw),
+                               y=waypoint.y + ahead * math.sin(waypoint.yaw), z=waypoint.z + up)
+
+
 class PlannerWaypoints(LeafSystem):
     """Refined waypoints (refinement's dataclass) -> planner `Waypoint`s,
     keeping those the planner can connect (a waypoint in a part of the map
@@ -134,6 +147,13 @@ class PlannerWaypoints(LeafSystem):
 
     def _calc_selection(self, context, value):
         refined = list(self._in.Eval(context))
+        if self._shots is not None:
+            shots = list(self._shots.Eval(context))
+        else:
+            shots = list(self.shot_source()) if self.shot_source is not None else []
+        if len(shots) != len(refined):
+            shots = [None] * len(refined)  # not one per waypoint: use the waypoints' own
+        refined = [moved_by_follow_up(w, shot) for w, shot in zip(refined, shots)]
         tmap, clearance = self._tmap, self._clearance
         if self._map is not None:
             tmap = self._map.Eval(context)
@@ -159,12 +179,6 @@ class PlannerWaypoints(LeafSystem):
             keep = self._drop_repeated_spots(refined, keep, 2.0 * tmap.resolution, dropped)
         from acdc_drake.planning.shots import shot_from_director, shot_from_refined
 
-        if self._shots is not None:
-            shots = list(self._shots.Eval(context))
-        else:
-            shots = list(self.shot_source()) if self.shot_source is not None else []
-        if len(shots) != len(refined):
-            shots = [None] * len(refined)  # not one per waypoint: use the waypoints' own
         value.set_value(([
             self._Waypoint(np.array([refined[k].x, refined[k].y, refined[k].z]), float(refined[k].yaw),
                            refined[k].description, extra={"pitch": float(getattr(refined[k], "pitch", 0.0))},

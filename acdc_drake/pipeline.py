@@ -13,6 +13,7 @@ scenario are never written: the summary holds them redacted.
 from __future__ import annotations
 
 import json
+import re
 import sys
 import time
 from dataclasses import asdict, dataclass, field
@@ -129,8 +130,11 @@ def _write_mission_outputs(scenario, setup, result, samples: dict, out_dir: Path
     if getattr(result, "shot_list", None) is not None:
         # The director's shot list: subjects, shot types, pace, order, exclusions, warnings.
         files["plan"] = out_dir / "plan.json"
+        plan_json = result.shot_list.to_json()
+        # The turns that made the plan: the prompt, then each follow-up.
+        plan_json["history"] = plan_json.get("history") or [{"prompt": scenario.prompt}]
         files["plan"].write_text(json.dumps({"prompt": scenario.prompt, "environment": result.environment_text,
-                                             **result.shot_list.to_json()}, indent=2))
+                                             **plan_json}, indent=2))
     if meshcat is not None:
         from pydrake.geometry import Rgba
 
@@ -169,3 +173,40 @@ def _summary(scenario, setup, result, samples: dict, seconds: float, files: dict
         "cpu_seconds": round(time.process_time(), 1),
         "files": {k: str(v) for k, v in files.items()},
     }
+
+
+_TURN_SUFFIX = re.compile(r"_turn\d+$")
+
+
+def follow_up_scenario(from_dir, follow_up: str, scenario_texts=None, output_dir: str | None = None) -> Scenario:
+    """The scenario of a follow-up turn on the run in `from_dir`: that run's
+    scenario (its summary.json), the overrides given, the follow-up and the
+    plan it changes, and its own output folder (`<from_dir>_turn<N>`
+    unless `output_dir` is given).  Refuses, before any work, a follow-up
+    that cannot apply to the earlier plan as written."""
+    import yaml
+
+    from acdc_drake.core.errors import AcdcInputError
+    from acdc_drake.director.follow_up import precheck_follow_up
+    from acdc_drake.scenario import load_scenario
+
+    base = Path(from_dir)
+    summary_path, plan_path = base / "summary.json", base / "plan.json"
+    for path in (summary_path, plan_path):
+        if not path.is_file():
+            raise AcdcInputError(f"--from {base}: has no {path.name}; pass the output folder of an earlier acdc run")
+    try:
+        summary, plan = json.loads(summary_path.read_text()), json.loads(plan_path.read_text())
+        earlier = summary["scenario"]
+    except (OSError, ValueError, KeyError, TypeError) as e:
+        raise AcdcInputError(f"--from {base}: cannot read its summary.json or plan.json ({e})") from None
+    precheck_follow_up(follow_up, plan)
+    # Keys were redacted when the summary was written: the new run takes
+    # them from the environment or the overrides again.
+    earlier = json.loads(json.dumps(earlier).replace(json.dumps(REDACTED), '""'))
+    turn = len(plan.get("history") or [{"prompt": plan.get("prompt", "")}]) + 1
+    out = output_dir or str(base.with_name(f"{_TURN_SUFFIX.sub('', base.name)}_turn{turn}"))
+    texts = [yaml.safe_dump(earlier), *(scenario_texts or []),
+             yaml.safe_dump({"output_dir": out, "director": {"follow_up": follow_up,
+                                                             "follow_up_plan": str(plan_path.resolve())}})]
+    return load_scenario(None, None, texts)

@@ -60,3 +60,21 @@ def test_a_waypoint_refined_onto_the_one_before_it_is_dropped_loudly(capsys):
     # All in one spot: no tour left, a clear error.
     with pytest.raises(AcdcInputError, match="fewer than two distinct spots"):
         _planner_waypoints(refined[:2], tmap)
+
+
+def test_a_follow_ups_camera_offsets_move_the_planners_waypoint():
+    from acdc_drake.core.waypoints import RefinedWaypoint
+    from acdc_drake.director.shots import Shot, Subject
+    from acdc_drake.mission import PlannerWaypoints
+
+    tmap = _two_rooms_map()
+    refined = [RefinedWaypoint("the sofa", 0.5, 1.0, 1.0, 0.0), RefinedWaypoint("the window", 1.0, 1.0, 1.0, np.pi / 2)]
+    shots = [Shot([Subject("living room", "sofa")], "close", raise_m=0.4, approach_m=0.5),
+             Shot([Subject("living room")], "establishing")]
+    system = PlannerWaypoints(tmap, 0.2, director_shots_port=True)
+    context = system.CreateDefaultContext()
+    system.GetInputPort("refined_waypoints").FixValue(context, refined)
+    system.GetInputPort("director_shots").FixValue(context, shots)
+    out = system.GetOutputPort("waypoints").Eval(context)
+    assert np.allclose(out[0].position, [1.0, 1.0, 1.4]) and out[0].yaw == 0.0  # 0.5 m along its view, 0.4 m up
+    assert np.allclose(out[1].position, [1.0, 1.0, 1.0])

@@ -16,6 +16,12 @@ class DirectorConfig:
     num_waypoints: int = 0
     # Most waypoints a tour gets when num_waypoints is 0.
     max_waypoints: int = 10
+    # A follow-up turn: instead of writing a shot list from the prompt, take
+    # the shot list of an earlier run (`follow_up_plan`, its plan.json) and
+    # change it as `follow_up` says ("slower, and skip the washroom").
+    # `acdc run --follow_up TEXT --from DIR` sets both.
+    follow_up: str = ""
+    follow_up_plan: str = ""
     # A room counts as seen when at least this many scan frames show it.
     min_room_frames: int = 3
     # Chat backend: base URL (…/v1), model and API key; empty values fall

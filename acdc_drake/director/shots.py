@@ -42,6 +42,10 @@ class Shot:
     position: int = 0  # place in the visiting order, from 0
     order: str = "free"  # "person": the prompt gave the order; "free": the director chose it
     description: str = ""  # what the view shows, in words the image-text encoder knows
+    # A follow-up's change of the camera from the refined pose: up (+) or
+    # down, and towards (+) or away from what it looks at, in metres.
+    raise_m: float = 0.0
+    approach_m: float = 0.0
 
     @property
     def room(self) -> str:
@@ -54,6 +58,9 @@ class ShotList:
     excluded: list[str] = field(default_factory=list)  # rooms/objects the person ruled out
     warnings: list[str] = field(default_factory=list)
     order: str = "free"
+    # The turns that made this list: {"prompt": ...} first, then one
+    # {"follow_up": ..., "changes": [...]} per follow-up.
+    history: list[dict] = field(default_factory=list)
 
     def to_json(self) -> dict:
         return asdict(self)

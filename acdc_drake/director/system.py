@@ -16,6 +16,12 @@ from acdc_drake.director.director import Candidate, DirectorModel, OfflineDirect
 
 
 def make_director_model(config: DirectorConfig) -> DirectorModel:
+    if config.follow_up:
+        from acdc_drake.director.follow_up import FollowUpDirectorModel
+
+        if not config.follow_up_plan:
+            raise AcdcInputError("director.follow_up needs director.follow_up_plan, the plan.json of the earlier run")
+        return FollowUpDirectorModel(config.follow_up, config.follow_up_plan)
     if config.backend == "offline":
         return OfflineDirectorModel()
     if config.backend == "chat":

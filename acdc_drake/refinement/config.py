@@ -247,3 +247,7 @@ class RefinementConfig:
     seed: int = 0
     # Show a progress bar per waypoint on stderr.
     progress: bool = True
+    # Keep each refined waypoint in the cache (.cache/refinement), keyed by
+    # the waypoint, these settings, the scene and the oracle's judge: a
+    # follow-up turn or a rerun refines only the shots that changed.
+    cache: bool = True

@@ -10,8 +10,14 @@ on stderr.
 
 from __future__ import annotations
 
+import dataclasses
+import hashlib
+import json
+import os
 import re
 import sys
+import uuid
+from pathlib import Path
 
 import numpy as np
 from pydrake.common.value import AbstractValue
@@ -60,27 +66,126 @@ def shot_type_of(wp: InitialWaypoint) -> str:
     return "" if m is None or m["shot"] == "view" else m["shot"]
 
 
+def waypoint_key(wp: InitialWaypoint) -> dict:
+    """What a waypoint's refinement depends on, besides the views, the
+    oracle and the config."""
+    return {"description": wp.description, "pose": [round(float(v), 6) for v in (wp.x, wp.y, wp.z, wp.yaw, wp.pitch,
+                                                                                 wp.roll)],
+            "shot_type": shot_type_of(wp),
+            "alternatives": [[round(float(v), 6) for v in a[:4]] for a in (wp.alternatives or [])]}
+
+
+def waypoint_seed(wp: InitialWaypoint) -> int:
+    """The waypoint's own random stream: the same shot refines alike
+    wherever it stands in the tour (a follow-up that skips one shot leaves
+    the others' refinements as they were)."""
+    digest = hashlib.sha256(json.dumps(waypoint_key(wp), sort_keys=True).encode()).hexdigest()
+    return int(digest[:12], 16)
+
+
 def refine_waypoints(
-    waypoints: list[InitialWaypoint], views, oracle, config: RefinementConfig, tmap=None
+    waypoints: list[InitialWaypoint], views, oracle, config: RefinementConfig, tmap=None, cache: "RefinementCache | None" = None
 ) -> list[RefinedWaypoint]:
-    """Refine every waypoint in order (pure function behind the system)."""
+    """Refine every waypoint in order (pure function behind the system);
+    with a cache, a waypoint refined before under the same views, oracle
+    and config is read back instead."""
     validate_config(config)
     out = []
     for k, wp in enumerate(waypoints):
         if not isinstance(wp, InitialWaypoint):
             raise AcdcInputError(f"waypoint {k} is a {type(wp).__name__}, expected an InitialWaypoint")
         label = wp.name or f"waypoint {k + 1}/{len(waypoints)}"
+        cached = cache.get(wp, config) if cache is not None else None
+        if cached is not None:
+            out.append(cached)
+            if config.progress:
+                print(f"[refinement] {label}: refined before, read from the cache", file=sys.stderr)
+            continue
         row = waypoint_to_row(wp, config.six_dof)
-        rng = np.random.default_rng([config.seed, k])
+        rng = np.random.default_rng([config.seed, waypoint_seed(wp)])
         alternatives = [waypoint_to_row(InitialWaypoint(wp.description, *a[:4]), config.six_dof)
                         for a in (wp.alternatives or [])]
         result = refine_pose(row, wp.description, views, oracle, config, tmap, rng, label=label,
                              alternatives=alternatives, shot_type=shot_type_of(wp))
         out.append(row_to_waypoint(result.refined, wp, config.six_dof, result))
+        if cache is not None:
+            cache.put(wp, config, out[-1])
         if config.progress:
             print(f"[refinement] {label}: {out[-1].challenger_wins}/{out[-1].comparisons} challengers kept, stopped: "
                   f"{out[-1].stop_reason}, {out[-1].wall_s:.1f} s", file=sys.stderr)
     return out
+
+
+class RefinementCache:
+    """Refined waypoints on disk, one JSON file per waypoint, keyed by the
+    waypoint, the config and `identity` (what the views render and what
+    the oracle judges with).  Written to a temporary name and renamed, so
+    a reader never sees half an entry."""
+
+    def __init__(self, identity: str, folder: Path | None = None):
+        from acdc_drake.core.paths import cache_dir
+
+        self.identity = identity
+        self.folder = Path(folder) if folder is not None else cache_dir() / "refinement"
+
+    def path(self, wp: InitialWaypoint, config: RefinementConfig) -> Path:
+        settings = {k: v for k, v in dataclasses.asdict(config).items() if k != "progress"}
+        key = json.dumps({"identity": self.identity, "config": settings, "waypoint": waypoint_key(wp)},
+                         sort_keys=True, default=str)
+        return self.folder / f"{hashlib.sha256(key.encode()).hexdigest()[:24]}.json"
+
+    def get(self, wp: InitialWaypoint, config: RefinementConfig) -> RefinedWaypoint | None:
+        path = self.path(wp, config)
+        try:
+            data = json.loads(path.read_text())
+        except (OSError, ValueError):
+            return None
+        try:
+            initial = data.pop("initial")
+            refined = RefinedWaypoint(**data, initial=InitialWaypoint(**initial) if initial else None)
+        except TypeError:  # an entry of another version of the fields
+            return None
+        # The cached record names the waypoint as it was then.
+        refined.name, refined.description = wp.name, wp.description
+        if refined.initial is not None:
+            refined.initial.name = wp.name
+        return refined
+
+    def put(self, wp: InitialWaypoint, config: RefinementConfig, refined: RefinedWaypoint) -> None:
+        path = self.path(wp, config)
+        path.parent.mkdir(parents=True, exist_ok=True)
+        tmp = path.with_name(f".tmp_{path.name}_{os.getpid()}_{uuid.uuid4().hex[:8]}")
+        try:
+            tmp.write_text(json.dumps(dataclasses.asdict(refined), default=float))
+            os.replace(tmp, path)
+        finally:
+            tmp.unlink(missing_ok=True)
+
+
+def refinement_identity(handle, oracle, views) -> str | None:
+    """What a refinement's result depends on besides the waypoint and the
+    config: the rendered scene (its content hash, or the mesh file), the
+    view size and the oracle's judge.  None where it cannot be named (no
+    cache then)."""
+    judge = getattr(oracle, "base", oracle)  # a noise wrapper judges with its base
+    encoder = getattr(judge, "encoder", None)
+    if encoder is not None and hasattr(encoder, "identity"):
+        who = f"encoder:{encoder.identity()}"
+    elif getattr(judge, "model", None):
+        who = f"vlm:{judge.model}"
+    else:
+        return None
+    scene = getattr(handle, "scene", None)
+    if getattr(handle, "render_source", "") == "reconstructed_mesh" and getattr(handle, "mesh_obj", None):
+        mesh = Path(handle.mesh_obj)
+        what = f"mesh:{mesh}:{mesh.stat().st_mtime_ns if mesh.exists() else 0}"
+    elif scene is not None and hasattr(scene, "content_hash"):
+        what = f"scene:{scene.name}:{scene.content_hash()}"
+    else:
+        return None
+    size = getattr(getattr(views, "renderer", None), "intrinsics", None)
+    size = f"{size.width}x{size.height}:{size.fov_x_deg}" if size is not None else ""
+    return f"{what}|{who}|{size}|{type(judge).__name__}"
 
 
 class PoseRefiner(LeafSystem):
@@ -129,8 +234,12 @@ class PoseRefiner(LeafSystem):
 
     def _calc_refined(self, context, output) -> None:
         waypoints = list(self._in.Eval(context))
+        cache = None
         if self._make_views is None:
             views, tmap = self.views, self.tmap
         else:
             views, tmap = self._views.Eval(context), self._map.Eval(context)
-        output.set_value(refine_waypoints(waypoints, views, self.oracle, self.config, tmap))
+            if self.config.cache:
+                identity = refinement_identity(self._scene.Eval(context), self.oracle, views)
+                cache = RefinementCache(identity) if identity else None
+        output.set_value(refine_waypoints(waypoints, views, self.oracle, self.config, tmap, cache))

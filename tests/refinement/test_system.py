@@ -84,3 +84,33 @@ def test_shot_type_from_the_field_or_the_directors_name():
     assert shot_type_of(InitialWaypoint("d", 0, 0, 1, 0, name="wp1_view_frame7")) == ""
     assert shot_type_of(InitialWaypoint("d", 0, 0, 1, 0, name="kitchen")) == ""
     assert shot_type_of(InitialWaypoint("d", 0, 0, 1, 0, name="wp3_close_frame1", shot_type="establishing")) == "establishing"
+
+
+def test_a_waypoint_refines_alike_wherever_it_stands_and_is_read_back_from_the_cache(box_map, tmp_path):
+    from acdc_drake.refinement.system import RefinementCache, refine_waypoints
+
+    config = RefinementConfig(iterations=12, progress=False)
+    fire = InitialWaypoint("the fireplace", 2.9, 0.6, 1.0, -1.0, name="wp1_establishing_frame3")
+    window = InitialWaypoint("the window", 0.7, 3.3, 1.4, 1.5, name="wp0_establishing_frame9")
+    views = PoseViews()
+    alone = refine_waypoints([fire], views, GoalOracle(), config, box_map)[0]
+    second = refine_waypoints([window, fire], views, GoalOracle(), config, box_map)[1]
+    assert (alone.x, alone.y, alone.z, alone.yaw) == (second.x, second.y, second.z, second.yaw)
+
+    cache = RefinementCache("test views|test oracle", tmp_path)
+    first = refine_waypoints([window, fire], views, GoalOracle(), config, box_map, cache)
+    renders = views.renders
+    # A later turn with the fireplace first and renamed: read back, nothing rendered.
+    moved = InitialWaypoint("the fireplace", 2.9, 0.6, 1.0, -1.0, name="wp0_establishing_frame3")
+    again = refine_waypoints([moved], views, GoalOracle(), config, box_map, cache)[0]
+    assert views.renders == renders
+    assert (again.x, again.y, again.z, again.yaw, again.comparisons) == (
+        first[1].x, first[1].y, first[1].z, first[1].yaw, first[1].comparisons)
+    assert again.name == "wp0_establishing_frame3" and again.initial.x == moved.x
+    # Another config, another shot or another identity refines afresh.
+    for other_cache, other_config, wp in ((cache, RefinementConfig(iterations=13, progress=False), moved),
+                                          (cache, config, InitialWaypoint("the fireplace", 2.9, 0.6, 1.0, -1.0,
+                                                                          shot_type="close")),
+                                          (RefinementCache("other views|test oracle", tmp_path), config, moved)):
+        assert other_cache.get(wp, other_config) is None
+    assert len(list(tmp_path.glob("*.json"))) == 2 and not list(tmp_path.glob(".tmp_*"))
