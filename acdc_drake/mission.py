@@ -81,6 +81,19 @@ def planning_with_asked_length(planning, prompt: str):
     return dataclasses.replace(planning, total_duration_s=asked)
 
 
+def excluded_truth(scene, excluded: list[str]) -> list:
+    """The scene's labelled rooms and objects of the kinds a shot list
+    excludes ("bathroom", "sofa"), for judging the footage (evaluation
+    only)."""
+    from acdc_drake.control.footage_metrics import TruthSubject, object_instances
+    from acdc_drake.director.environment import kind_of_object_class, kind_of_room_type
+
+    wanted = set(excluded or [])
+    rooms = [TruthSubject(r.name) for r in scene.rooms if kind_of_room_type(r.room_type) in wanted]
+    classes = sorted({c for c, _, _ in object_instances(scene) if kind_of_object_class(c) in wanted})
+    return rooms + [TruthSubject("", c) for c in classes]
+
+
 def moved_by_follow_up(waypoint, shot):
     """The refined waypoint moved as a follow-up asked of its shot (camera
     higher or lower by `raise_m`, closer or farther along its view by
@@ -222,27 +235,10 @@ class SceneSource(LeafSystem):
                                        prerequisites_of_calc={self.nothing_ticket()})
 
 
-class FootageWriter:
-    """The footage file: frames appended by the onboard camera, counted."""
-
-    def __init__(self, path: Path, fps: float):
-        import imageio.v2 as imageio
-
-        self.path, self.frames = Path(path), 0
-        self._writer = imageio.get_writer(str(self.path), fps=fps, codec="libx264", quality=7, macro_block_size=8,
-                                          ffmpeg_log_level="error")
-
-    def append_data(self, image: np.ndarray) -> None:
-        self._writer.append_data(image)
-        self.frames += 1
-
-    def close(self) -> None:
-        self._writer.close()
-
-
 class OnboardCamera(LeafSystem):
     """Renders the gimballed onboard view at `fps` from the plant state and
-    hands it to `writer` (the footage the flight films).  Input `scene`
+    hands it to `writer` (the footage the flight films), or hands `writer`
+    the camera pose where it renders itself (`append_pose`).  Input `scene`
     (the front end's SceneHandle) gives the renderer, made once per
     Context at `intrinsics`; the optional `camera_pitch` input (the gimbal
     joint's angle, rad) adds to the fixed mount pitch."""
@@ -251,6 +247,7 @@ class OnboardCamera(LeafSystem):
                  camera_offset_B=(0.08, 0.0, -0.01), state_size: int = 17):
         super().__init__()
         self.writer = writer
+        self._intrinsics = intrinsics
         self.pitch = camera_pitch_rad
         self.offset = np.asarray(camera_offset_B, float)
         self._state = self.DeclareVectorInputPort("state", state_size)
@@ -271,7 +268,11 @@ class OnboardCamera(LeafSystem):
         R_WB = quat_to_rotation(q[None])[0]
         p_WC = x[:3] + R_WB @ self.offset
         pitch = self.pitch + (float(self._gimbal.Eval(context)[0]) if self._gimbal.HasValue(context) else 0.0)
-        self.writer.append_data(self._renderer.Eval(context).render_color(camera_pose(*p_WC, float(quat_yaw(q)), pitch)))
+        X_WC = camera_pose(*p_WC, float(quat_yaw(q)), pitch)
+        if hasattr(self.writer, "append_pose"):  # it renders the pose itself (in a second process)
+            self.writer.append_pose(self._scene.Eval(context), self._intrinsics, X_WC)
+        else:
+            self.writer.append_data(self._renderer.Eval(context).render_color(X_WC))
 
 
 @dataclass
@@ -324,7 +325,8 @@ def MakeMissionDiagram(scenario, *, meshcat=None, setup=None, footage=None):  # 
     Builds only: nothing is scanned, directed, refined or planned until an
     output is evaluated.  `setup` (scene.setup.SceneSetup) gives the scene
     and the camera (built from the scenario when None); `footage` (an
-    object with `append_data(image)`, e.g. FootageWriter) adds the onboard
+    object with `append_data(image)`, or `append_pose(scene_handle, intrinsics,
+    X_WC)` as control.footage.FootageRenderProcess has) adds the onboard
     camera; `meshcat` adds the vehicle's visualisation."""
     from acdc_drake.control.flight import add_closed_loop
     from acdc_drake.control.plant import CameraGimbal
@@ -421,13 +423,15 @@ def run_mission(scenario, setup, out_dir: Path, meshcat=None) -> MissionResult:
     from pydrake.systems.analysis import Simulator
 
     from acdc_drake.control.flight import MAX_STEP_S, flight_result
+    from acdc_drake.control.footage import FootageRenderProcess
 
     timings: dict[str, float] = {}
     t0 = time.time()
     out_dir.mkdir(parents=True, exist_ok=True)
     execution = scenario.execution
     footage_path = out_dir / "footage.mp4"
-    writer = FootageWriter(footage_path.with_suffix(".tmp.mp4"), execution.footage_fps)
+    # The footage renders in a second process beside the simulation.
+    writer = FootageRenderProcess(footage_path.with_suffix(".tmp.mp4"), execution.footage_fps)
     try:
         diagram, h = MakeMissionDiagram(scenario, meshcat=meshcat, setup=setup, footage=writer)
         simulator = Simulator(diagram)
@@ -466,10 +470,12 @@ def run_mission(scenario, setup, out_dir: Path, meshcat=None) -> MissionResult:
             simulator.AdvanceTo(t)
             progress.update(int(np.ceil(t)))
         progress.close()
+        writer.close()  # the last frames rendered and encoded
         timings["flight_and_footage"] = time.time() - t1
         _log(f"flight and footage: done in {timings['flight_and_footage']:.1f} s")
-    finally:
-        writer.close()
+    except BaseException:
+        writer.abort()
+        raise
     footage_path.with_suffix(".tmp.mp4").replace(footage_path)
 
     flight = flight_result(h.loop, context)
@@ -486,7 +492,9 @@ def run_mission(scenario, setup, out_dir: Path, meshcat=None) -> MissionResult:
         plog = h.pitch_logger.FindLog(context)
         flown_pitch = lambda t: np.interp(t, plog.sample_times(), plog.data()[0]) + h.camera.pitch  # noqa: E731
         judge = SceneRenderer(setup.scene, CameraIntrinsics(320, 240, setup.intrinsics.fov_x_deg))
-        metrics = judge_flight(plan, flight, setup.scene, judge, pitch_of_time=flown_pitch)
+        shot_list = h.director.GetOutputPort("shot_list").Eval(h.director.GetMyContextFromRoot(context))
+        metrics = judge_flight(plan, flight, setup.scene, judge, pitch_of_time=flown_pitch,
+                               excluded=excluded_truth(setup.scene, getattr(shot_list, "excluded", [])))
         (out_dir / "metrics.json").write_text(json.dumps(metrics, indent=1))
         files["metrics"] = out_dir / "metrics.json"
         timings["footage_metrics"] = time.time() - t1

@@ -91,3 +91,101 @@ def _contact_sheet(frames, path: Path) -> None:
     fig.tight_layout()
     fig.savefig(path, dpi=90)
     plt.close(fig)
+
+
+class FootageRenderProcess:
+    """The footage file, rendered in a second process while the flight is
+    simulated: the onboard camera hands over poses (`append_pose`), the
+    worker renders each with its own renderer and encodes it, in order.
+    On two or more cores the render no longer adds to the simulation's
+    time.  `close()` waits for the last frame and raises if the worker
+    failed; `abort()` stops it and keeps nothing."""
+
+    # Poses waiting at most: the camera blocks beyond this (the worker is
+    # slower than the simulation), which bounds the memory held.
+    QUEUE_FRAMES = 256
+
+    def __init__(self, path: Path, fps: float):
+        self.path, self.fps, self.frames = Path(path), float(fps), 0
+        self._process = self._poses = self._errors = None
+        self._source = None
+
+    def _start(self, scene_handle, intrinsics) -> None:
+        import multiprocessing
+
+        ctx = multiprocessing.get_context("spawn")
+        self._poses, self._errors = ctx.Queue(self.QUEUE_FRAMES), ctx.Queue()
+        self._process = ctx.Process(target=_render_footage, name="footage renderer", daemon=True,
+                                    args=(scene_handle, intrinsics, str(self.path), self.fps, self._poses,
+                                          self._errors))
+        self._process.start()
+        self._source = (scene_handle, intrinsics)
+
+    def append_pose(self, scene_handle, intrinsics, X_WC) -> None:
+        if self._process is None:
+            self._start(scene_handle, intrinsics)
+        elif not self._process.is_alive():
+            self._raise_worker_error()
+        self._poses.put(np.asarray(X_WC.GetAsMatrix4() if hasattr(X_WC, "GetAsMatrix4") else X_WC, float))
+        self.frames += 1
+
+    def close(self) -> None:
+        if self._process is None:  # nothing filmed: an empty, valid video
+            import imageio.v2 as imageio
+
+            imageio.get_writer(str(self.path), fps=self.fps, codec="libx264", ffmpeg_log_level="error").close()
+            return
+        self._poses.put(None)
+        self._process.join()
+        self._raise_worker_error()
+
+    def abort(self) -> None:
+        if self._process is not None and self._process.is_alive():
+            self._process.terminate()
+            self._process.join(5.0)
+
+    def _raise_worker_error(self) -> None:
+        import queue
+
+        try:
+            message = self._errors.get_nowait()
+        except queue.Empty:
+            message = None
+        if message is None and self._process.exitcode not in (0, None):
+            message = f"the footage renderer exited with code {self._process.exitcode}"
+        if message:
+            raise RuntimeError(f"footage: {message}")
+
+
+def _render_footage(scene_handle, intrinsics, path: str, fps: float, poses, errors) -> None:
+    """The footage worker: render each pose until None, encode, close."""
+    import os
+    import queue
+    import signal
+
+    parent = os.getppid()
+    # Ctrl-C goes to the whole process group: the main process decides
+    # (it aborts this worker), so the worker itself ignores it.
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    try:
+        import imageio.v2 as imageio
+
+        renderer = scene_handle.make_renderer(intrinsics)
+        writer = imageio.get_writer(path, fps=fps, codec="libx264", quality=7, macro_block_size=8,
+                                    ffmpeg_log_level="error")
+        try:
+            while True:
+                try:
+                    X = poses.get(timeout=1.0)
+                except queue.Empty:
+                    if os.getppid() != parent:  # the run was killed: nothing to finish
+                        raise SystemExit(1) from None
+                    continue
+                if X is None:
+                    break
+                writer.append_data(renderer.render_color(RigidTransform(X)))
+        finally:
+            writer.close()
+    except BaseException as e:  # reported to the main process, which raises it
+        errors.put(f"{type(e).__name__}: {e}")
+        raise SystemExit(1) from None

@@ -67,12 +67,7 @@ def test_meshcat_replay_exports_static_html(tmp_path):
     assert "animation" in text.lower()  # the recording is embedded
 
 
-def test_onboard_video_is_rendered_at_30_fps(tmp_path):
-    pytest.importorskip("imageio_ffmpeg")
-    import imageio.v2 as imageio
-
-    from acdc_drake.control.footage import onboard_camera_poses, write_onboard_video
-    from acdc_drake.core.camera import CameraIntrinsics
+def _tiny_scene():
     from acdc_drake.scene.model import Light, Material, Room, SceneModel, SceneObject
 
     objs = [
@@ -82,7 +77,18 @@ def test_onboard_video_is_rendered_at_30_fps(tmp_path):
     ]
     mats = {"floor": Material("floor", (0.5, 0.4, 0.3, 1)), "red": Material("red", (0.9, 0.1, 0.1, 1)),
             "green": Material("green", (0.1, 0.8, 0.2, 1))}
-    scene = SceneModel("tiny", "test", 0, [Room("room", "living_room", (-3, -3), (3, 3), 2.6)], objs, mats, [Light((0, 0, 2.4))])
+    return SceneModel("tiny", "test", 0, [Room("room", "living_room", (-3, -3), (3, 3), 2.6)], objs, mats,
+                      [Light((0, 0, 2.4))])
+
+
+def test_onboard_video_is_rendered_at_30_fps(tmp_path):
+    pytest.importorskip("imageio_ffmpeg")
+    import imageio.v2 as imageio
+
+    from acdc_drake.control.footage import onboard_camera_poses, write_onboard_video
+    from acdc_drake.core.camera import CameraIntrinsics
+
+    scene = _tiny_scene()
     flight = _logged_flight(1.0)
     times, poses = onboard_camera_poses(flight, 30.0)
     assert len(times) == 31 and np.allclose(np.diff(times), 1 / 30)
@@ -98,3 +104,36 @@ def test_onboard_video_is_rendered_at_30_fps(tmp_path):
     from pathlib import Path
 
     assert Path(info["contact_sheet"]).stat().st_size > 5000
+
+
+def test_footage_rendered_in_a_second_process_matches_the_in_process_render(tmp_path):
+    pytest.importorskip("imageio_ffmpeg")
+    import imageio.v2 as imageio
+
+    from acdc_drake.control.footage import FootageRenderProcess, onboard_camera_poses
+    from acdc_drake.core.camera import CameraIntrinsics
+    from acdc_drake.reconstruction.system import SceneHandle
+    from acdc_drake.scene.renderer import SceneRenderer
+
+    scene, intrinsics = _tiny_scene(), CameraIntrinsics(160, 120, 90.0)
+    _, poses = onboard_camera_poses(_logged_flight(0.5), 30.0)
+    writer = FootageRenderProcess(tmp_path / "footage.mp4", 30.0)
+    for X in poses:
+        writer.append_pose(SceneHandle("ground_truth", scene), intrinsics, X)
+    writer.close()
+    frames = imageio.mimread(tmp_path / "footage.mp4", memtest=False)
+    assert len(frames) == writer.frames == len(poses) == 16
+    here = SceneRenderer(scene, intrinsics)
+    for k in (0, 15):  # the same views, up to the video codec's loss
+        assert np.abs(frames[k].astype(float) - here.render_color(poses[k]).astype(float)).mean() < 6
+
+    # A worker that cannot render is reported, not hung on.
+    broken = FootageRenderProcess(tmp_path / "broken.mp4", 30.0)
+    broken.append_pose(SceneHandle("ground_truth", None), intrinsics, poses[0])
+    with pytest.raises(RuntimeError, match="footage: .*simulated scene"):
+        broken.close()
+    # Aborting stops the worker at once.
+    stopped = FootageRenderProcess(tmp_path / "stopped.mp4", 30.0)
+    stopped.append_pose(SceneHandle("ground_truth", scene), intrinsics, poses[0])
+    stopped.abort()
+    assert not stopped._process.is_alive()
