@@ -49,8 +49,8 @@ def _words(*alternatives: str) -> re.Pattern:
 # floor" means lower).
 CHANGES: tuple[tuple[str, re.Pattern], ...] = (
     ("lower", _words(r"lower(?! (?:the )?(?:speed|pace))", r"(?:closer|nearer) to the (?:floor|ground)",
-                     r"fly (?:a (?:bit|little) )?down", r"further down", r"less high")),
-    ("higher", _words(r"higher", r"fly (?:a (?:bit|little) )?up", r"further up", r"from (?:higher|above)",
+                     r"(?:fly|go|move) (?:a (?:bit|little) )?down", r"further down", r"less high", r"down a bit")),
+    ("higher", _words(r"higher", r"(?:fly|go|move) (?:a (?:bit|little) )?up", r"further up", r"from (?:higher|above)",
                       r"raise the camera", r"up high")),
     ("closer", _words(r"closer", r"nearer", r"get close", r"move in", r"zoom in", r"tighter", r"less far")),
     ("farther", _words(r"farther", r"further (?:away|back|off)", r"wider", r"pull back", r"zoom out",
@@ -59,8 +59,8 @@ CHANGES: tuple[tuple[str, re.Pattern], ...] = (
                       r"take (?:it|your) time", r"more leisurely", r"gentler")),
     ("faster", _words(r"faster", r"quicker", r"more quickly", r"speed(?: it)? up", r"hurry", r"less slowly",
                       r"pick up the pace", r"snappier")),
-    ("longer", _words(r"longer", r"linger", r"more time", r"dwell", r"stay (?:a (?:bit|little) )?more")),
-    ("shorter", _words(r"shorter", r"less time", r"briefer", r"briefly", r"a quick look", r"less long")),
+    ("longer", _words(r"longer", r"linger", r"more time", r"more of", r"dwell", r"stay (?:a (?:bit|little) )?more")),
+    ("shorter", _words(r"shorter", r"less time", r"less of", r"briefer", r"briefly", r"a quick look", r"less long")),
 )
 
 
@@ -107,7 +107,7 @@ def apply_follow_up(text: str, previous: ShotList, environment, meaning=None) ->
         return [k for k, s in enumerate(shots) if _shot_matches(s, m, kinds)]
 
     for clause in parsed.clauses:
-        mentions = [parsed.mentions[i] for i in clause.mentions]
+        mentions = [_as_asked(parsed.mentions[i], parsed.text, clause) for i in clause.mentions]
         comparatives = [name for name, pattern in CHANGES if pattern.search(clause.text)]
         # "closer to the floor" is a lower camera, not a closer one.
         if "lower" in comparatives and re.search(r"(?:closer|nearer) to the (?:floor|ground)", clause.text):
@@ -186,6 +186,27 @@ def apply_follow_up(text: str, previous: ShotList, environment, meaning=None) ->
 
 
 INSTEAD = re.compile(r"\b(?:instead|rather than|in place of|replace)\b")
+# Verbs that take a subject out ("drop the kitchen"), besides the parser's
+# negations ("skip", "without", "no", "don't").
+SKIP_VERBS = _words(r"drop", r"remove", r"cut(?: out)?", r"lose", r"get rid of", r"take out", r"delete", r"omit",
+                    r"leave out", r"ditch", r"forget(?: about)?", r"exclude")
+# "replace / swap the kitchen with / for the fridge": the first goes, the second comes.
+REPLACE = re.compile(r"\b(?:replace|swap|switch|exchange)\b(?P<old>.*?)\b(?:with|for|by)\b(?P<new>.*)")
+
+
+def _as_asked(m: Mention, text: str, clause) -> Mention:
+    """The mention as a follow-up means it: named after a skip verb, or as
+    the first half of a replacement, it is to be skipped."""
+    import dataclasses
+
+    before = text[clause.start:m.start]
+    replace = REPLACE.search(text, clause.start, clause.end)
+    if replace is not None and replace.start("old") <= m.start < replace.end("old"):
+        return dataclasses.replace(m, negated=True)
+    if not m.negated and SKIP_VERBS.search(before) and not re.search(r"\b(?:and|but|then)\b", before[
+            SKIP_VERBS.search(before).end():]):
+        return dataclasses.replace(m, negated=True)
+    return m
 
 
 def _a(word: str) -> str:
@@ -291,7 +312,8 @@ def precheck_follow_up(text: str, plan: dict) -> None:
     kinds = {s.room: room_name_for_encoder(s.room) for s in shots}
     films = "; ".join(f"{s.shot_type} of {s.subjects[0].text()}" for s in shots) or "no shot"
     parsed = parse(text)
-    for m in parsed.mentions:
+    mentions = [_as_asked(parsed.mentions[i], parsed.text, c) for c in parsed.clauses for i in c.mentions]
+    for m in mentions:
         if m.kind == "absent":
             raise AcdcInputError(f"follow-up: the building has no {m.text}; the plan films {films}")
         if m.negated and m.kind in ("room", "group", "object") and not any(_shot_matches(s, m, kinds) for s in shots):

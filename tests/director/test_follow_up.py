@@ -97,9 +97,24 @@ def test_a_shot_word_with_instead_replaces_the_rooms_view(env, tour):
     assert [(s.shot_type, s.subjects[0].object) for s in in_bedroom] == [("orbit", "bed")]
 
 
+def test_other_ways_of_saying_skip_replace_and_move_the_camera(env, tour):
+    dropped = apply_follow_up("drop the kitchen", tour, env).shot_list
+    assert "the kitchen" not in _subjects(dropped)
+    swapped = apply_follow_up("replace the kitchen with the fridge", tour, env).shot_list
+    kitchen = [s.subjects[0].text() for s in swapped.shots if s.room == "kitchen"]
+    assert kitchen == ["the fridge in the kitchen"]
+    up = apply_follow_up("go up a bit", tour, env).shot_list
+    assert all(s.raise_m > 0 for s in up.shots)
+    back = apply_follow_up("from further back", tour, env).shot_list
+    assert all(s.approach_m < 0 for s in back.shots)
+    less = apply_follow_up("less of the kitchen", tour, env).shot_list
+    assert [s.hold_s for s in less.shots if s.room == "kitchen"] == [HOLD_S["normal"] / 2]
+
+
 @pytest.mark.parametrize("text, says", [
     ("skip the garage", "has no garage"),
     ("skip the sofa", "no shot of the sofa to skip"),
+    ("drop the sofa", "no shot of the sofa to skip"),
     ("hmm, nice", "changes nothing"),
     ("", "is empty"),
 ])
