@@ -13,8 +13,9 @@ MPCC on the ideal plant and the flown camera path is judged instead.
 
 Part 1, shot types: for each type a subject class the scene has; the
 waypoint is the first the director (grounding + retrieval, as in a run)
-chooses for "Show me the <class or room>", without refinement, and the
-shot type is set by the bench, so the planner's shot is what is measured.  Reported per flight:
+chooses for "Show me the <class or room>", refined as a run refines it
+(with that shot type's priors; `--unrefined` plans at the retrieved frame,
+to measure the planner alone), and the shot type is set by the bench.  Reported per flight:
 subject_screen_time, orbit in_frame_fraction, blocked_view_time_s, 1 kHz
 violations, minimum clearance (ground-truth signed distance along the flown
 path), measured speed on slow shots, planner solve time.
@@ -34,6 +35,7 @@ is higher than both.
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 import math
 import os
@@ -140,6 +142,19 @@ class SceneBench:
         self.subject_prompt = prompt
         return self.direct(prompt)
 
+    def refine(self, initial, iterations: int = 0):
+        """The initial waypoints refined as a run refines them (the
+        scenario's refinement, `iterations` if given)."""
+        from acdc_drake.refinement.refiner import make_oracle, make_space, make_views
+        from acdc_drake.refinement.system import refine_waypoints
+
+        rc = dataclasses.replace(self.scenario.refinement, iterations=iterations or self.scenario.refinement.iterations)
+        views = make_views(rc, self.frontend.scene_handle.make_renderer,
+                           rc.render_width or self.setup.intrinsics.width,
+                           rc.render_height or self.setup.intrinsics.height, self.setup.intrinsics.fov_x_deg,
+                           make_space(rc))
+        return refine_waypoints(list(initial), views, make_oracle(rc, encoder=self.encoder), rc, self.tmap)
+
     def retriever(self):
         from acdc_drake.perception.retrieval import FrameRetriever
 
@@ -228,6 +243,14 @@ def shot_flight(sb: SceneBench, shot_type: str, args) -> dict:
         return {"scene": sb.kind, "shot_type": shot_type, "skipped": "no director waypoint in the subject's room",
                 "director_misses": misses}
     yaw, frame, text = first.yaw, d.frame_index, first.description
+    refine_s = 0.0
+    if not args.unrefined:
+        # The shot is planned at the refined pose, as in a run; the
+        # refinement's priors are the shot type's.
+        t0 = time.perf_counter()
+        refined = sb.refine([dataclasses.replace(first, shot_type=shot_type)], args.iterations)[0]
+        refine_s = time.perf_counter() - t0
+        p, yaw = np.array([refined.x, refined.y, refined.z]), refined.yaw
     wp = Waypoint(p, yaw, text, shot=ShotPlan(shot_type, pace, PACE_HOLD_S[pace]))
     t0 = time.process_time()
     plan = plan_tour([wp], sb.tmap, sb.scenario.planning)
@@ -246,7 +269,8 @@ def shot_flight(sb: SceneBench, shot_type: str, args) -> dict:
     out = {
         "scene": sb.kind, "shot_type": shot_type, "flown_type": rec["flown_type"], "pace": pace,
         "asked": ask, "director_prompt": sb.subject_prompt, "waypoint_description": text, "scan_frame": int(frame), "subject_truth": truth.text(),
-        "waypoint_room_truth": at, "director_misses": misses,
+        "waypoint_room_truth": at, "director_misses": misses, "refined": not args.unrefined,
+        "refinement_s": refine_s,
         "subject_screen_time": m["shots"][0]["subject_screen_time"],
         "blocked_view_time_s": m["blocked_view_time_s"],
         "violations_1khz": float(s["violation_ratio"]), "planned_min_clearance_m": float(
@@ -320,22 +344,15 @@ def plan_waypoints(sb: SceneBench, waypoints, shots: bool):
 
 def prompt_flights(sb: SceneBench, item, args) -> dict:
     from acdc_drake.control.footage_metrics import footage_metrics, truth_subject_of_shot, ShotTruth
-    from acdc_drake.refinement.refiner import make_oracle, make_space, make_views
-    from acdc_drake.refinement.system import refine_waypoints
 
     sc = sb.scenario
     expect = item.get("expect", {})
     asked = rooms_of_types(sb.scene, expect.get("include"))
     excluded = rooms_of_types(sb.scene, expect.get("exclude"))
     initial, directed = sb.direct(item["prompt"])
-    rc = sc.refinement
-    if args.iterations:
-        rc.iterations = args.iterations
-    space = make_space(rc)
-    views = make_views(rc, sb.frontend.scene_handle.make_renderer, rc.render_width or sb.setup.intrinsics.width,
-                       rc.render_height or sb.setup.intrinsics.height, sb.setup.intrinsics.fov_x_deg, space)
+    rc = dataclasses.replace(sc.refinement, iterations=args.iterations or sc.refinement.iterations)
     t0 = time.perf_counter()
-    refined = refine_waypoints(initial, views, make_oracle(rc, encoder=sb.encoder), rc, sb.tmap)
+    refined = sb.refine(initial, rc.iterations)
     refine_s = time.perf_counter() - t0
     # The director's shots ride on the refined waypoints to the planner.
     for w, d in zip(refined, directed):
@@ -382,6 +399,9 @@ def main() -> None:
     ap.add_argument("--shots", default=",".join(SUBJECTS))
     ap.add_argument("--prompts", default="", help="comma-separated ids (default: all six)")
     ap.add_argument("--iterations", type=int, default=0, help="refinement iterations (0: the scenario's)")
+    ap.add_argument("--unrefined", action="store_true",
+                    help="part 1 plans each shot at the director's retrieved frame, without refinement (the "
+                         "planner alone); default: at the refined pose, as a run does")
     ap.add_argument("--fly", action="store_true",
                     help="fly each plan with the MPCC on the ideal plant and judge the flown camera path "
                          "(about 10x slower than real time on a shared core); default: the plan's camera path")

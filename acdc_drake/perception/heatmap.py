@@ -10,32 +10,8 @@ from typing import Sequence
 import numpy as np
 
 from acdc_drake.core.figures import save_figure
+from acdc_drake.scene.figures import draw_floor_plan
 from acdc_drake.scene.model import SceneModel
-
-# Obstacles whose footprint is drawn on the plan (floors and ceilings would cover everything).
-_PLAN_SKIP = {"floor", "ceiling"}
-
-
-def _draw_plan(ax, scene: SceneModel) -> None:
-    from matplotlib.patches import Rectangle
-
-    for room in scene.rooms:
-        (x0, y0), (x1, y1) = room.xy_min, room.xy_max
-        ax.add_patch(Rectangle((x0, y0), x1 - x0, y1 - y0, fc="#f4f1ea", ec="none", zorder=0))
-        ax.text(0.5 * (x0 + x1), y1 - 0.25, room.name.replace("_", " "), ha="center", va="top", fontsize=7,
-                color="#555555", zorder=4)
-    for obj in scene.obstacles():
-        if obj.object_class in _PLAN_SKIP:
-            continue
-        lo, hi = obj.aabb()
-        if hi[2] < 0.05 or lo[2] > 2.2:  # rugs and ceiling fixtures
-            continue
-        wall = obj.object_class == "wall"
-        ax.add_patch(
-            Rectangle((lo[0], lo[1]), hi[0] - lo[0], hi[1] - lo[1], fc="#444444" if wall else "#c9c4b8",
-                      ec="none", zorder=1 if not wall else 2)
-        )
-
 
 def plot_retrieval_heatmap(
     path: Path,
@@ -62,7 +38,7 @@ def plot_retrieval_heatmap(
     fig = plt.figure(figsize=(12, 6.2))
     ax = fig.add_axes([0.04, 0.08, 0.58, 0.82])
     if scene is not None:
-        _draw_plan(ax, scene)
+        draw_floor_plan(ax, scene)
     ax.quiver(xy[:, 0], xy[:, 1], np.cos(yaws), np.sin(yaws), sims, cmap="viridis", scale=28, width=0.004,
               zorder=3, alpha=0.8)
     sc = ax.scatter(xy[:, 0], xy[:, 1], c=sims, cmap="viridis", s=22, zorder=5, edgecolors="none")

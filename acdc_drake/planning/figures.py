@@ -16,7 +16,7 @@ def plot_plan(plan, samples: dict, path, title: str = "", scene=None) -> Path:
     import matplotlib.pyplot as plt
     from matplotlib.collections import LineCollection
     from matplotlib.patches import Polygon as PolygonPatch
-    from scipy.spatial import ConvexHull
+    from scipy.spatial import ConvexHull, QhullError
 
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
@@ -34,8 +34,11 @@ def plot_plan(plan, samples: dict, path, title: str = "", scene=None) -> Path:
             ax.add_patch(plt.Rectangle(lo[:2], *(hi - lo)[:2], color="0.85", lw=0))
     for box in plan.boxes:
         c = box.corners()[:, :2]
-        hull = ConvexHull(c)
-        ax.add_patch(PolygonPatch(c[hull.vertices], closed=True, fill=True, fc=(0.2, 0.5, 0.9, 0.08),
+        try:
+            outline = c[ConvexHull(c).vertices]
+        except QhullError:  # seen from above the box is a line or a point (a vertical move, no width)
+            outline = c[[int(np.argmin(c @ [1.0, 1e-3])), int(np.argmax(c @ [1.0, 1e-3]))]]
+        ax.add_patch(PolygonPatch(outline, closed=True, fill=True, fc=(0.2, 0.5, 0.9, 0.08),
                                   ec=(0.2, 0.5, 0.9, 0.5), lw=0.6))
     for gate in plan.gates:
         for outline in gate.outline:

@@ -73,3 +73,29 @@ def save_topdown_map(scene: SceneModel, tmap: TraversabilityMap, path: Path, hei
     ax.set_ylabel("y (m)")
     ax.set_title(f"{scene.name} (seed {scene.seed}): traversability at {height_m} m")
     return save_figure(fig, path, dpi=100)
+
+
+# Obstacles whose footprint is drawn on the plan (floors and ceilings would cover everything).
+_PLAN_SKIP = {"floor", "ceiling"}
+
+
+def draw_floor_plan(ax, scene: SceneModel) -> None:
+    """Rooms (named), walls and furniture footprints of `scene` on `ax`, in metres."""
+    from matplotlib.patches import Rectangle
+
+    for room in scene.rooms:
+        (x0, y0), (x1, y1) = room.xy_min, room.xy_max
+        ax.add_patch(Rectangle((x0, y0), x1 - x0, y1 - y0, fc="#f4f1ea", ec="none", zorder=0))
+        ax.text(0.5 * (x0 + x1), y1 - 0.25, room.name.replace("_", " "), ha="center", va="top", fontsize=7,
+                color="#555555", zorder=4)
+    for obj in scene.obstacles():
+        if obj.object_class in _PLAN_SKIP:
+            continue
+        lo, hi = obj.aabb()
+        if hi[2] < 0.05 or lo[2] > 2.2:  # rugs and ceiling fixtures
+            continue
+        wall = obj.object_class == "wall"
+        ax.add_patch(
+            Rectangle((lo[0], lo[1]), hi[0] - lo[0], hi[1] - lo[1], fc="#444444" if wall else "#c9c4b8",
+                      ec="none", zorder=1 if not wall else 2)
+        )

@@ -124,3 +124,18 @@ def test_json_reads_back_as_the_plan_drake_trajectories(plan, tmp_path):
         assert np.allclose(position.value(t), want_p.value(t), atol=1e-12)
         assert np.allclose(position.EvalDerivative(t, 2), want_p.EvalDerivative(t, 2), atol=1e-9)
         assert abs(yaw.value(t)[0, 0] - want_yaw.value(t)[0, 0]) < 1e-9
+
+
+def test_the_plan_figure_draws_a_box_that_is_a_line_seen_from_above(plan, tmp_path):
+    import copy
+
+    from acdc_drake.planning.corridor import Box
+    from acdc_drake.planning.figures import plot_plan
+
+    flat = copy.copy(plan)
+    # A vertical move with no width: its outline from above is a line.
+    up = Box(np.array([1.0, 1.0, 0.5]), np.array([[0.0, 0.0, 1.0], [0.0, 1.0, 0.0], [1.0, 0.0, 0.0]]),
+             np.zeros(3), np.array([1.0, 0.0, 0.0]))
+    flat.boxes = list(plan.boxes) + [up]
+    out = plot_plan(flat, plan.samples(100.0), tmp_path / "plan.png")
+    assert out.stat().st_size > 10_000
