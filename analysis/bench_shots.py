@@ -146,14 +146,19 @@ class SceneBench:
         """The initial waypoints refined as a run refines them (the
         scenario's refinement, `iterations` if given)."""
         from acdc_drake.refinement.refiner import make_oracle, make_space, make_views
-        from acdc_drake.refinement.system import refine_waypoints
+        from acdc_drake.refinement.system import RefinementCache, refine_waypoints, refinement_identity
 
         rc = dataclasses.replace(self.scenario.refinement, iterations=iterations or self.scenario.refinement.iterations)
         views = make_views(rc, self.frontend.scene_handle.make_renderer,
                            rc.render_width or self.setup.intrinsics.width,
                            rc.render_height or self.setup.intrinsics.height, self.setup.intrinsics.fov_x_deg,
                            make_space(rc))
-        return refine_waypoints(list(initial), views, make_oracle(rc, encoder=self.encoder), rc, self.tmap)
+        oracle = make_oracle(rc, encoder=self.encoder)
+        # The run's refinement cache: a waypoint a run (or an earlier bench)
+        # refined the same way is read back.
+        identity = refinement_identity(self.frontend.scene_handle, oracle, views) if rc.cache else None
+        cache = RefinementCache(identity) if identity else None
+        return refine_waypoints(list(initial), views, oracle, rc, self.tmap, cache)
 
     def retriever(self):
         from acdc_drake.perception.retrieval import FrameRetriever

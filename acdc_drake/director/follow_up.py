@@ -95,6 +95,7 @@ def apply_follow_up(text: str, previous: ShotList, environment, meaning=None) ->
         raise AcdcInputError("follow-up: is empty; say what to change, e.g. 'slower, and skip the bathroom'")
     parsed = parse(text)
     shots = [copy.deepcopy(s) for s in previous.shots]
+    described_as = {id(s): s.shot_type for s in shots}  # the type each description was written for
     excluded = list(previous.excluded)
     changes: list[str] = []
     reordered = False
@@ -174,10 +175,19 @@ def apply_follow_up(text: str, previous: ShotList, environment, meaning=None) ->
     if not changes:
         raise AcdcInputError(f"follow-up: {quote(text)} changes nothing in the plan, which films {plan_has()}; "
                              "say what to skip, add, reorder, or film slower, higher, closer or longer")
+    # A shot whose type changed gets the description of its new type (the
+    # style words of the old one kept); the others keep theirs, so that
+    # retrieval and refinement give what they gave before.
+    # An added shot takes the style words every earlier shot shares.
     rooms = {r.name: r for r in environment.rooms}
+    styles = {p.description.split(", ", 1)[1] if ", " in p.description else "" for p in previous.shots}
+    shared = styles.pop() if len(styles) == 1 else ""
     for s in shots:
+        if id(s) in described_as and s.description and s.shot_type == described_as[id(s)]:
+            continue
         room = rooms.get(s.room)
-        s.description = describe(s.shot_type, s.subjects[0], list(room.objects) if room else [])
+        style = s.description.split(", ", 1)[1] if id(s) in described_as and ", " in s.description else shared
+        s.description = describe(s.shot_type, s.subjects[0], list(room.objects) if room else [], style)
     order = "person" if reordered or previous.order == "person" else "free"
     for s in shots:
         s.order = order if reordered else s.order

@@ -158,3 +158,15 @@ def test_the_follow_up_model_carries_the_change_into_direction(env, tour, tmp_pa
     rooms = [w.shot.room for w in directed.waypoints]
     assert rooms[0] == "bedroom" and not any(r.startswith("bathroom") for r in rooms)
     assert directed.shot_list.history[0] == {"prompt": "a tour"} and model.changes
+
+
+def test_unchanged_shots_keep_their_descriptions_and_a_changed_type_is_described_anew(env):
+    styled = shot_list_for("a modern tour of the house", env)
+    assert all(s.description.endswith(", modern") for s in styled.shots)
+    r = apply_follow_up("slower, and orbit the bed instead", styled, env).shot_list
+    kept = [s for s in r.shots if s.room != "bedroom"]
+    assert [s.description for s in kept] == [s.description for s in styled.shots if s.room != "bedroom"]
+    bed = [s for s in r.shots if s.room == "bedroom"]
+    assert bed and "close view of the bed" in bed[0].description
+    # The new shot takes the style words the list shares.
+    assert bed[0].description.endswith(", modern")
