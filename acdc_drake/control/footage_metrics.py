@@ -9,7 +9,8 @@ how near the geometry is.  From them, per shot and per flight:
   establishing shot), in which the camera is in that room;
 - order_ok: the subjects first appear in the planned order;
 - excluded_time_s: seconds during which an excluded subject covers >= 5 %
-  of the frame (or, for a room, the camera is in it);
+  of the frame (or, for a room, the camera is in it), and when
+  (excluded_shown_s, [start, end] intervals);
 - blocked_view_time_s: seconds during which geometry nearer than 0.5 m
   covers >= 30 % of the frame;
 - in_frame_fraction (orbits): the fraction of frames in which the subject's
@@ -147,6 +148,22 @@ def shot_mask(frames: FootageFrames, shot: ShotTruth) -> np.ndarray:
     return (frames.times >= t0 - 1e-9) & (frames.times <= t1 + 1e-9)
 
 
+def time_intervals(times, mask, dt: float) -> list[list[float]]:
+    """The runs of True in `mask` as [start, end] seconds (a frame lasts dt),
+    so that a reader can find in the footage when an excluded subject shows."""
+    out, start = [], None
+    for t, m in zip(np.asarray(times, float), np.asarray(mask, bool)):
+        if m and start is None:
+            start = t
+        elif not m and start is not None:
+            out.append([round(float(start), 3), round(float(prev + dt), 3)])
+            start = None
+        prev = t
+    if start is not None:
+        out.append([round(float(start), 3), round(float(prev + dt), 3)])
+    return out
+
+
 def footage_metrics(frames: FootageFrames, shots: list, excluded: list | None = None) -> dict:
     """Per-shot and per-flight metrics (see the module doc)."""
     excluded = excluded or []
@@ -184,6 +201,7 @@ def footage_metrics(frames: FootageFrames, shots: list, excluded: list | None = 
         "subject_first_seen_s": [None if not np.isfinite(t) else t for t in first_seen],
         "excluded": [e.text() for e in excluded],
         "excluded_time_s": float(shown.sum() * frames.dt),
+        "excluded_shown_s": time_intervals(frames.times, shown, frames.dt),
         "blocked_view_time_s": float(blocked.sum() * frames.dt),
     }
     orbits = [e["in_frame_fraction"] for e in per_shot if "in_frame_fraction" in e]

@@ -106,6 +106,22 @@ def _lock_path(final: Path) -> Path:
 
 
 @contextmanager
+def entry_lock(entry: Path):
+    """Holds an exclusive lock on a cache entry's name while it is computed,
+    so that of two processes wanting one entry, one computes and the other
+    waits and then reads it.  The lock goes with the process (flock), so a
+    killed writer blocks nobody."""
+    entry = Path(entry)
+    entry.parent.mkdir(parents=True, exist_ok=True)
+    fd = os.open(_lock_path(entry), os.O_RDWR | os.O_CREAT, 0o644)
+    try:
+        fcntl.flock(fd, fcntl.LOCK_EX)
+        yield
+    finally:
+        os.close(fd)
+
+
+@contextmanager
 def run_folder(final: Path):
     """Yields a fresh temporary folder beside `final`.  On success it
     replaces `final` (the previous run's folder is removed only then); on

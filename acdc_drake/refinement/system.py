@@ -10,6 +10,7 @@ on stderr.
 
 from __future__ import annotations
 
+import contextlib
 import dataclasses
 import hashlib
 import json
@@ -25,6 +26,7 @@ from pydrake.systems.framework import LeafSystem
 
 from acdc_drake.core.camera import pose_from_transform
 from acdc_drake.core.errors import AcdcInputError
+from acdc_drake.core.outputs import entry_lock
 from acdc_drake.core.waypoints import InitialWaypoint, RefinedWaypoint
 from acdc_drake.refinement.config import RefinementConfig
 from acdc_drake.refinement.refiner import RefinementResult, make_space, refine_pose, validate_config
@@ -83,6 +85,16 @@ def waypoint_seed(wp: InitialWaypoint) -> int:
     return int(digest[:12], 16)
 
 
+def _refine_one(wp: InitialWaypoint, views, oracle, config: RefinementConfig, tmap, label: str) -> RefinedWaypoint:
+    row = waypoint_to_row(wp, config.six_dof)
+    rng = np.random.default_rng([config.seed, waypoint_seed(wp)])
+    alternatives = [waypoint_to_row(InitialWaypoint(wp.description, *a[:4]), config.six_dof)
+                    for a in (wp.alternatives or [])]
+    result = refine_pose(row, wp.description, views, oracle, config, tmap, rng, label=label,
+                         alternatives=alternatives, shot_type=shot_type_of(wp))
+    return row_to_waypoint(result.refined, wp, config.six_dof, result)
+
+
 def refine_waypoints(
     waypoints: list[InitialWaypoint], views, oracle, config: RefinementConfig, tmap=None, cache: "RefinementCache | None" = None
 ) -> list[RefinedWaypoint]:
@@ -95,21 +107,16 @@ def refine_waypoints(
         if not isinstance(wp, InitialWaypoint):
             raise AcdcInputError(f"waypoint {k} is a {type(wp).__name__}, expected an InitialWaypoint")
         label = wp.name or f"waypoint {k + 1}/{len(waypoints)}"
-        cached = cache.get(wp, config) if cache is not None else None
-        if cached is not None:
-            out.append(cached)
-            if config.progress:
-                print(f"[refinement] {label}: refined before, read from the cache", file=sys.stderr)
-            continue
-        row = waypoint_to_row(wp, config.six_dof)
-        rng = np.random.default_rng([config.seed, waypoint_seed(wp)])
-        alternatives = [waypoint_to_row(InitialWaypoint(wp.description, *a[:4]), config.six_dof)
-                        for a in (wp.alternatives or [])]
-        result = refine_pose(row, wp.description, views, oracle, config, tmap, rng, label=label,
-                             alternatives=alternatives, shot_type=shot_type_of(wp))
-        out.append(row_to_waypoint(result.refined, wp, config.six_dof, result))
-        if cache is not None:
-            cache.put(wp, config, out[-1])
+        with cache.lock(wp, config) if cache is not None else contextlib.nullcontext():
+            cached = cache.get(wp, config) if cache is not None else None
+            if cached is not None:
+                out.append(cached)
+                if config.progress:
+                    print(f"[refinement] {label}: refined before, read from the cache", file=sys.stderr)
+                continue
+            out.append(_refine_one(wp, views, oracle, config, tmap, label))
+            if cache is not None:
+                cache.put(wp, config, out[-1])
         if config.progress:
             print(f"[refinement] {label}: {out[-1].challenger_wins}/{out[-1].comparisons} challengers kept, stopped: "
                   f"{out[-1].stop_reason}, {out[-1].wall_s:.1f} s", file=sys.stderr)
@@ -150,6 +157,11 @@ class RefinementCache:
         if refined.initial is not None:
             refined.initial.name = wp.name
         return refined
+
+    def lock(self, wp: InitialWaypoint, config: RefinementConfig):
+        """Held while the entry is looked up and, if absent, computed: a
+        second process refining the same waypoint waits and reads it."""
+        return entry_lock(self.path(wp, config))
 
     def put(self, wp: InitialWaypoint, config: RefinementConfig, refined: RefinedWaypoint) -> None:
         path = self.path(wp, config)

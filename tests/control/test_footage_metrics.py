@@ -6,7 +6,7 @@ import math
 import numpy as np
 import pytest
 
-from acdc_drake.control.footage_metrics import ShotTruth, TruthSubject, footage_metrics, render_frames
+from acdc_drake.control.footage_metrics import ShotTruth, TruthSubject, footage_metrics, render_frames, time_intervals
 from acdc_drake.core.camera import CameraIntrinsics, camera_pose
 
 from ..planning.conftest import two_room_scene
@@ -53,8 +53,16 @@ def test_metrics_of_a_hand_built_flight(frames):
     assert m["subject_screen_time"] == pytest.approx(0.75)
     assert m["order_ok"] is True
     assert m["excluded_time_s"] == pytest.approx(1.0)  # the 10 frames that show the table
+    assert m["excluded_shown_s"] == [[0.0, pytest.approx(10 * DT)]]
     assert m["blocked_view_time_s"] == pytest.approx(0.5)  # the 5 frames against the wall
     assert m["orbit_in_frame_fraction"] == pytest.approx(0.5)
+
+
+def test_time_intervals_are_the_runs_of_a_mask():
+    times = np.arange(8) * 0.5
+    mask = np.array([0, 1, 1, 0, 0, 1, 0, 1], bool)
+    assert time_intervals(times, mask, 0.5) == [[0.5, 1.5], [2.5, 3.0], [3.5, 4.0]]
+    assert time_intervals(times, np.zeros(8, bool), 0.5) == []
 
 
 def test_order_is_judged_against_the_planned_order(frames):

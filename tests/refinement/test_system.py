@@ -114,3 +114,40 @@ def test_a_waypoint_refines_alike_wherever_it_stands_and_is_read_back_from_the_c
                                           (RefinementCache("other views|test oracle", tmp_path), config, moved)):
         assert other_cache.get(wp, other_config) is None
     assert len(list(tmp_path.glob("*.json"))) == 2 and not list(tmp_path.glob(".tmp_*"))
+
+
+def test_a_second_process_waits_for_the_waypoint_being_refined_and_reads_it(box_map, tmp_path):
+    """Two runs sharing a cache: while one holds a waypoint's entry, the
+    other waits, then reads what the first wrote instead of refining it too."""
+    import threading
+
+    from acdc_drake.refinement.system import RefinementCache, refine_waypoints
+
+    config = RefinementConfig(iterations=12, progress=False)
+    fire = InitialWaypoint("the fireplace", 2.9, 0.6, 1.0, -1.0, name="wp0_establishing_frame3")
+    first_views, second_views = PoseViews(), PoseViews()
+    cache = RefinementCache("test views|test oracle", tmp_path)
+    holding, release = threading.Event(), threading.Event()
+    written = {}
+
+    def first_run():
+        with cache.lock(fire, config):
+            holding.set()
+            release.wait(10)
+            written["wp"] = refine_waypoints([fire], first_views, GoalOracle(), config, box_map)[0]
+            cache.put(fire, config, written["wp"])
+
+    worker = threading.Thread(target=first_run)
+    worker.start()
+    assert holding.wait(10)
+    result = {}
+    second = threading.Thread(target=lambda: result.update(wp=refine_waypoints(
+        [fire], second_views, GoalOracle(), config, box_map, cache)[0]))
+    second.start()
+    second.join(0.5)
+    assert second.is_alive()  # it waits on the entry
+    release.set()
+    worker.join(10)
+    second.join(10)
+    assert second_views.renders == 0 and first_views.renders > 0
+    assert (result["wp"].x, result["wp"].yaw) == (written["wp"].x, written["wp"].yaw)
