@@ -382,6 +382,7 @@ def MakeMissionDiagram(scenario, *, meshcat=None, setup=None, footage=None):  # 
         scenario.planning, scenario.prompt)))
     builder.Connect(to_planner.GetOutputPort("waypoints"), planner.GetInputPort("waypoints"))
     builder.Connect(front_end.GetOutputPort("traversability_map"), planner.GetInputPort("traversability_map"))
+    builder.Connect(director.GetOutputPort("keep_out_of_view"), planner.GetInputPort("keep_out_of_view"))
 
     vehicle = load_vehicle(scenario.control.vehicle.vehicle)
     loop = add_closed_loop(builder, vehicle, scenario.control, execution.hardware if execution.hardware_like else None)

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import sys
 
+import numpy as np
 from pydrake.common.value import AbstractValue
 from pydrake.systems.framework import LeafSystem
 
@@ -86,6 +87,24 @@ def initial_waypoints(plan) -> list[InitialWaypoint]:
     ]
 
 
+def excluded_places(environment, excluded, positions, spacing_m: float = 0.3) -> np.ndarray:
+    """Points inside the rooms a shot list excludes, from the scan alone:
+    where the scan camera stood in them (one per `spacing_m` cell) and
+    the same points 1 m lower, near what stands on the floor.  (N, 3); empty
+    when nothing is excluded or no excluded room was seen."""
+    wanted = set(excluded or [])
+    if environment is None or not wanted:
+        return np.zeros((0, 3))
+    positions = np.asarray(positions, float)
+    frames = [i for r in environment.rooms if r.name in wanted or r.kind in wanted for i in r.frames]
+    if not frames:
+        return np.zeros((0, 3))
+    pts = positions[np.asarray(frames, int)]
+    _, first = np.unique(np.floor(pts / spacing_m).astype(int), axis=0, return_index=True)
+    pts = pts[np.sort(first)]
+    return np.vstack([pts, pts - np.array([0.0, 0.0, 1.0])])
+
+
 def describe_scan_environment(frame_embeddings, encoder, positions, tmap):
     """The scan's environment description; without a map, frames are grouped
     by the room kind they show (no geodesic distances)."""
@@ -126,10 +145,19 @@ class DirectorSystem(LeafSystem):
         self.DeclareAbstractOutputPort(
             "shot_list", lambda: AbstractValue.Make(object()),
             lambda c, o: o.set_value(self._direction.Eval(c)[2].shot_list), prerequisites_of_calc=ticket)
+        # Points inside the excluded rooms: the planner turns the camera away.
+        self.DeclareAbstractOutputPort(
+            "keep_out_of_view", lambda: AbstractValue.Make(np.zeros((0, 3))), self._calc_keep_out,
+            prerequisites_of_calc=ticket)
         self.DeclareAbstractOutputPort(
             "environment", lambda: AbstractValue.Make(""),
             lambda c, o: o.set_value(self._direction.Eval(c)[1].text() if self._direction.Eval(c)[1] else ""),
             prerequisites_of_calc=ticket)
+
+    def _calc_keep_out(self, context, output):
+        _, environment, plan = self._direction.Eval(context)
+        positions = np.array([X.translation() for X in self._scan.Eval(context).X_WC])
+        output.set_value(excluded_places(environment, getattr(plan.shot_list, "excluded", []), positions))
 
     def _calc_direction(self, context, value):
         scan = self._scan.Eval(context)

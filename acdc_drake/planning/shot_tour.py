@@ -34,6 +34,7 @@ from acdc_drake.core.vehicle import load_vehicle, model_from_vehicle
 from acdc_drake.planning.astar import ObstacleSurface, segment_is_clear
 from acdc_drake.planning.config import PlannerConfig
 from acdc_drake.planning.corridor import build_corridor, grow_box
+from acdc_drake.planning.exclusion import look_away_knots
 from acdc_drake.planning.heading import HeadingProfile, PitchProfile, _wrap
 from acdc_drake.planning.polynomial import PiecewiseHermite
 from acdc_drake.planning.sets import HPolytope
@@ -107,7 +108,9 @@ def resolve_shots(waypoints, config: PlannerConfig) -> list:
 
 
 def plan_shot_tour(waypoints, tmap, config: PlannerConfig | None = None, vehicle=None,
-                   fov_x_deg: float = 90.0, aspect: float = 0.75) -> PlannedTrajectory:
+                   fov_x_deg: float = 90.0, aspect: float = 0.75, keep_out_of_view=None) -> PlannedTrajectory:
+    """`keep_out_of_view`: points inside places the shot list excludes; the
+    transitions turn the camera away from them (planning/exclusion.py)."""
     config = config or PlannerConfig()
     t_begin = time.perf_counter()
     if len(waypoints) < 1:
@@ -249,7 +252,9 @@ def plan_shot_tour(waypoints, tmap, config: PlannerConfig | None = None, vehicle
         result = planner.solve(problem)
         solve_s += result.solve_s
         solve_cpu_s += result.solve_cpu_s
-        heading = HeadingProfile(result.trajectory, modes, yaw_knots)
+        knots_now, pinned = look_away_knots(result.trajectory, modes, yaw_knots, tmap, keep_out_of_view,
+                                            PitchProfile(result.trajectory, piece_pitch).evaluate, fov_x_deg, aspect)
+        heading = HeadingProfile(result.trajectory, modes, knots_now)
         over = heading.piece_peak_rates() / yaw_cap
         if over.max() <= 1 - 1e-3:
             break
@@ -264,6 +269,7 @@ def plan_shot_tour(waypoints, tmap, config: PlannerConfig | None = None, vehicle
             break  # not a transition: the final check slows the flight down
         problem.leg_min_durations = new
     traj = result.trajectory
+    yaw_knots = knots_now
     # Holds and turns on the spot are at rest at a clear point: no box (-1).
     boxes, piece_box = [], []
     for p in pieces:
@@ -291,6 +297,8 @@ def plan_shot_tour(waypoints, tmap, config: PlannerConfig | None = None, vehicle
     plan.shots = _shot_records(geos, shot_pieces, plan, waypoints)
     if nudges:
         plan.status += "; moved waypoints " + ", ".join(f"{k} by {d:.3f} m" for k, d in nudges) + " into open space"
+    if pinned:
+        plan.status += f"; the camera turned away from the excluded places at {pinned} points between shots"
     notes = [f"shot {k}: {n}" for k, geo in enumerate(geos) for n in geo.notes]
     if notes:
         plan.status += "; " + "; ".join(notes)

@@ -4,6 +4,7 @@ distinct input (a cache entry that depends only on the waypoint port)."""
 
 from __future__ import annotations
 
+import numpy as np
 from pydrake.common.value import AbstractValue
 from pydrake.systems.framework import LeafSystem, ValueProducer
 from pydrake.trajectories import PiecewisePolynomial
@@ -18,7 +19,9 @@ class TrajectoryPlanner(LeafSystem):
     (3x1 PiecewisePolynomial, m), `yaw_trajectory` (1x1, rad),
     `camera_pitch_trajectory` (1x1, rad) and `plan` (the PlannedTrajectory
     with corridor, shots, timing and status).  With `tmap` None the map
-    comes from input port `traversability_map`."""
+    comes from input port `traversability_map`.  Optional input
+    `keep_out_of_view` ((N, 3) points in excluded places) turns the camera
+    away from them between shots."""
 
     def __init__(self, tmap, config: PlannerConfig | None = None):
         super().__init__()
@@ -29,6 +32,10 @@ class TrajectoryPlanner(LeafSystem):
         if tmap is None:
             self._map_port = self.DeclareAbstractInputPort("traversability_map", AbstractValue.Make(object()))
             prerequisites.add(self._map_port.ticket())
+        # Points inside places the shot list excludes ((N, 3), optional):
+        # the transitions keep them out of the camera.
+        self._keep_out_port = self.DeclareAbstractInputPort("keep_out_of_view", AbstractValue.Make(np.zeros((0, 3))))
+        prerequisites.add(self._keep_out_port.ticket())
         self._plan_cache = self.DeclareCacheEntry(
             "plan",
             ValueProducer(allocate=lambda: AbstractValue.Make(None), calc=self._calc_plan),
@@ -49,7 +56,8 @@ class TrajectoryPlanner(LeafSystem):
     def _calc_plan(self, context, value):
         waypoints = self._waypoints_port.Eval(context)
         tmap = self._tmap if self._tmap is not None else self._map_port.Eval(context)
-        value.set_value(plan_tour(list(waypoints), tmap, self._config))
+        keep_out = self._keep_out_port.Eval(context) if self._keep_out_port.HasValue(context) else None
+        value.set_value(plan_tour(list(waypoints), tmap, self._config, keep_out_of_view=keep_out))
 
     def _plan(self, context) -> PlannedTrajectory:
         return self._plan_cache.Eval(context)

@@ -24,16 +24,20 @@ from acdc_drake.planning.yaw import YawSpline, unwrap_yaws
 log = logging.getLogger(__name__)
 
 
-def plan_tour(waypoints: list[Waypoint], tmap, config: PlannerConfig | None = None, vehicle=None) -> PlannedTrajectory:
-    """Plan a rest-to-rest flight through `waypoints` in order.
+def plan_tour(waypoints: list[Waypoint], tmap, config: PlannerConfig | None = None, vehicle=None,
+              keep_out_of_view=None) -> PlannedTrajectory:
+    """Plan a rest-to-rest flight through `waypoints` in order.  With
+    `keep_out_of_view` (points inside excluded places) the flight is a
+    flight of shots whose transitions keep those points out of the camera.
 
     Raises AcdcInputError for a waypoint outside the map, inside or too
     close to an obstacle, or unreachable; AcdcSolverError when no
     trajectory meets the limits.
     """
     config = config or PlannerConfig()
-    if config.shots or config.total_duration_s > 0 or any(getattr(w, "shot", None) is not None for w in waypoints):
-        return plan_shot_tour(waypoints, tmap, config, vehicle)
+    if (config.shots or config.total_duration_s > 0 or keep_out_of_view is not None and len(keep_out_of_view)
+            or any(getattr(w, "shot", None) is not None for w in waypoints)):
+        return plan_shot_tour(waypoints, tmap, config, vehicle, keep_out_of_view=keep_out_of_view)
     t_begin = time.perf_counter()
     if len(waypoints) < 2:
         raise AcdcInputError(f"the planner needs at least 2 waypoints, got {len(waypoints)}")
