@@ -118,11 +118,13 @@ def place_subject(tmap, position, yaw: float, pitch: float = 0.0, fov_x_deg: flo
     are cast into the traversability map (built from the scan).  A hit is
     on furniture when its voxel column has free space above it and it is
     not the floor (walls reach the ceiling; the floor is the lowest free
-    level under the camera); the subject is the median of the nearer half
-    of the furniture hits.  Without enough of them (a wide view of a
-    room), it is the median of the nearer half of the hits in the central
-    30 % x 60 % of the view, and 1.5 m along the view axis when nothing at
-    all is hit."""
+    level under the camera).  The subject is the piece of furniture the
+    nearest such hit near the view's centre belongs to: the centre of its
+    connected occupied voxels (a ray meets a table at its near edge; an
+    orbit must circle its middle).  Without furniture hits (a wide view of
+    a room), it is the median of the nearer half of the hits in the
+    central 30 % x 60 % of the view, and 1.5 m along the view axis when
+    nothing at all is hit."""
     position = np.asarray(position, float)
     res = tmap.resolution
     dirs = view_rays(yaw, pitch, fov_x_deg, aspect, 0.4, 1.0, 15)
@@ -138,6 +140,14 @@ def place_subject(tmap, position, yaw: float, pitch: float = 0.0, fov_x_deg: flo
         floor_z = tmap.origin[2] + res * (int(np.argmax(column)) if column.any() else 0)
         furniture = free_above & (pts[:, 2] > floor_z + 0.1)
         if furniture.sum() >= 3:
+            # The seed: the nearest furniture hit among the rays nearest the
+            # view's centre (the inner third of the window).
+            central = np.abs(dirs[hit] @ view_rays(yaw, pitch, fov_x_deg, aspect, 0.0, 0.0, 1)[0])
+            near_centre = furniture & (central >= np.quantile(central[furniture], 0.67))
+            k = int(np.flatnonzero(near_centre)[np.argmin(depth[hit][near_centre])])
+            centre = furniture_centre(tmap, idx[k], floor_z)
+            if centre is not None:
+                return centre
             d = depth[hit][furniture]
             near = d <= np.median(d)
             return np.median(pts[furniture][near], axis=0)
@@ -148,6 +158,41 @@ def place_subject(tmap, position, yaw: float, pitch: float = 0.0, fov_x_deg: flo
         return position + 1.5 * view_rays(yaw, pitch, fov_x_deg, aspect, 0.0, 0.0, 1)[0]
     near = hit & (depth <= np.median(depth[hit]))
     return np.median(position + dirs[near] * depth[near, None], axis=0)
+
+
+def furniture_centre(tmap, seed_index, floor_z: float, reach_m: float = 1.5, min_voxels: int = 4):
+    """Centre of the furniture voxels connected to `seed_index`: occupied,
+    above the floor, below 2 m over it, with free space above them in their
+    column (so not a wall), within `reach_m` of the seed.  None when the
+    seed is not on such a piece."""
+    from scipy import ndimage
+
+    res = tmap.resolution
+    r = int(math.ceil(reach_m / res))
+    seed = np.asarray(seed_index, int)
+    lo = np.maximum(seed - r, 0)
+    hi = np.minimum(seed + r + 1, np.array(tmap.shape))
+    occ = tmap.occupied
+    # Free somewhere above, in the whole column (not only the crop).
+    free_above = np.flip(np.cumsum(np.flip(~occ[lo[0]:hi[0], lo[1]:hi[1], :], axis=2), axis=2), axis=2)
+    free_above = np.concatenate([free_above[:, :, 1:], np.zeros(free_above.shape[:2] + (1,), int)], axis=2) > 0
+    block = occ[lo[0]:hi[0], lo[1]:hi[1], :] & free_above
+    z = tmap.origin[2] + res * (np.arange(occ.shape[2]) + 0.5)
+    block &= ((z > floor_z + 0.05) & (z < floor_z + 2.0))[None, None, :]
+    block = block[:, :, lo[2]:hi[2]]
+    local = seed - lo
+    if not block[tuple(local)]:
+        # The hit point may sit just off the surface: the nearest voxel within one step.
+        around = np.argwhere(block[max(local[0] - 1, 0):local[0] + 2, max(local[1] - 1, 0):local[1] + 2,
+                                   max(local[2] - 1, 0):local[2] + 2])
+        if not len(around):
+            return None
+        local = around[0] + np.maximum(local - 1, 0)
+    labels, _ = ndimage.label(block, structure=np.ones((3, 3, 3), bool))
+    cells = np.argwhere(labels == labels[tuple(local)])
+    if len(cells) < min_voxels:
+        return None
+    return tmap.origin + res * (cells.mean(axis=0) + lo + 0.5)
 
 
 # ---- geometry of each shot type --------------------------------------------

@@ -184,8 +184,12 @@ def test_subject_is_placed_from_the_map_along_the_view(tmap):
     p = np.array([2.6, 1.5, 1.2])
     yaw = math.atan2(2.2 - 1.5, 1.2 - 2.6)
     s = place_subject(tmap, p, yaw, pitch=-0.5)
-    assert np.linalg.norm(s[:2] - [1.2, 2.2]) < 0.7
-    assert s[2] < 1.0
+    # The middle of the table, not the near edge the rays meet.
+    assert np.linalg.norm(s[:2] - [1.2, 2.2]) < 0.15
+    assert s[2] < 0.75
+    # Seen from the side, off-centre in the view: still its middle.
+    side = place_subject(tmap, np.array([1.2, 0.6, 1.3]), math.radians(80.0), pitch=-0.4)
+    assert np.linalg.norm(side[:2] - [1.2, 2.2]) < 0.15
 
 
 def test_heading_exports_as_the_controller_sees_it(flights, tmp_path):
