@@ -388,6 +388,7 @@ def MakeMissionDiagram(scenario, *, meshcat=None, setup=None, footage=None):  # 
     loop = add_closed_loop(builder, vehicle, scenario.control, execution.hardware if execution.hardware_like else None)
     builder.Connect(planner.GetOutputPort("position_trajectory"), loop.controller.GetInputPort("position_trajectory"))
     builder.Connect(planner.GetOutputPort("yaw_trajectory"), loop.controller.GetInputPort("yaw_trajectory"))
+    builder.Connect(front_end.GetOutputPort("traversability_map"), loop.controller.GetInputPort("landing_map"))
 
     # The camera's pitch joint follows the planned pitch (top-down shots,
     # orbits of low subjects).

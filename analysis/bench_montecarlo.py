@@ -205,6 +205,15 @@ def tour_diagram(job: dict):
         loop = add_closed_loop(builder, load_vehicle(config.vehicle.vehicle), config, HardwareConfig(),
                                reference=reference, variation=VARIATION,
                                start_at_rest=(reference.position(reference.t_start), reference.yaw[0]))
+        # The fallback searches the scene's map for a clear way down.
+        from pydrake.common.value import AbstractValue
+        from pydrake.systems.primitives import ConstantValueSource
+
+        from acdc_drake.scene.traversability import load_or_compute_traversability
+
+        landing_map = builder.AddNamedSystem("landing_map", ConstantValueSource(
+            AbstractValue.Make(load_or_compute_traversability(scene))))
+        builder.Connect(landing_map.get_output_port(), loop.controller.GetInputPort("landing_map"))
         _TOUR_DIAGRAMS[job["tour"]] = (builder.Build(), loop, duration, scene)
     return _TOUR_DIAGRAMS[job["tour"]]
 

@@ -94,13 +94,19 @@ def test_direction_runs_once_per_context(monkeypatch):
     assert len(calls) == 2
 
 
-def _loop_diagram(variation=None, hardware=None):
+def _loop_diagram(variation=None, hardware=None, landing_map=None):
     vehicle = load_vehicle("indoor_quad")
     named = refs.circle()
     path = ReferencePath(named.position, named.yaw)
     builder = DiagramBuilder()
     loop = add_closed_loop(builder, vehicle, ControllerConfig(), hardware or HardwareConfig(), reference=path,
                            variation=variation)
+    if landing_map is not None:
+        from pydrake.common.value import AbstractValue
+        from pydrake.systems.primitives import ConstantValueSource
+
+        source = builder.AddSystem(ConstantValueSource(AbstractValue.Make(landing_map)))
+        builder.Connect(source.get_output_port(), loop.controller.GetInputPort("landing_map"))
     diagram = builder.Build()
     return diagram, loop, path
 
@@ -209,3 +215,42 @@ def test_an_injected_flight_computer_stall_hands_over_to_the_fallback_which_land
     # Without the fault the same draw flies on.
     calm, loop2, _ = _loop_diagram(FlightVariationConfig())
     assert _fly(calm, loop2, path, 1.6, RandomGenerator(3)).log.mode[-1] == "tracking"
+
+
+def _map_with_block_below(center_xy, half_m=0.35, top_z=0.5):
+    """A 0.1 m map with a floor slab and a box (a sofa) of this half-width
+    and top height centred below `center_xy`."""
+    from scipy import ndimage
+
+    from acdc_drake.scene.traversability import TraversabilityMap
+
+    res, origin = 0.1, np.array([center_xy[0] - 4.0, center_xy[1] - 4.0, -0.3])
+    shape = (80, 80, 30)
+    z = origin[2] + res * (np.arange(shape[2]) + 0.5)
+    x = origin[0] + res * (np.arange(shape[0]) + 0.5)
+    y = origin[1] + res * (np.arange(shape[1]) + 0.5)
+    X, Y, Z = np.meshgrid(x, y, z, indexing="ij")
+    occupied = (Z < 0.0) | ((np.abs(X - center_xy[0]) < half_m) & (np.abs(Y - center_xy[1]) < half_m) & (Z < top_z))
+    distance = (ndimage.distance_transform_edt(~occupied) * res).astype(np.float32)
+    return TraversabilityMap(origin, res, occupied, distance)
+
+
+def test_the_fallback_moves_off_furniture_below_it_before_landing():
+    variation = FlightVariationConfig(solver_stall_probability=1.0, solver_stall_window_s=[1.0, 1.0],
+                                      solver_stall_s=0.5)
+    config = ControllerConfig()
+    named = refs.circle()
+    above = np.asarray(named.position.value(1.05)).ravel()
+    block = _map_with_block_below(above[:2])
+    diagram, loop, path = _loop_diagram(variation, HardwareConfig(), landing_map=block)
+    seconds = 1.5 + config.hover_before_land_s + 12.0 + above[2] / config.land_speed_m_s
+    flight = _fly(diagram, loop, path, seconds, RandomGenerator(3))
+    assert "where the way down is clear" in flight.log.fallback_reason
+    assert flight.log.mode[-1] == "landed"
+    radius = flight.vehicle.collision_radius_m
+    # Clear of the box all the way down: the map's distance at every logged
+    # position (the floor aside, below the vehicle's radius).
+    above_floor = flight.positions[:, 2] > radius + 0.02
+    assert np.min(block.clearance(flight.positions[above_floor])) > radius - 0.03
+    touchdown = flight.positions[np.argmax(flight.positions[:, 2] <= radius + 0.05)]
+    assert np.max(np.abs(touchdown[:2] - above[:2])) > 0.35 + radius - 0.05

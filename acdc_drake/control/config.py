@@ -93,6 +93,11 @@ class ControllerConfig:
     hover_before_land_s: float = 1.0
     land_speed_m_s: float = 0.3
     floor_z_m: float = 0.0  # where the fallback lands (no ground contact is modelled)
+    # With a map on the controller's `landing_map` port, the fallback first
+    # moves level to the nearest spot within this distance whose way down is
+    # clear by the vehicle's collision radius plus `landing_clearance_m`.
+    landing_search_m: float = 2.0
+    landing_clearance_m: float = 0.05
     # Reject a reference before flight if it needs more than this fraction of
     # the vehicle's total thrust, or more body rate than the limits.
     feasibility_thrust_fraction: float = 0.9

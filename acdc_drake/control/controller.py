@@ -13,7 +13,7 @@ from pydrake.systems.framework import LeafSystem
 
 from acdc_drake.control.config import ControllerConfig
 from acdc_drake.control.dynamics import QuadrotorDynamics, quat_yaw
-from acdc_drake.control.fallback import HoverAndLand
+from acdc_drake.control.fallback import HoverAndLand, landing_spot
 from acdc_drake.control.mpcc import MpccSolver
 from acdc_drake.control.mpcc_nlp import make_mpcc_solver
 from acdc_drake.control.reference import ReferencePath
@@ -197,7 +197,8 @@ class ControllerMemory:
     observer: ObserverState
     warm_start: tuple | None = None  # the MPCC's nominal trajectory (X, U)
     # HoverAndLand arguments after the vehicle (start time, position, yaw,
-    # hover time, land speed, floor height), or None while tracking.
+    # hover time, land speed, floor height, landing xy or None), or None
+    # while tracking.
     fallback: tuple | None = None
     waiting: bool = False  # hovering until a plan arrives on the ports
     failures: int = 0  # consecutive solver failures
@@ -252,6 +253,9 @@ class MpccController(LeafSystem):
         self.observer = StateObserver(vehicle, config)
         self.input_port = self.DeclareVectorInputPort("estimated_state", 13)
         self.stall_port = self.DeclareVectorInputPort("solver_stall", 2)
+        # The map the fallback searches for a clear way down (optional:
+        # unconnected, it lands straight down).
+        self.landing_map_port = self.DeclareAbstractInputPort("landing_map", AbstractValue.Make(object()))
         self._fixed_plan = None
         if reference is None:
             from pydrake.trajectories import PiecewisePolynomial
@@ -309,6 +313,20 @@ class MpccController(LeafSystem):
         check_reference_feasible(reference, self.vehicle, self.config.feasibility_thrust_fraction, "planned trajectory")
         value.set_value(_Plan(plan_signature(position), reference, make_mpcc_solver(self.vehicle, self.config, reference)))
 
+    def _landing_spot(self, context, position):
+        """Where the fallback lands: (xy or None for straight down, words)."""
+        tmap = self.landing_map_port.Eval(context) if self.landing_map_port.HasValue(context) else None
+        if tmap is None or not hasattr(tmap, "clearance"):
+            return None, "straight down (no map)"
+        radius = self.vehicle.collision_radius_m + self.config.landing_clearance_m
+        spot = landing_spot(tmap, position, radius, self.config.floor_z_m, self.config.landing_search_m)
+        if spot is None:
+            return None, f"straight down (no clear way down within {self.config.landing_search_m:.1f} m)"
+        moved = float(np.linalg.norm(spot[:2] - np.asarray(position)[:2]))
+        if moved < 1e-9:
+            return None, "straight down"
+        return spot, f"at ({spot[0]:.2f}, {spot[1]:.2f}), {moved:.2f} m away, where the way down is clear"
+
     def _plan(self, context) -> _Plan | None:
         return self._fixed_plan if self._fixed_plan is not None else self._plan_cache.Eval(context)
 
@@ -350,13 +368,15 @@ class MpccController(LeafSystem):
             failures = 0 if ok else failures + 1
             command = step.command if ok else u_prev
             if failures >= self.config.max_consecutive_solver_failures:
+                spot, where = self._landing_spot(context, x[:3])
                 reason = (
                     f"MPCC solver {self.config.solver!r} failed {failures} consecutive control steps at "
                     f"t={t:.2f} s (last: {status}); hovering at ({x[0]:.2f}, {x[1]:.2f}, {x[2]:.2f}) m for "
-                    f"{self.config.hover_before_land_s:.1f} s, then landing")
+                    f"{self.config.hover_before_land_s:.1f} s, then landing {where}")
                 log.warning(reason)
                 fallback = (t, x[:3].copy(), float(quat_yaw(x[3:7])), self.config.hover_before_land_s,
-                            self.config.land_speed_m_s, self.config.floor_z_m)
+                            self.config.land_speed_m_s, self.config.floor_z_m,
+                            None if spot is None else spot[:2].copy())
             if step is not None:
                 record[[_R["solve_ms"], _R["step_ms"], _R["solve_cpu_ms"], _R["step_cpu_ms"]]] = (
                     step.solve_ms, step.step_ms, step.solve_cpu_ms, step.step_cpu_ms)

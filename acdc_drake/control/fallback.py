@@ -1,5 +1,7 @@
 """Safe fallback: a geometric (SE(3)) position controller that hovers where
-the vehicle is and then lands, used when the MPCC cannot be trusted."""
+the vehicle is and then lands, used when the MPCC cannot be trusted.  With
+a map it first moves, level, to the nearest spot with a clear way down
+(straight down from a path over a sofa lands on the sofa)."""
 
 from __future__ import annotations
 
@@ -55,12 +57,43 @@ def geometric_thrusts(vehicle: VehicleParams, x: np.ndarray, p_des, v_des, a_des
     return np.clip(thrusts, vehicle.rotor_thrust_min_n, vehicle.rotor_thrust_max_n)
 
 
+def landing_spot(tmap, position, radius_m: float, floor_z: float = 0.0, search_m: float = 2.0):
+    """The nearest point at `position`'s height (xy within `search_m`) from
+    which the way straight down to `floor_z` is clear by `radius_m`, reached
+    along a level straight line clear by `radius_m`; None when there is
+    none.  Clearance is the map's distance field (the floor counts, so the
+    column is checked down to `radius_m` above it)."""
+    p0 = np.asarray(position, float)
+    res = tmap.resolution
+    n = int(np.ceil(search_m / res))
+    offsets = np.array([(i, j) for i in range(-n, n + 1) for j in range(-n, n + 1)], float) * res
+    offsets = offsets[np.linalg.norm(offsets, axis=1) <= search_m]
+    offsets = offsets[np.argsort(np.linalg.norm(offsets, axis=1), kind="stable")]
+    heights = np.arange(p0[2], floor_z + radius_m - 1e-9, -0.5 * res)
+    if len(heights) == 0:
+        return p0.copy()
+    for off in offsets:
+        spot = p0 + np.array([off[0], off[1], 0.0])
+        column = np.column_stack([np.full(len(heights), spot[0]), np.full(len(heights), spot[1]), heights])
+        if np.min(tmap.clearance(column)) < radius_m:
+            continue
+        d = float(np.linalg.norm(off))
+        if d > 0:
+            s = np.linspace(0.0, 1.0, max(2, int(np.ceil(d / (0.5 * res))) + 1))
+            if np.min(tmap.clearance(p0[None, :] + s[:, None] * (spot - p0)[None, :])) < radius_m:
+                continue
+        return spot
+    return None
+
+
 class HoverAndLand:
-    """Holds the position where it took over for `hover_s`, then descends at
-    `land_speed` to `floor_z` and stays there ("landed")."""
+    """Holds the position where it took over for `hover_s`, moves level to
+    `landing_xy` if given (at `move_speed`, smoothly from rest to rest),
+    then descends at `land_speed` to `floor_z` and stays there ("landed")."""
 
     def __init__(self, vehicle: VehicleParams, start_time: float, start_position, yaw: float,
-                 hover_s: float = 1.0, land_speed: float = 0.3, floor_z: float = 0.0):
+                 hover_s: float = 1.0, land_speed: float = 0.3, floor_z: float = 0.0, landing_xy=None,
+                 move_speed: float = 0.3):
         self.vehicle = vehicle
         self.t0 = start_time
         self.p0 = np.asarray(start_position, float).copy()
@@ -68,13 +101,18 @@ class HoverAndLand:
         self.hover_s = hover_s
         self.land_speed = land_speed
         self.floor_z = floor_z
+        self.p1 = self.p0.copy()
+        if landing_xy is not None:
+            self.p1[:2] = np.asarray(landing_xy, float)[:2]
+        # A quintic smoothstep peaks at 1.875 x its mean speed.
+        self.move_s = 1.875 * float(np.linalg.norm(self.p1 - self.p0)) / move_speed
         self.descent_s = max(self.p0[2] - floor_z, 0.0) / land_speed
 
     def phase(self, t: float) -> str:
         dt = t - self.t0
-        if dt < self.hover_s:
+        if dt < self.hover_s + self.move_s:
             return "hover"
-        if dt < self.hover_s + self.descent_s:
+        if dt < self.hover_s + self.move_s + self.descent_s:
             return "landing"
         return "landed"
 
@@ -82,12 +120,23 @@ class HoverAndLand:
         dt = t - self.t0
         p = self.p0.copy()
         v = np.zeros(3)
-        if dt >= self.hover_s:
-            s = min(dt - self.hover_s, self.descent_s)
+        a = np.zeros(3)
+        if dt >= self.hover_s and self.move_s > 0:
+            sigma = min((dt - self.hover_s) / self.move_s, 1.0)
+            h = sigma**3 * (10 - 15 * sigma + 6 * sigma**2)
+            dh = 30 * sigma**2 * (1 - sigma) ** 2 / self.move_s
+            ddh = 60 * sigma * (1 - sigma) * (1 - 2 * sigma) / self.move_s**2
+            step = self.p1 - self.p0
+            p, v, a = self.p0 + h * step, dh * step, ddh * step
+        down = dt - self.hover_s - self.move_s
+        if down >= 0:
+            s = min(down, self.descent_s)
+            p = self.p1.copy()
             p[2] = self.p0[2] - self.land_speed * s
+            v, a = np.zeros(3), np.zeros(3)
             if s < self.descent_s:
                 v[2] = -self.land_speed
-        return p, v, np.zeros(3)
+        return p, v, a
 
     def thrusts(self, t: float, x: np.ndarray) -> np.ndarray:
         p, v, a = self.setpoint(t)
