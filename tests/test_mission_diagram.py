@@ -254,3 +254,17 @@ def test_the_fallback_moves_off_furniture_below_it_before_landing():
     assert np.min(block.clearance(flight.positions[above_floor])) > radius - 0.03
     touchdown = flight.positions[np.argmax(flight.positions[:, 2] <= radius + 0.05)]
     assert np.max(np.abs(touchdown[:2] - above[:2])) > 0.35 + radius - 0.05
+
+
+def test_a_rug_is_no_obstacle_to_landing_but_a_table_is():
+    from acdc_drake.control.fallback import landing_spot
+
+    above = np.array([0.0, 0.0, 1.4])
+    rug = _map_with_block_below(above[:2], half_m=1.5, top_z=0.08)
+    assert np.allclose(landing_spot(rug, above, 0.25), above)  # straight down onto the rug
+    table = _map_with_block_below(above[:2], half_m=0.4, top_z=0.45)
+    spot = landing_spot(table, above, 0.25)
+    assert spot is not None and np.max(np.abs(spot[:2])) >= 0.4 + 0.25 - 1e-9
+    assert np.linalg.norm(spot[:2]) < 1.0  # the nearest clear spot, not any
+    wall_to_wall = _map_with_block_below(above[:2], half_m=3.0, top_z=0.45)
+    assert landing_spot(wall_to_wall, above, 0.25, search_m=2.0) is None

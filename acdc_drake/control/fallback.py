@@ -57,25 +57,37 @@ def geometric_thrusts(vehicle: VehicleParams, x: np.ndarray, p_des, v_des, a_des
     return np.clip(thrusts, vehicle.rotor_thrust_min_n, vehicle.rotor_thrust_max_n)
 
 
-def landing_spot(tmap, position, radius_m: float, floor_z: float = 0.0, search_m: float = 2.0):
+def landing_spot(tmap, position, radius_m: float, floor_z: float = 0.0, search_m: float = 2.0,
+                 ground_band_m: float = 0.1):
     """The nearest point at `position`'s height (xy within `search_m`) from
-    which the way straight down to `floor_z` is clear by `radius_m`, reached
-    along a level straight line clear by `radius_m`; None when there is
-    none.  Clearance is the map's distance field (the floor counts, so the
-    column is checked down to `radius_m` above it)."""
+    which the way straight down is clear: no occupied voxel within
+    `radius_m` (horizontally) of the vertical line between `floor_z +
+    ground_band_m` (above the floor and what lies flat on it, a rug) and
+    the height.  It must be reached along a level straight line whose
+    map clearance is at least `radius_m`.  None when there is none."""
     p0 = np.asarray(position, float)
     res = tmap.resolution
+    occ = tmap.occupied
+    k_lo = int(np.floor((floor_z + ground_band_m - tmap.origin[2]) / res))
+    k_hi = int(np.floor((p0[2] - tmap.origin[2]) / res))
+    if k_hi < k_lo:
+        return p0.copy()
+    k_lo, k_hi = max(k_lo, 0), min(k_hi, occ.shape[2] - 1)
+    # Columns with anything occupied in the band, then grown by the radius.
+    blocked = occ[:, :, k_lo:k_hi + 1].any(axis=2)
+    r = int(np.ceil(radius_m / res))
+    disc = np.array([(i, j) for i in range(-r, r + 1) for j in range(-r, r + 1)
+                     if (abs(i) - 0.5) ** 2 + (abs(j) - 0.5) ** 2 <= (radius_m / res) ** 2 or (i == 0 and j == 0)])
     n = int(np.ceil(search_m / res))
     offsets = np.array([(i, j) for i in range(-n, n + 1) for j in range(-n, n + 1)], float) * res
     offsets = offsets[np.linalg.norm(offsets, axis=1) <= search_m]
     offsets = offsets[np.argsort(np.linalg.norm(offsets, axis=1), kind="stable")]
-    heights = np.arange(p0[2], floor_z + radius_m - 1e-9, -0.5 * res)
-    if len(heights) == 0:
-        return p0.copy()
     for off in offsets:
         spot = p0 + np.array([off[0], off[1], 0.0])
-        column = np.column_stack([np.full(len(heights), spot[0]), np.full(len(heights), spot[1]), heights])
-        if np.min(tmap.clearance(column)) < radius_m:
+        c = tmap.index_of(spot)[0][:2]
+        cells = c[None, :] + disc
+        inside = np.all((cells >= 0) & (cells < np.array(occ.shape[:2])), axis=1)
+        if not inside.all() or blocked[cells[:, 0], cells[:, 1]].any():
             continue
         d = float(np.linalg.norm(off))
         if d > 0:
