@@ -11,6 +11,7 @@ import numpy as np
 
 from acdc_drake.control.dynamics import quat_to_rotation
 from acdc_drake.core.vehicle import VehicleParams
+from acdc_drake.planning.heading import smoothstep
 
 
 @dataclass
@@ -134,12 +135,9 @@ class HoverAndLand:
         v = np.zeros(3)
         a = np.zeros(3)
         if dt >= self.hover_s and self.move_s > 0:
-            sigma = min((dt - self.hover_s) / self.move_s, 1.0)
-            h = sigma**3 * (10 - 15 * sigma + 6 * sigma**2)
-            dh = 30 * sigma**2 * (1 - sigma) ** 2 / self.move_s
-            ddh = 60 * sigma * (1 - sigma) * (1 - 2 * sigma) / self.move_s**2
+            h, dh, ddh = smoothstep((dt - self.hover_s) / self.move_s)
             step = self.p1 - self.p0
-            p, v, a = self.p0 + h * step, dh * step, ddh * step
+            p, v, a = self.p0 + h * step, dh / self.move_s * step, ddh / self.move_s**2 * step
         down = dt - self.hover_s - self.move_s
         if down >= 0:
             s = min(down, self.descent_s)

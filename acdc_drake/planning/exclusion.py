@@ -19,7 +19,7 @@ import math
 
 import numpy as np
 
-from acdc_drake.planning.heading import HeadingProfile
+from acdc_drake.planning.heading import HeadingProfile, _wrap
 from acdc_drake.planning.shots import ray_depths
 
 # Degrees added to the field of view on every side: the spline between
@@ -29,10 +29,6 @@ VIEW_MARGIN_DEG = 6.0
 MAX_RANGE_M = 8.0
 SAMPLE_PERIOD_S = 0.1
 CANDIDATE_STEP_DEG = 6.0
-
-
-def _wrap(a):
-    return (np.asarray(a) + np.pi) % (2 * np.pi) - np.pi
 
 
 def visible_bearings(tmap, position, points, pitch: float, fov_x_deg: float, aspect: float,
