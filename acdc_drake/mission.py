@@ -385,7 +385,10 @@ def MakeMissionDiagram(scenario, *, meshcat=None, setup=None, footage=None):  # 
     builder.Connect(director.GetOutputPort("keep_out_of_view"), planner.GetInputPort("keep_out_of_view"))
 
     vehicle = load_vehicle(scenario.control.vehicle.vehicle)
-    loop = add_closed_loop(builder, vehicle, scenario.control, execution.hardware if execution.hardware_like else None)
+    # A disturbance draw varies the hardware as execution.variation says;
+    # without one the flight is the nominal one.
+    loop = add_closed_loop(builder, vehicle, scenario.control, execution.hardware if execution.hardware_like else None,
+                           variation=execution.variation if execution.disturbance_draw is not None else None)
     builder.Connect(planner.GetOutputPort("position_trajectory"), loop.controller.GetInputPort("position_trajectory"))
     builder.Connect(planner.GetOutputPort("yaw_trajectory"), loop.controller.GetInputPort("yaw_trajectory"))
     builder.Connect(front_end.GetOutputPort("traversability_map"), loop.controller.GetInputPort("landing_map"))
@@ -438,6 +441,12 @@ def run_mission(scenario, setup, out_dir: Path, meshcat=None) -> MissionResult:
         diagram, h = MakeMissionDiagram(scenario, meshcat=meshcat, setup=setup, footage=writer)
         simulator = Simulator(diagram)
         context = simulator.get_mutable_context()
+        if execution.disturbance_draw is not None:
+            # Before the plant's initial state is set: drawing the Context
+            # resets every state to its (random) default.
+            from pydrake.common import RandomGenerator
+
+            diagram.SetRandomContext(context, RandomGenerator(execution.disturbance_draw))
         # The plan, pulled through the agent stage by stage (direction
         # refuses a prompt whose subjects the scan does not show before any
         # refinement), timing each; the flight's length is the plan's.

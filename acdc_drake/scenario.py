@@ -19,7 +19,7 @@ from pathlib import Path
 import yaml
 from pydrake.common.yaml import yaml_load_typed
 
-from acdc_drake.control.config import ControllerConfig, HardwareConfig
+from acdc_drake.control.config import ControllerConfig, FlightVariationConfig, HardwareConfig
 from acdc_drake.core.errors import AcdcInputError, is_secret_field, quote, register_secret
 from acdc_drake.core.paths import REPO_ROOT
 from acdc_drake.director.config import DirectorConfig
@@ -79,6 +79,18 @@ class ExecutionConfig:
     camera_pitch_deg: float = 0.0
     # Simulated time after the plan ends, to settle at the last waypoint.
     settle_s: float = 1.5
+    # How a disturbance draw varies the hardware-like flight (mass, inertia,
+    # latency, sensor noise, gusts; a weak rotor or a stall of the flight
+    # computer only where their probabilities are raised).  Used only when
+    # `disturbance_draw` is set.
+    variation: FlightVariationConfig = field(default_factory=lambda: FlightVariationConfig(
+        mass_spread=0.10, inertia_spread=0.15, latency_spread_s=0.010, noise_scale_range=[0.5, 2.0],
+        random_seeds=True))
+    # Which draw of `variation` the flight takes: the seed of the
+    # RandomGenerator with which the mission's Context is drawn
+    # (SetRandomContext), so a draw flies alike every time.  None: the
+    # nominal flight, nothing drawn.
+    disturbance_draw: typing.Optional[int] = None
 
 
 @dataclass

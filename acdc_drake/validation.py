@@ -291,6 +291,16 @@ RULES: dict[str, object] = {
     "execution.footage_fps": between(1, 120, unit="fps"),
     "execution.camera_pitch_deg": between(-90, 90, unit="deg"),
     "execution.settle_s": between(0, 60, unit="s"),
+    "execution.disturbance_draw": SEED,
+    "execution.variation.mass_spread": between(0, 0.5),
+    "execution.variation.inertia_spread": between(0, 0.5),
+    "execution.variation.latency_spread_s": between(0, 0.1, unit="s"),
+    "execution.variation.noise_scale_range": between(0, 10, length=2),
+    "execution.variation.degraded_rotor_probability": FRACTION,
+    "execution.variation.degraded_rotor_thrust": between(0, 1, length=2),
+    "execution.variation.solver_stall_probability": FRACTION,
+    "execution.variation.solver_stall_window_s": between(0, 3600, unit="s", length=2),
+    "execution.variation.solver_stall_s": between(0, 10, unit="s"),
 }
 
 _POSITIVE_SUFFIXES = ("_hz", "_fps", "fps", "_mps", "_period_s", "width", "height", "_voxel_m", "voxel_size_m")
@@ -465,6 +475,14 @@ def validate_scenario_values(scenario) -> None:
     ef = scenario.refinement.evidence_fit
     for name in ("trans_lengthscale_bounds_m", "rot_lengthscale_bounds_rad", "outputscale_bounds"):
         _check_bounds_list(f"refinement.evidence_fit.{name}", getattr(ef, name))
+    variation = scenario.execution.variation
+    for name in ("noise_scale_range", "degraded_rotor_thrust", "solver_stall_window_s"):
+        values = getattr(variation, name)
+        if values[0] > values[1]:
+            raise AcdcInputError(f"execution.variation.{name}: {values} must be [lower, upper] with lower <= upper")
+    if scenario.execution.disturbance_draw is not None and not scenario.execution.hardware_like:
+        raise AcdcInputError("execution.disturbance_draw: draws vary the hardware-like flight; set "
+                             "execution.hardware_like: true or leave the draw out")
     d = scenario.director
     if d.num_waypoints > d.max_waypoints:
         raise AcdcInputError(
