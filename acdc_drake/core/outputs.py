@@ -4,8 +4,11 @@ A run writes into a temporary folder beside its output folder and renames it
 into place only when every file is written, so a failure or an interrupt
 leaves the previous complete run untouched and no half-written files.  A
 lock file beside the folder refuses a second run into the same folder while
-one is going.  `sweep_stale_cache_entries` removes the temporary cache
-entries of processes that no longer run (SIGKILL, power loss).
+one is going.  Cache entries are written the same way: under a temporary
+name renamed into place (`write_atomically`), one process per key under a
+file lock while the others wait and read (`computed_once`).
+`sweep_stale_cache_entries` removes the temporary cache entries of writers
+that no longer run (SIGKILL, power loss).
 """
 
 from __future__ import annotations
@@ -103,6 +106,49 @@ def check_output_folder(path: Path, what: str) -> None:
 
 def _lock_path(final: Path) -> Path:
     return final.parent / f".{final.name}.lock"
+
+
+def temporary_name(final: Path, suffix: str = "") -> Path:
+    """A fresh temporary name beside `final` (`.tmp_<name>_<pid>_<hex>`,
+    then `suffix` for writers that choose the format by extension).  The
+    random part keeps two hosts with one pid apart on a shared cache; the
+    pid lets `sweep_stale_cache_entries` judge an entry with no lock."""
+    final = Path(final)
+    return final.parent / f"{TMP_PREFIX}{final.name}_{os.getpid()}_{uuid.uuid4().hex[:8]}{suffix}"
+
+
+def write_atomically(final: Path, write, suffix: str = "") -> Path:
+    """`write(tmp)` fills a temporary file that is then renamed to `final`:
+    a reader sees the whole file or none.  For cheap entries that any
+    writer makes alike; `computed_once` for those worth one writer."""
+    final = Path(final)
+    final.parent.mkdir(parents=True, exist_ok=True)
+    tmp = temporary_name(final, suffix)
+    try:
+        write(tmp)
+        os.replace(tmp, final)
+    finally:
+        if tmp.is_dir():
+            shutil.rmtree(tmp, ignore_errors=True)
+        else:
+            tmp.unlink(missing_ok=True)
+    return final
+
+
+def computed_once(final: Path, write, ready=None, suffix: str = "") -> Path:
+    """The cache entry `final`, written by `write(tmp)` (a temporary file
+    renamed into place) unless `ready(final)` (default: it exists).  One
+    process computes a key at a time, under its `entry_lock`; the others
+    wait, then find it ready and read it.  A writer killed halfway leaves
+    only its temporary name, which the next sweep removes."""
+    final = Path(final)
+    ready = ready or (lambda p: p.exists())
+    if ready(final):
+        return final
+    with entry_lock(final):
+        if not ready(final):
+            write_atomically(final, write, suffix)
+    return final
 
 
 @contextmanager
@@ -205,9 +251,9 @@ def final_path(path: Path, staged: Path, final: Path) -> Path:
 # ---- stale temporary cache entries ------------------------------------------
 def _pid_of(entry: Path) -> int | None:
     """The owner pid written in a temporary entry's name
-    (`.tmp_<name>_<pid>_<hex>`), or None for a name without one."""
+    (`.tmp_<name>_<pid>_<hex>[.ext]`), or None for a name without one."""
     parts = entry.name.rsplit("_", 2)
-    if len(parts) == 3 and parts[1].isdigit() and len(parts[1]) <= 7 and len(parts[2]) == 8:
+    if len(parts) == 3 and parts[1].isdigit() and len(parts[1]) <= 7 and len(parts[2].split(".")[0]) == 8:
         return int(parts[1])
     return None
 
@@ -228,6 +274,26 @@ def _process_start_time(pid: int) -> float | None:
         return 0.0
     ticks = float(stat.rsplit(")", 1)[1].split()[19])
     return boot + ticks / os.sysconf("SC_CLK_TCK")
+
+
+def _key_lock_is_free(entry: Path) -> bool | None:
+    """For a temporary entry of a key that is written under `entry_lock`:
+    True when no process holds that lock (so no writer owns the entry,
+    whichever host it ran on), False when one does; None when the key has
+    no lock file (judge by the owner pid)."""
+    name = entry.name[len(TMP_PREFIX):].rsplit("_", 2)[0]
+    lock = entry.parent / f".{name}.lock"
+    try:
+        fd = os.open(lock, os.O_RDWR)
+    except OSError:
+        return None
+    try:
+        fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        return True
+    except BlockingIOError:
+        return False
+    finally:
+        os.close(fd)
 
 
 def _owner_is_gone(entry: Path) -> bool:
@@ -257,7 +323,8 @@ def sweep_stale_cache_entries(root: Path, depth: int = 3) -> list[Path]:
         for p in root.glob("/".join(["*"] * (level - 1) + [f"{TMP_PREFIX}*"])):
             if any(part.startswith(TMP_PREFIX) for part in p.relative_to(root).parts[:-1]):
                 continue  # inside another temporary entry
-            if _owner_is_gone(p):
+            free = _key_lock_is_free(p) if _pid_of(p) is not None else None
+            if free if free is not None else _owner_is_gone(p):
                 if p.is_dir():
                     shutil.rmtree(p, ignore_errors=True)
                 else:

@@ -11,7 +11,6 @@ recomputes them.
 from __future__ import annotations
 
 import hashlib
-import os
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Sequence
@@ -74,22 +73,28 @@ def embed_frames_cached(
     frames = check_images(frames, "scan frames")
     if not enabled:
         return encoder.embed_images(frames)
+    from acdc_drake.core.outputs import entry_lock, write_atomically
+
     root = Path(root) if root is not None else cache_dir() / "embeddings"
     path = root / f"{scan_cache_key(encoder.identity(), frames)}.npy"
-    if path.exists():
+
+    def cached():
         try:
-            cached = np.load(path)
-            if cached.shape == (len(frames), encoder.dim):
-                return cached
+            emb = np.load(path) if path.exists() else None
         except Exception:
-            pass
-        path.unlink(missing_ok=True)  # unreadable or stale entry
-    with heartbeat("perception", f"embedding {len(frames)} scan frames"):
-        emb = np.asarray(encoder.embed_images(frames), dtype=np.float32)
-    root.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(f"{path.stem}.{os.getpid()}.tmp.npy")
-    np.save(tmp, emb)
-    os.replace(tmp, path)
+            return None  # unreadable entry: embed again
+        return emb if emb is not None and emb.shape == (len(frames), encoder.dim) else None
+
+    emb = cached()
+    if emb is not None:
+        return emb
+    # One process embeds a scan; another wanting it waits and reads it.
+    with entry_lock(path):
+        emb = cached()
+        if emb is None:
+            with heartbeat("perception", f"embedding {len(frames)} scan frames"):
+                emb = np.asarray(encoder.embed_images(frames), dtype=np.float32)
+            write_atomically(path, lambda tmp: np.save(tmp, emb), suffix=".npy")
     return emb
 
 

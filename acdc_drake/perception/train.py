@@ -87,9 +87,7 @@ def _scene_views(kind: str, seed: int, cfg: EncoderTrainingConfig, tower: Effici
     """(features, frame facts) of one scene's views, cached on disk; the
     facts (not the captions) are cached so that caption templates can
     change without re-rendering."""
-    from acdc_drake.perception.views import render_views, sample_view_poses
     from acdc_drake.scene import load_scene
-    from acdc_drake.scene.traversability import load_or_compute_traversability
 
     try:
         scene = load_scene(kind, seed)
@@ -113,12 +111,31 @@ def _scene_views(kind: str, seed: int, cfg: EncoderTrainingConfig, tower: Effici
     }
     key = hashlib.sha256(json.dumps([scene.content_hash(), view_keys, tower_id, 3], sort_keys=True).encode())
     path = cache_dir() / "encoder_training" / f"{kind}_{seed}_{key.hexdigest()[:16]}.npz"
-    if path.exists():
+
+    def cached():
         try:
             with np.load(path, allow_pickle=False) as data:
                 return data["features"], [_facts_from_json(f) for f in json.loads(str(data["facts"]))]
         except Exception:
-            path.unlink(missing_ok=True)
+            return None  # absent or unreadable: render again
+
+    hit = cached()
+    if hit is not None:
+        return hit
+    from acdc_drake.core.outputs import entry_lock, write_atomically
+
+    # One process renders a scene's views; another wanting them waits and reads them.
+    with entry_lock(path):
+        hit = cached()
+        if hit is not None:
+            return hit
+        return _render_scene_views(scene, kind, seed, cfg, tower, path, write_atomically)
+
+
+def _render_scene_views(scene, kind: str, seed: int, cfg: EncoderTrainingConfig, tower, path, write_atomically):
+    from acdc_drake.perception.views import render_views, sample_view_poses
+    from acdc_drake.scene.traversability import load_or_compute_traversability
+
     t0 = time.time()
     tmap = load_or_compute_traversability(scene)
     rng = np.random.default_rng([cfg.seed, seed, hash_kind(kind)])
@@ -143,10 +160,9 @@ def _scene_views(kind: str, seed: int, cfg: EncoderTrainingConfig, tower: Effici
         facts += [f.mirrored() for f in facts]
     features = np.concatenate(features).astype(np.float32)
     _log(f"{kind} seed {seed}: {len(colors)} views rendered in {t1 - t0:.0f} s, features in {time.time() - t1:.0f} s")
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_suffix(".tmp.npz")
-    np.savez(tmp, features=features.astype(np.float16), facts=json.dumps([dataclasses.asdict(f) for f in facts]))
-    tmp.replace(path)
+    write_atomically(path, lambda tmp: np.savez(tmp, features=features.astype(np.float16),
+                                                facts=json.dumps([dataclasses.asdict(f) for f in facts])),
+                     suffix=".npz")
     return features.astype(np.float16), facts
 
 

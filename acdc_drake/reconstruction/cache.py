@@ -2,7 +2,9 @@
 
 Every entry is written into a temporary sibling folder and renamed into
 place only when complete, so a failure or an interrupt never leaves a
-half-written entry that a later run would trust.
+half-written entry that a later run would trust; `computed_entry` computes
+a key in one process at a time (a file lock per entry), the others waiting
+and then reading it.
 """
 
 from __future__ import annotations
@@ -12,10 +14,10 @@ import hashlib
 import json
 import os
 import shutil
-import uuid
 from contextlib import contextmanager
 from pathlib import Path
 
+from acdc_drake.core.outputs import entry_lock, temporary_name
 from acdc_drake.core.paths import cache_dir
 
 
@@ -40,17 +42,38 @@ def atomic_entry(final: Path):
     final.parent.mkdir(parents=True, exist_ok=True)
     # The owner pid in the name lets a later run remove the entry of a
     # process that was killed before it could (outputs.sweep_stale_cache_entries).
-    tmp = final.parent / f".tmp_{final.name}_{os.getpid()}_{uuid.uuid4().hex[:8]}"
+    tmp = temporary_name(final)
     tmp.mkdir()
     try:
         yield tmp
         (tmp / "COMPLETE").write_text("ok\n")
+        old = None
         if final.exists():
-            shutil.rmtree(final)
+            # Moved aside, not deleted in place: a reader holding it open
+            # keeps whole files.
+            old = temporary_name(final)
+            os.replace(final, old)
         os.replace(tmp, final)
+        if old is not None:
+            shutil.rmtree(old, ignore_errors=True)
     except BaseException:
         shutil.rmtree(tmp, ignore_errors=True)
         raise
+
+
+def computed_entry(final: Path, fill, use_cache: bool = True) -> Path:
+    """The entry `final`, filled by `fill(tmp)` in a temporary folder unless
+    it is complete (always with `use_cache` False).  One process fills a
+    key at a time; another that wants it waits for the lock and then finds
+    it complete."""
+    final = Path(final)
+    if use_cache and is_complete(final):
+        return final
+    with entry_lock(final):
+        if not (use_cache and is_complete(final)):
+            with atomic_entry(final) as tmp:
+                fill(tmp)
+    return final
 
 
 def is_complete(entry: Path) -> bool:

@@ -21,7 +21,7 @@ import numpy as np
 
 from acdc_drake.core.errors import AcdcInputError
 from acdc_drake.core.progress import heartbeat
-from acdc_drake.reconstruction.cache import atomic_entry, config_hash, is_complete, reconstruction_cache_root
+from acdc_drake.reconstruction.cache import computed_entry, config_hash, is_complete, reconstruction_cache_root
 from acdc_drake.reconstruction.config import ReconstructionConfig
 from acdc_drake.reconstruction.mapping import fuse_traversability, tsdf_mesh
 from acdc_drake.reconstruction.odometry import integrate_odometry
@@ -128,14 +128,9 @@ def reconstruct(
     if use_cache and is_complete(entry):
         return _load(entry, sequence)
     poses_entry = root / "poses" / poses_cache_key(sequence, config)
-    if not (use_cache and is_complete(poses_entry)):
-        with atomic_entry(poses_entry) as tmp:
-            poses = _compute_poses(sequence, config)
-            _save_poses(poses, tmp)
+    computed_entry(poses_entry, lambda tmp: _save_poses(_compute_poses(sequence, config), tmp), use_cache)
     poses = _load_poses(poses_entry, sequence)
-    with atomic_entry(entry) as tmp:
-        result = _compute_maps(poses, config, grid, build_mesh, tmp)
-        _save(result, tmp)
+    computed_entry(entry, lambda tmp: _save(_compute_maps(poses, config, grid, build_mesh, tmp), tmp), use_cache)
     return _load(entry, sequence)
 
 

@@ -425,7 +425,7 @@ def load_or_simulate_scan(
     """The scene's simulated scan, rendered once and cached under
     cache_dir()/reconstruction/scans/<scene hash>_<config hash>/ (the
     LIDAR-like sweeps in a sibling entry)."""
-    from acdc_drake.reconstruction.cache import atomic_entry, config_hash, is_complete, reconstruction_cache_root
+    from acdc_drake.reconstruction.cache import computed_entry, config_hash, reconstruction_cache_root
     from acdc_drake.reconstruction.sequence import LidarSweeps
 
     from acdc_drake.scene import renderer as renderer_module
@@ -436,18 +436,21 @@ def load_or_simulate_scan(
     versions = {"render_appearance": appearance, "scan_trajectory": SCAN_TRAJECTORY_VERSION}
     key = f"{scene.name}_{scene.content_hash()}_{config_hash(_camera_fields(scan_config), intrinsics, versions)}"
     entry = reconstruction_cache_root() / "scans" / key
-    if not is_complete(entry):
-        with atomic_entry(entry) as tmp:
-            seq = simulate_scan(scene, tmap, tmp, scan_config, odometry_config, intrinsics, renderer)
-            np.save(tmp / "T_WC.npy", seq.reference_T_WC)
+    def render_scan(tmp):
+        seq = simulate_scan(scene, tmap, tmp, scan_config, odometry_config, intrinsics, renderer)
+        np.save(tmp / "T_WC.npy", seq.reference_T_WC)
+
+    computed_entry(entry, render_scan)
     T_WC = np.load(entry / "T_WC.npy")
     lidar = None
     if scan_config.lidar_yaw_offsets_deg and scan_config.lidar_pitches_deg:
         lidar_entry = entry.parent / f"{key}_lidar_{config_hash(scan_config)}"
-        if not is_complete(lidar_entry):
-            with atomic_entry(lidar_entry) as tmp:
-                frames, offsets, K = render_lidar_sweeps(scene, T_WC, scan_config, tmp / "depth")
-                np.savez(tmp / "sweeps.npz", frames=frames, T_C_view=offsets, K=K)
+
+        def render_sweeps(tmp):
+            frames, offsets, K = render_lidar_sweeps(scene, T_WC, scan_config, tmp / "depth")
+            np.savez(tmp / "sweeps.npz", frames=frames, T_C_view=offsets, K=K)
+
+        computed_entry(lidar_entry, render_sweeps)
         with np.load(lidar_entry / "sweeps.npz") as data:
             lidar = LidarSweeps(
                 frames=data["frames"], T_C_view=data["T_C_view"], K=data["K"], depth_dir=lidar_entry / "depth"

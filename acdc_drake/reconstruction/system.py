@@ -287,8 +287,7 @@ def _scene_handle(result: ReconstructionResult, config: ReconstructionConfig, sc
         obj_dir = result.mesh_path.parent / "textured"
         mesh_obj = obj_dir / "mesh.obj"
         if not mesh_obj.exists():
-            from acdc_drake.reconstruction.cache import atomic_entry
+            from acdc_drake.reconstruction.cache import computed_entry
 
-            with atomic_entry(obj_dir) as tmp:
-                write_textured_mesh(result.mesh_path, tmp)
+            computed_entry(obj_dir, lambda tmp: write_textured_mesh(result.mesh_path, tmp))
     return SceneHandle(render_source=config.render_source, scene=scene, mesh_obj=mesh_obj)

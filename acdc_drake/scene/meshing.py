@@ -10,7 +10,6 @@ wood floor keeps its plank size on every object.
 from __future__ import annotations
 
 import math
-import os
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -173,12 +172,13 @@ def write_obj(mesh: TriMesh, path: Path, texture_png: Path | None = None, rgb=(1
     lines = []
     if texture_png is not None:
         mtl = path.with_suffix(".mtl")
-        mtl.write_text(
-            "newmtl surface\n"
-            f"Kd {rgb[0]:.4f} {rgb[1]:.4f} {rgb[2]:.4f}\n"
-            "Ka 0 0 0\nKs 0.05 0.05 0.05\nNs 10\n"
-            f"map_Kd {texture_png.resolve()}\n"
-        )
+        text = ("newmtl surface\n"
+                f"Kd {rgb[0]:.4f} {rgb[1]:.4f} {rgb[2]:.4f}\n"
+                "Ka 0 0 0\nKs 0.05 0.05 0.05\nNs 10\n"
+                f"map_Kd {texture_png.resolve()}\n")
+        from acdc_drake.core.outputs import write_atomically
+
+        write_atomically(mtl, lambda tmp: tmp.write_text(text))
         lines += [f"mtllib {mtl.name}", "usemtl surface"]
     fmt = "{:.5f}"
     lines += ["v " + " ".join(fmt.format(c) for c in v) for v in mesh.vertices]
@@ -187,7 +187,7 @@ def write_obj(mesh: TriMesh, path: Path, texture_png: Path | None = None, rgb=(1
     lines += [
         "f " + " ".join(f"{i + 1}/{i + 1}/{i + 1}" for i in face) for face in mesh.faces
     ]
-    tmp = path.with_suffix(f".{os.getpid()}.tmp")  # unique: processes share the cache
-    tmp.write_text("\n".join(lines) + "\n")
-    tmp.replace(path)
-    return path
+    from acdc_drake.core.outputs import write_atomically
+
+    # Processes share the cache: each writes its own temporary file.
+    return write_atomically(path, lambda tmp: tmp.write_text("\n".join(lines) + "\n"))

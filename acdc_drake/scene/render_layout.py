@@ -183,15 +183,13 @@ class OrderedObjWriter:
         )
 
     def write(self, path, order: np.ndarray):
-        import os
-        from pathlib import Path
+        from acdc_drake.core.outputs import write_atomically
 
-        path = Path(path)
-        path.parent.mkdir(parents=True, exist_ok=True)
-        tmp = path.with_suffix(f".{os.getpid()}.tmp")  # unique: processes share the cache
-        with open(tmp, "w") as f:
-            f.write(self._vertex_text)
-            f.write("\n".join(self._face_lines[order].tolist()))
-            f.write("\n")
-        tmp.replace(path)
-        return path
+        def fill(tmp):
+            with open(tmp, "w") as f:
+                f.write(self._vertex_text)
+                f.write("\n".join(self._face_lines[order].tolist()))
+                f.write("\n")
+
+        # Processes share the cache: each writes its own temporary file.
+        return write_atomically(path, fill)

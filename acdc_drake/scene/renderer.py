@@ -20,7 +20,6 @@ compares against.
 from __future__ import annotations
 
 import hashlib
-import os
 from pathlib import Path
 
 import numpy as np
@@ -45,6 +44,7 @@ from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.sensors import CameraInfo
 
 from acdc_drake.core.camera import CameraIntrinsics
+from acdc_drake.core.outputs import write_atomically
 from acdc_drake.scene.meshing import TriMesh, primitive_mesh, write_obj
 from acdc_drake.scene.model import SceneModel
 from acdc_drake.scene.render_layout import (
@@ -114,9 +114,7 @@ def _tinted_texture(texture_name: str, rgba, out_dir: Path) -> Path:
             raise FileNotFoundError(f"texture {texture_name!r} could not be read from {src}")
         tint = np.array(rgba[:3][::-1], dtype=np.float32)  # BGR
         tinted = np.clip(img.astype(np.float32) * tint, 0, 255).astype(np.uint8)
-        tmp = out.with_suffix(f".{os.getpid()}.tmp.png")
-        cv2.imwrite(str(tmp), tinted)
-        tmp.replace(out)
+        write_atomically(out, lambda tmp: cv2.imwrite(str(tmp), tinted), suffix=".png")
     return out
 
 
@@ -235,9 +233,7 @@ class SceneRenderer:
         atlas = build_atlas(tiles)
         path = self._mesh_dir / f"atlas_{_layout_code_digest()}.png"
         if not path.exists():
-            tmp = path.with_suffix(f".{os.getpid()}.tmp.png")
-            cv2.imwrite(str(tmp), atlas.image[:, :, ::-1])
-            tmp.replace(path)
+            write_atomically(path, lambda tmp: cv2.imwrite(str(tmp), atlas.image[:, :, ::-1]), suffix=".png")
         return path, atlas, textured
 
     def _add_per_material_graph(self, builder: DiagramBuilder) -> None:

@@ -12,7 +12,6 @@ textures meant to be tinted (painted wall, fabric, carpet) are near white.
 from __future__ import annotations
 
 import colorsys
-import os
 import zlib
 from pathlib import Path
 
@@ -367,10 +366,9 @@ def texture_path(texture_name: str) -> Path:
         return out
     import cv2
 
-    out.parent.mkdir(parents=True, exist_ok=True)
+    from acdc_drake.core.outputs import write_atomically
+
     rgb = texture_image(texture_name)
-    # Unique temporary name: several processes may generate at once.
-    tmp = out.with_name(f".{out.stem}.{os.getpid()}.tmp.png")
-    cv2.imwrite(str(tmp), rgb[:, :, ::-1])
-    os.replace(tmp, out)
-    return out
+    # Several processes may generate it at once: each writes its own
+    # temporary file, the same picture.
+    return write_atomically(out, lambda tmp: cv2.imwrite(str(tmp), rgb[:, :, ::-1]), suffix=".png")

@@ -9,7 +9,6 @@ planner and the refiner use as clearance.
 
 from __future__ import annotations
 
-import os
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -70,15 +69,12 @@ class TraversabilityMap:
     def save(self, path: Path) -> None:
         path = Path(path)
         path.parent.mkdir(parents=True, exist_ok=True)
-        tmp = path.with_suffix(f".{os.getpid()}.tmp.npz")
-        np.savez_compressed(
-            tmp,
-            origin=self.origin,
-            resolution=self.resolution,
-            occupied=self.occupied,
-            distance_m=self.distance_m,
-        )
-        os.replace(tmp, path)  # never leave a half-written cache entry
+        from acdc_drake.core.outputs import write_atomically
+
+        # Never a half-written cache entry (np.savez wants the .npz suffix).
+        write_atomically(path, lambda tmp: np.savez_compressed(
+            tmp, origin=self.origin, resolution=self.resolution, occupied=self.occupied,
+            distance_m=self.distance_m), suffix=".npz")
 
     @staticmethod
     def load(path: Path) -> "TraversabilityMap":
@@ -168,14 +164,24 @@ def interior_mask(scene: SceneModel, origin: np.ndarray, shape, resolution: floa
 def load_or_compute_traversability(scene: SceneModel, resolution: float = 0.1) -> TraversabilityMap:
     """The scene's map, from the on-disk cache keyed by scene content hash."""
     path = cache_dir() / "traversability" / f"{scene.name}_{scene.content_hash()}_{resolution:.3f}.npz"
-    if path.exists():
-        try:
-            return TraversabilityMap.load(path)
-        except Exception:
-            path.unlink(missing_ok=True)  # corrupt entry: recompute
-    from acdc_drake.core.progress import heartbeat
+    from acdc_drake.core.outputs import entry_lock
 
-    with heartbeat("scene", f"traversability map of {scene.name}"):
-        tmap = compute_traversability(scene, resolution)
-    tmap.save(path)
+    def load():
+        try:
+            return TraversabilityMap.load(path) if path.exists() else None
+        except Exception:
+            return None  # unreadable entry: recompute
+
+    tmap = load()
+    if tmap is not None:
+        return tmap
+    # One process computes a scene's map; others wait and read it.
+    with entry_lock(path):
+        tmap = load()
+        if tmap is None:
+            from acdc_drake.core.progress import heartbeat
+
+            with heartbeat("scene", f"traversability map of {scene.name}"):
+                tmap = compute_traversability(scene, resolution)
+            tmap.save(path)
     return tmap

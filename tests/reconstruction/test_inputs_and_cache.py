@@ -86,9 +86,11 @@ def test_frames_that_cannot_register_fail_and_leave_no_cache_entry(tmp_path, cac
     with pytest.raises(AcdcInputError, match="registered only 0 of 12"):
         reconstruct(seq, ReconstructionConfig(sfm=every_frame, scan_matching=ScanMatchingConfig(enabled=False)))
     root = reconstruction_cache_root()
-    # No entry at either cache level (the poses level's empty folder aside).
-    left = [q for q in root.rglob("*")] if root.exists() else []
-    assert [q for q in left if not (q.is_dir() and q.name == "poses" and not any(q.iterdir()))] == []
+    # No entry at either cache level (the poses level's empty folder and
+    # the entries' lock files aside: a lock holds no data).
+    left = [q for q in root.rglob("*") if not q.name.endswith(".lock")] if root.exists() else []
+    assert [q for q in left if not (q.is_dir() and q.name == "poses"
+                                    and all(p.name.endswith(".lock") for p in q.iterdir()))] == []
 
 
 def test_reconstruct_validates_sequence_shape(tmp_path, cache):
