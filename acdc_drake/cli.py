@@ -30,6 +30,7 @@ STAGE_CLI_MODULES = (
     "acdc_drake.refinement.cli",
     "acdc_drake.planning.cli",
     "acdc_drake.control.cli",
+    "acdc_drake.sweep.cli",
 )
 
 

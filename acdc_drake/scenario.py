@@ -298,6 +298,24 @@ def _apply(data, defaults: Scenario, where: str) -> Scenario:
         raise AcdcInputError(f"{where}: {quote(str(e))[1:-1]}") from None
 
 
+def check_yaml_data(value, schema, path: str = "") -> None:
+    """Raise AcdcInputError naming the dotted path where YAML data `value`
+    does not fit `schema` (a dataclass or a typing type)."""
+    _check(value, schema, path)
+
+
+def override_scenario(scenario: Scenario, overrides: dict, where: str) -> Scenario:
+    """`scenario` with YAML data `overrides` applied as --scenario_text is,
+    then validated; every message names `where`."""
+    import copy
+
+    result = _apply(overrides, copy.deepcopy(scenario), where)
+    try:
+        return validate_scenario(result)
+    except AcdcInputError as e:
+        raise AcdcInputError(f"{where}: {e}") from None
+
+
 def _register_secrets(scenario: Scenario) -> None:
     """Every key the scenario holds is redacted from what the run prints."""
 

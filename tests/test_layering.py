@@ -26,7 +26,7 @@ LAYERS: list[list[str]] = [
     ["acdc_drake.pipeline"],
     # Command lines: the package's own and one per stage.
     ["acdc_drake.cli", "acdc_drake.reconstruction.cli", "acdc_drake.perception.cli",
-     "acdc_drake.refinement.cli", "acdc_drake.planning.cli", "acdc_drake.control.cli"],
+     "acdc_drake.refinement.cli", "acdc_drake.planning.cli", "acdc_drake.control.cli", "acdc_drake.sweep"],
     ["acdc_drake.__main__"],
     # The package's __init__.
     ["acdc_drake"],
