@@ -258,7 +258,10 @@ def _entry(ray, ref, point) -> dict:
     try:
         return ray.get(ref)
     except ray.exceptions.RayError as e:
-        reason = str(e).strip().splitlines()[0] if str(e).strip() else type(e).__name__
+        # The row says what happened in words that do not change from run to
+        # run; Ray's own message (node and worker ids) goes to the log.
+        _log(f"{point.id}: {type(e).__name__}: {' '.join(str(e).split())[:500]}")
         return {"id": point.id, "key": point.key,
-                "row": results.make_row(point, "worker_lost", f"{type(e).__name__}: {reason}"),
+                "row": results.make_row(point, "worker_lost", f"{type(e).__name__}: the point's worker died "
+                                        "more often than max_retries allows (out of memory, killed, node lost)"),
                 "timing": {"point": point.id}}
