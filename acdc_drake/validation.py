@@ -171,6 +171,7 @@ RULES: dict[str, object] = {
     "reconstruction.map.tsdf_truncation_m": POSITIVE,
     "reconstruction.map.tsdf_frame_stride": between(1, 1000),
     "reconstruction.min_frames": between(2, GENERIC_MAX),
+    "reconstruction.render_processes": between(1, 64, why="processes that render the scan"),
     # perception
     "perception.encoder": Choice(("lit", "open_clip", "hf")),
     "perception.top_k": between(1, 50),

@@ -17,7 +17,8 @@ def _cmd_scan(args) -> int:
 
     setup = build_scene(scenario)
     rc = scenario.reconstruction
-    seq = load_or_simulate_scan(setup.scene, setup.tmap, rc.scan, rc.odometry, setup.intrinsics)
+    seq = load_or_simulate_scan(setup.scene, setup.tmap, rc.scan, rc.odometry, setup.intrinsics,
+                                processes=rc.render_processes)
     print(f"scan of {scenario.scene}: {seq.num_frames} frames at {seq.rate_hz:g} Hz in {seq.image_dir}")
     return 0
 

@@ -178,11 +178,14 @@ class SfmConfig:
     # CPU threads for feature extraction, matching and mapping.
     num_threads: int = 2
     # Reproducible SfM: with more than one thread pycolmap numbers the
-    # images in the order their features finish, seeds geometric
-    # verification's RANSAC at random and maps nondeterministically, so two
-    # runs of one scan register different frames.  True extracts features
-    # and maps single-threaded and fixes the verification seed; matching
-    # keeps `num_threads`.  It costs wall time, not CPU time.
+    # images in the order their features finish, now and then gives an
+    # image another keypoint, seeds geometric verification's RANSAC at
+    # random and maps nondeterministically, so two runs of one scan register
+    # different frames.  True extracts features in `num_threads` processes
+    # of one thread each, over contiguous runs of frames appended in order
+    # (the database one thread gives), fixes the verification seed and maps
+    # single-threaded; matching keeps `num_threads`.  It costs the mapper's
+    # wall time, not CPU time.
     reproducible: bool = True
     # Seed of the mapper and of geometric verification's RANSAC (with
     # `reproducible`).  Which frames register still depends on it, by a few
@@ -332,6 +335,10 @@ class ReconstructionConfig:
     scan_matching: ScanMatchingConfig = field(default_factory=ScanMatchingConfig)
     pose_graph: PoseGraphConfig = field(default_factory=PoseGraphConfig)
     map: MapConfig = field(default_factory=MapConfig)
+    # Processes that render the exploration scan's frames (each with its
+    # own renderer; the frames are the same whatever the count).  Two uses
+    # both cores of a small machine; rendering is the scan's only work.
+    render_processes: int = 2
     # Fewer frames than this cannot be reconstructed.
     min_frames: int = 10
     # Fewer SfM-registered frames than this fraction is an error (the

@@ -276,6 +276,22 @@ def scan_trajectory(scene: SceneModel, tmap: TraversabilityMap, config: ScanConf
     return T
 
 
+def _write_scan_frame(renderer, job) -> None:
+    """Render one scan frame and save its colour (JPEG, quality 95) and
+    depth (16-bit PNG, mm)."""
+    import cv2
+    from pydrake.math import RigidTransform
+
+    T, image_path, depth_path = job
+    X = RigidTransform(T)
+    cv2.imwrite(str(image_path), renderer.render_color(X)[:, :, ::-1], [cv2.IMWRITE_JPEG_QUALITY, 95])
+    cv2.imwrite(str(depth_path), _depth_mm(renderer.render_depth(X)))
+
+
+def _depth_mm(depth: np.ndarray) -> np.ndarray:
+    return np.where(np.isfinite(depth), np.clip(depth * 1000.0, 0, 65535), 0).astype(np.uint16)
+
+
 def render_scan(
     scene: SceneModel,
     T_WC: np.ndarray,
@@ -283,41 +299,34 @@ def render_scan(
     intrinsics: CameraIntrinsics,
     renderer=None,
     progress=None,
+    processes: int = 1,
 ) -> tuple[list[str], list[Path]]:
     """Render colour (JPEG, quality 95) and depth (16-bit PNG, mm) of every
     pose into out_dir/image and out_dir/depth; returns the names and depth
-    paths."""
-    import cv2
-    from pydrake.math import RigidTransform
-
-    if renderer is None:
-        from acdc_drake.scene.renderer import SceneRenderer
-
-        renderer = SceneRenderer(scene, intrinsics)
+    paths.  Without a `renderer`, `processes` processes share the frames
+    (the same images as one process renders)."""
     img_dir, depth_dir = Path(out_dir) / "image", Path(out_dir) / "depth"
     for d in (img_dir, depth_dir):
         if d.exists():
             shutil.rmtree(d)
         d.mkdir(parents=True)
-    names, depth_paths = [], []
+    names = [f"{i:05d}.jpg" for i in range(len(T_WC))]
+    depth_paths = [depth_dir / f"{i:05d}.png" for i in range(len(T_WC))]
+    jobs = [(T, img_dir / name, dpath) for T, name, dpath in zip(T_WC, names, depth_paths)]
     counter = None
     if progress is None:
         print(f"[reconstruction] rendering {len(T_WC)} scan frames", file=sys.stderr, flush=True)
         counter = CountedProgress("reconstruction", "rendering scan", len(T_WC))
         progress = lambda i, n: counter.update(i + 1)  # noqa: E731
-    for i, T in enumerate(T_WC):
-        X = RigidTransform(T)
-        rgb = renderer.render_color(X)
-        depth = renderer.render_depth(X)
-        name = f"{i:05d}.jpg"
-        cv2.imwrite(str(img_dir / name), rgb[:, :, ::-1], [cv2.IMWRITE_JPEG_QUALITY, 95])
-        mm = np.where(np.isfinite(depth), np.clip(depth * 1000.0, 0, 65535), 0).astype(np.uint16)
-        dpath = depth_dir / f"{i:05d}.png"
-        cv2.imwrite(str(dpath), mm)
-        names.append(name)
-        depth_paths.append(dpath)
-        if progress:
-            progress(i, len(T_WC))
+    if renderer is not None:
+        for i, job in enumerate(jobs):
+            _write_scan_frame(renderer, job)
+            progress(i, len(jobs))
+    else:
+        from acdc_drake.scene.render_pool import render_in_processes
+
+        render_in_processes(scene, intrinsics, jobs, _write_scan_frame, processes,
+                            lambda done: progress(done - 1, len(jobs)))
     if counter is not None:
         counter.close()
     return names, depth_paths
@@ -332,6 +341,7 @@ def simulate_scan(
     intrinsics: CameraIntrinsics | None = None,
     renderer=None,
     max_frames: int | None = None,
+    processes: int = 1,
 ) -> ScanSequence:
     """Plan, render and package a simulated scan (ground-truth poses kept
     as the reference; odometry simulated from them)."""
@@ -339,7 +349,7 @@ def simulate_scan(
     T_WC = scan_trajectory(scene, tmap, scan_config)
     if max_frames is not None:
         T_WC = T_WC[:max_frames]
-    names, depth_paths = render_scan(scene, T_WC, out_dir, intrinsics, renderer)
+    names, depth_paths = render_scan(scene, T_WC, out_dir, intrinsics, renderer, processes=processes)
     return _simulated_sequence(scene, T_WC, Path(out_dir) / "image", names, depth_paths, intrinsics, scan_config,
                                odometry_config)
 
@@ -382,28 +392,30 @@ def lidar_view_offsets(T_WC: np.ndarray, config: ScanConfig) -> np.ndarray:
     return np.array(out)
 
 
-def render_lidar_sweeps(
-    scene: SceneModel, T_WC: np.ndarray, config: ScanConfig, out_dir: Path
-) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Depth sweeps every `lidar_every_s`: returns (frames, T_C_view, K)
-    and writes out_dir/<sweep>_<view>.png (mm)."""
+def _write_lidar_view(renderer, job) -> None:
     import cv2
     from pydrake.math import RigidTransform
 
-    from acdc_drake.scene.renderer import SceneRenderer
+    T, path = job
+    cv2.imwrite(str(path), _depth_mm(renderer.render_depth(RigidTransform(T))))
+
+
+def render_lidar_sweeps(
+    scene: SceneModel, T_WC: np.ndarray, config: ScanConfig, out_dir: Path, processes: int = 1
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Depth sweeps every `lidar_every_s`: returns (frames, T_C_view, K)
+    and writes out_dir/<sweep>_<view>.png (mm), in `processes` processes."""
+    from acdc_drake.scene.render_pool import render_in_processes
 
     intrinsics = CameraIntrinsics(config.lidar_width, config.lidar_height, 90.0)
-    renderer = SceneRenderer(scene, intrinsics)
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     step = max(int(round(config.lidar_every_s * config.rate_hz)), 1)
     frames = np.arange(0, len(T_WC), step)
     offsets = np.stack([lidar_view_offsets(T_WC[i], config) for i in frames])
-    for s, i in enumerate(frames):
-        for k, T_CV in enumerate(offsets[s]):
-            depth = renderer.render_depth(RigidTransform(T_WC[i] @ T_CV))
-            mm = np.where(np.isfinite(depth), np.clip(depth * 1000.0, 0, 65535), 0).astype(np.uint16)
-            cv2.imwrite(str(out_dir / f"{s:05d}_{k}.png"), mm)
+    jobs = [(T_WC[i] @ T_CV, out_dir / f"{s:05d}_{k}.png")
+            for s, i in enumerate(frames) for k, T_CV in enumerate(offsets[s])]
+    render_in_processes(scene, intrinsics, jobs, _write_lidar_view, processes)
     return frames, offsets, intrinsics.K()
 
 
@@ -421,8 +433,10 @@ def load_or_simulate_scan(
     odometry_config: OdometryConfig,
     intrinsics: CameraIntrinsics | None = None,
     renderer=None,
+    processes: int = 1,
 ) -> ScanSequence:
-    """The scene's simulated scan, rendered once and cached under
+    """The scene's simulated scan, rendered once (in `processes` processes
+    without a `renderer`) and cached under
     cache_dir()/reconstruction/scans/<scene hash>_<config hash>/ (the
     LIDAR-like sweeps in a sibling entry)."""
     from acdc_drake.reconstruction.cache import computed_entry, config_hash, reconstruction_cache_root
@@ -437,7 +451,8 @@ def load_or_simulate_scan(
     key = f"{scene.name}_{scene.content_hash()}_{config_hash(_camera_fields(scan_config), intrinsics, versions)}"
     entry = reconstruction_cache_root() / "scans" / key
     def render_scan(tmp):
-        seq = simulate_scan(scene, tmap, tmp, scan_config, odometry_config, intrinsics, renderer)
+        seq = simulate_scan(scene, tmap, tmp, scan_config, odometry_config, intrinsics, renderer,
+                            processes=processes)
         np.save(tmp / "T_WC.npy", seq.reference_T_WC)
 
     computed_entry(entry, render_scan)
@@ -447,7 +462,7 @@ def load_or_simulate_scan(
         lidar_entry = entry.parent / f"{key}_lidar_{config_hash(scan_config)}"
 
         def render_sweeps(tmp):
-            frames, offsets, K = render_lidar_sweeps(scene, T_WC, scan_config, tmp / "depth")
+            frames, offsets, K = render_lidar_sweeps(scene, T_WC, scan_config, tmp / "depth", processes)
             np.savez(tmp / "sweeps.npz", frames=frames, T_C_view=offsets, K=K)
 
         computed_entry(lidar_entry, render_sweeps)

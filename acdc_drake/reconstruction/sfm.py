@@ -94,29 +94,7 @@ def run_sfm(
     workdir.mkdir(parents=True)
     database = workdir / "database.db"
 
-    reader = pycolmap.ImageReaderOptions()
-    if config.refine_focal_length:
-        reader.camera_model = "SIMPLE_PINHOLE"
-        reader.camera_params = f"{K[0, 0]},{K[0, 2]},{K[1, 2]}"
-    else:
-        reader.camera_model = "PINHOLE"
-        reader.camera_params = f"{K[0, 0]},{K[1, 1]},{K[0, 2]},{K[1, 2]}"
-    extraction = pycolmap.FeatureExtractionOptions()
-    extraction.use_gpu = False
-    extraction.num_threads = 1 if config.reproducible else config.num_threads
-    extraction.sift.max_num_features = config.max_num_features
-    extraction.sift.first_octave = config.first_octave
-    extraction.sift.peak_threshold = config.peak_threshold
-    extraction.sift.upright = config.upright_features
-    pycolmap.extract_features(
-        database,
-        image_dir,
-        image_names=list(image_names),
-        camera_mode=pycolmap.CameraMode.SINGLE,
-        reader_options=reader,
-        extraction_options=extraction,
-        device=pycolmap.Device.cpu,
-    )
+    extract_features(database, image_dir, list(image_names), K, config)
 
     pairs = candidate_pairs(len(image_names), odometry_positions, config)
     pair_file = workdir / "pairs.txt"
@@ -149,6 +127,107 @@ def run_sfm(
     models.sort(key=lambda m: -len(m.frame_poses))
     log.info("SfM: %d models, sizes %s", len(models), [len(m.frame_poses) for m in models])
     return models
+
+
+def _extract_with_pycolmap(database: Path, image_dir: Path, image_names: list[str], K: np.ndarray,
+                           config: SfmConfig, threads: int) -> None:
+    import pycolmap
+
+    reader = pycolmap.ImageReaderOptions()
+    if config.refine_focal_length:
+        reader.camera_model = "SIMPLE_PINHOLE"
+        reader.camera_params = f"{K[0, 0]},{K[0, 2]},{K[1, 2]}"
+    else:
+        reader.camera_model = "PINHOLE"
+        reader.camera_params = f"{K[0, 0]},{K[1, 1]},{K[0, 2]},{K[1, 2]}"
+    extraction = pycolmap.FeatureExtractionOptions()
+    extraction.use_gpu = False
+    extraction.num_threads = threads
+    extraction.sift.max_num_features = config.max_num_features
+    extraction.sift.first_octave = config.first_octave
+    extraction.sift.peak_threshold = config.peak_threshold
+    extraction.sift.upright = config.upright_features
+    pycolmap.extract_features(
+        database,
+        image_dir,
+        image_names=list(image_names),
+        camera_mode=pycolmap.CameraMode.SINGLE,
+        reader_options=reader,
+        extraction_options=extraction,
+        device=pycolmap.Device.cpu,
+    )
+
+
+def _extract_chunk(database: str, image_dir: str, image_names: list[str], K: np.ndarray, config: SfmConfig,
+                   info_log: bool) -> None:
+    """A worker process: one thread's features of a run of frames."""
+    import signal
+
+    signal.signal(signal.SIGINT, signal.SIG_IGN)  # the parent stops the workers
+    with colmap_log(info_log):
+        _extract_with_pycolmap(Path(database), Path(image_dir), image_names, K, config, threads=1)
+
+
+def extract_features(database: Path, image_dir: Path, image_names: list[str], K: np.ndarray,
+                     config: SfmConfig) -> None:
+    """SIFT features of the frames into a new database, images numbered
+    1..N in frame order.
+
+    Reproducibly: pycolmap's extraction threads number the images in the
+    order they finish and, with more than one thread, sometimes give an
+    image a different keypoint, so `num_threads` processes each extract a
+    contiguous run of frames on one thread and the runs are appended in
+    order, which gives the database one thread gives."""
+    if not config.reproducible:
+        _extract_with_pycolmap(database, image_dir, image_names, K, config, config.num_threads)
+        return
+    processes = max(1, min(int(config.num_threads), len(image_names) // 8))
+    if processes == 1:
+        _extract_with_pycolmap(database, image_dir, image_names, K, config, threads=1)
+        return
+    import multiprocessing
+    import pycolmap
+
+    bounds = np.linspace(0, len(image_names), processes + 1).round().astype(int)
+    chunks = [image_names[a:b] for a, b in zip(bounds[:-1], bounds[1:])]
+    parts = [database] + [database.with_name(f"{database.stem}_part{k}.db") for k in range(1, processes)]
+    info_log = pycolmap.logging.minloglevel == 0
+    ctx = multiprocessing.get_context("spawn")
+    with ctx.Pool(processes) as pool:
+        pool.starmap(_extract_chunk, [(str(db), str(image_dir), names, K, config, info_log)
+                                      for db, names in zip(parts, chunks)])
+    for part in parts[1:]:
+        append_database(database, part)
+        part.unlink()
+
+
+def append_database(database: Path, part: Path) -> None:
+    """Append the images, features and frames of `part` (extracted on its
+    own, with the same single camera) after those of `database`: their ids
+    continue from the last."""
+    import sqlite3
+
+    con = sqlite3.connect(str(database))
+    try:
+        with con:
+            con.execute("ATTACH DATABASE ? AS part", (str(part),))
+            cameras = [con.execute(f"SELECT model, width, height, params, prior_focal_length FROM {db}.cameras").fetchall()
+                       for db in ("main", "part")]
+            if cameras[0] != cameras[1] or len(cameras[0]) != 1:
+                raise RuntimeError(f"SfM feature databases {database.name} and {part.name} have different cameras")
+            images = con.execute("SELECT COALESCE(MAX(image_id), 0) FROM main.images").fetchone()[0]
+            frames = con.execute("SELECT COALESCE(MAX(frame_id), 0) FROM main.frames").fetchone()[0]
+            con.execute("INSERT INTO main.images SELECT image_id + ?, name, camera_id FROM part.images", (images,))
+            con.execute("INSERT INTO main.keypoints SELECT image_id + ?, rows, cols, data FROM part.keypoints",
+                        (images,))
+            con.execute("INSERT INTO main.descriptors SELECT image_id + ?, type, rows, cols, data FROM part.descriptors",
+                        (images,))
+            con.execute("INSERT INTO main.frames SELECT frame_id + ?, rig_id FROM part.frames", (frames,))
+            con.execute("INSERT INTO main.frame_data SELECT frame_id + ?, data_id + ?, sensor_id, sensor_type "
+                        "FROM part.frame_data", (frames, images))
+        con.execute("DETACH DATABASE part")
+    finally:
+        con.close()
 
 
 @contextlib.contextmanager

@@ -111,7 +111,8 @@ def reconstruct_scene_scan(
 
     res = voxel_size_m or config.map.voxel_size_m
     gt = load_or_compute_traversability(scene, res)
-    sequence = load_or_simulate_scan(scene, gt, config.scan, config.odometry, intrinsics)
+    sequence = load_or_simulate_scan(scene, gt, config.scan, config.odometry, intrinsics,
+                                     processes=config.render_processes)
     map_config = config.map
     if map_config.voxel_size_m != res:
         from dataclasses import replace

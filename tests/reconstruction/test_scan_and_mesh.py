@@ -96,3 +96,29 @@ def test_turning_on_the_spot_circles_the_camera(cottage_walk):
     # While turning fast the camera still moves (a pure spin would not).
     assert np.median(speed[turning]) > 0.1
     assert tmap.clearance(T[:, :3, 3]).min() > 0.15
+
+
+def test_scan_rendered_in_two_processes_equals_one(cottage_walk, tmp_path):
+    """The scan's frames do not depend on how many processes render them."""
+    from acdc_drake.core.camera import CameraIntrinsics
+    from acdc_drake.reconstruction.scan import render_lidar_sweeps, render_scan
+
+    scene, _, cfg, T = cottage_walk
+    T = T[::150][:6]
+    intrinsics = CameraIntrinsics(160, 120, 90.0)
+    one = render_scan(scene, T, tmp_path / "one", intrinsics, progress=lambda i, n: None, processes=1)
+    two = render_scan(scene, T, tmp_path / "two", intrinsics, progress=lambda i, n: None, processes=2)
+    assert one[0] == two[0] == [f"{i:05d}.jpg" for i in range(len(T))]
+    for name, d1, d2 in zip(one[0], one[1], two[1]):
+        assert (tmp_path / "one" / "image" / name).read_bytes() == (tmp_path / "two" / "image" / name).read_bytes()
+        assert d1.read_bytes() == d2.read_bytes()
+    # Each depth image shows the room in front (not an empty render).
+    import cv2
+
+    assert all((cv2.imread(str(d), cv2.IMREAD_UNCHANGED) > 0).mean() > 0.5 for d in one[1])
+    sweeps_one = render_lidar_sweeps(scene, T, cfg, tmp_path / "l1", processes=1)
+    sweeps_two = render_lidar_sweeps(scene, T, cfg, tmp_path / "l2", processes=2)
+    assert np.array_equal(sweeps_one[0], sweeps_two[0])
+    files = sorted(p.name for p in (tmp_path / "l1").iterdir())
+    assert files and files == sorted(p.name for p in (tmp_path / "l2").iterdir())
+    assert all((tmp_path / "l1" / f).read_bytes() == (tmp_path / "l2" / f).read_bytes() for f in files)
