@@ -310,6 +310,13 @@ class MissionHandles:
     gimbal: object
     pitch_logger: object
     camera: OnboardCamera | None = None
+    # Work started beside the diagram (the scan's frame embeddings while
+    # SfM runs), stopped when the run ends: objects with `stop()`.
+    background: list = field(default_factory=list)
+
+    def stop_background(self) -> None:
+        for job in self.background:
+            job.stop()
 
     def upstream_ports(self):
         """(stage, output port) in the order the plan is computed."""
@@ -347,8 +354,19 @@ def MakeMissionDiagram(scenario, *, meshcat=None, setup=None, footage=None):  # 
     builder = DiagramBuilder()
 
     scene_source = builder.AddNamedSystem("scene", SceneSource(setup.scene))
+    background = []
+
+    def embed_beside_sfm(sequence):
+        # The mapper runs on one core; the frame embeddings retrieval needs
+        # take the other instead of waiting for the reconstruction.
+        from acdc_drake.perception.retrieval import BackgroundScanEmbedding
+
+        _log("embedding the scan's frames for retrieval in a second process, beside SfM")
+        background.append(BackgroundScanEmbedding(scenario.perception, sequence))
+
     front_end = builder.AddNamedSystem("reconstruction_front_end", ReconstructionFrontEnd.for_scene(
-        scenario.reconstruction, setup.intrinsics, safety_margin_m=scenario.planning.safety_margin_m))
+        scenario.reconstruction, setup.intrinsics, safety_margin_m=scenario.planning.safety_margin_m,
+        before_sfm=embed_beside_sfm if scenario.perception.cache_embeddings else None))
     builder.Connect(scene_source.get_output_port(), front_end.GetInputPort("scene"))
 
     set_torch_threads(scenario.perception.num_threads)
@@ -419,7 +437,7 @@ def MakeMissionDiagram(scenario, *, meshcat=None, setup=None, footage=None):  # 
     diagram = builder.Build()
     diagram.set_name("acdc_mission")
     return diagram, MissionHandles(scene_source, front_end, director, refiner, to_planner, planner, loop, gimbal,
-                                   pitch_logger, camera)
+                                   pitch_logger, camera, background)
 
 
 def run_mission(scenario, setup, out_dir: Path, meshcat=None) -> MissionResult:
@@ -437,6 +455,7 @@ def run_mission(scenario, setup, out_dir: Path, meshcat=None) -> MissionResult:
     footage_path = out_dir / "footage.mp4"
     # The footage renders in a second process beside the simulation.
     writer = FootageRenderProcess(footage_path.with_suffix(".tmp.mp4"), execution.footage_fps)
+    h = None
     try:
         diagram, h = MakeMissionDiagram(scenario, meshcat=meshcat, setup=setup, footage=writer)
         simulator = Simulator(diagram)
@@ -457,6 +476,7 @@ def run_mission(scenario, setup, out_dir: Path, meshcat=None) -> MissionResult:
             timings[stage] = time.time() - t1
             raise_if_interrupted()
             _log(f"{stage}: done in {timings[stage]:.1f} s")
+        h.stop_background()
         plan = h.planner.GetOutputPort("plan").Eval(h.planner.GetMyContextFromRoot(context))
         waypoints = h.planner_waypoints.GetOutputPort("waypoints").Eval(h.planner_waypoints.GetMyContextFromRoot(context))
         _log(f"plan: {plan.duration:.1f} s through {len(waypoints)} waypoints ({plan.status})")
@@ -486,6 +506,8 @@ def run_mission(scenario, setup, out_dir: Path, meshcat=None) -> MissionResult:
         _log(f"flight and footage: done in {timings['flight_and_footage']:.1f} s")
     except BaseException:
         writer.abort()
+        if h is not None:
+            h.stop_background()
         raise
     footage_path.with_suffix(".tmp.mp4").replace(footage_path)
 

@@ -147,3 +147,43 @@ def make_frame_retrieval_system(retriever: FrameRetriever, k: int = 3):
             output.set_value(retriever.retrieve(descriptions, k) if descriptions else [])
 
     return FrameRetrievalSystem()
+
+
+class BackgroundScanEmbedding:
+    """A scan's frame embeddings computed into the cache by a second
+    process, started while the reconstruction still runs (its mapper uses
+    one core), so that retrieval later reads them instead of waiting for
+    them.  Whoever asks for the embeddings first takes the entry's lock:
+    the retriever waits for this process, or (if it failed or was not yet
+    started) embeds on its own; the results are the same either way."""
+
+    def __init__(self, config, sequence):
+        import multiprocessing
+
+        ctx = multiprocessing.get_context("spawn")
+        self._process = ctx.Process(target=_embed_scan_into_cache, name="scan embedding", daemon=True,
+                                    args=(config, sequence, str(cache_dir())))
+        self._process.start()
+
+    def stop(self) -> None:
+        """Stop the process if it still runs (nothing half-written stays:
+        the entry is written to a temporary name and renamed)."""
+        if self._process.is_alive():
+            self._process.terminate()
+        self._process.join(5.0)
+
+
+def _embed_scan_into_cache(config, sequence, cache_root: str) -> None:
+    import os
+    import signal
+
+    # Ctrl-C reaches the whole process group; the main process stops this one.
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    os.environ["ACDC_CACHE_DIR"] = cache_root
+    from acdc_drake.perception.backends import make_encoder
+    from acdc_drake.perception.encoder import set_torch_threads
+
+    set_torch_threads(config.num_threads)
+    encoder = make_encoder(config)
+    frames = [sequence.read_color(i) for i in range(sequence.num_frames)]
+    embed_frames_cached(encoder, frames)

@@ -115,19 +115,24 @@ def reconstruct(
     grid: GridSpec | None = None,
     build_mesh: bool = False,
     use_cache: bool = True,
+    before_sfm=None,
 ) -> ReconstructionResult:
     """Fused trajectory and traversability map (and mesh) of a scan.
 
     Two cache levels under cache_dir()/reconstruction/: the fused
     trajectory (SfM + pose graph, the slow part) by `poses_cache_key`, and
     the maps built on it by `cache_key`, so that a change of map settings
-    re-fuses the maps without rerunning SfM."""
+    re-fuses the maps without rerunning SfM.  `before_sfm(sequence)` is
+    called when SfM is about to run (not when its result is cached), to
+    start work that can share the machine with it."""
     _validate(sequence, config)
     root = reconstruction_cache_root()
     entry = root / cache_key(sequence, config, grid, build_mesh)
     if use_cache and is_complete(entry):
         return _load(entry, sequence)
     poses_entry = root / "poses" / poses_cache_key(sequence, config)
+    if before_sfm is not None and not (use_cache and is_complete(poses_entry)):
+        before_sfm(sequence)
     computed_entry(poses_entry, lambda tmp: _save_poses(_compute_poses(sequence, config), tmp), use_cache)
     poses = _load_poses(poses_entry, sequence)
     computed_entry(entry, lambda tmp: _save(_compute_maps(poses, config, grid, build_mesh, tmp), tmp), use_cache)

@@ -103,9 +103,11 @@ def reconstruct_scene_scan(
     config: ReconstructionConfig,
     intrinsics: CameraIntrinsics | None = None,
     voxel_size_m: float | None = None,
+    before_sfm=None,
 ) -> tuple[ReconstructionResult, TraversabilityMap]:
     """Simulated scan of `scene` (cached), reconstructed on the grid of the
-    scene's ground-truth traversability map; returns (result, ground truth)."""
+    scene's ground-truth traversability map; returns (result, ground truth).
+    `before_sfm(sequence)` as `reconstruct` calls it."""
     from acdc_drake.reconstruction.scan import load_or_simulate_scan
     from acdc_drake.scene.traversability import load_or_compute_traversability
 
@@ -123,6 +125,7 @@ def reconstruct_scene_scan(
         config,
         grid=GridSpec(origin=[float(v) for v in gt.origin], shape=[int(v) for v in gt.shape]),
         build_mesh=config.render_source == "reconstructed_mesh",
+        before_sfm=before_sfm,
     )
     return result, gt
 
@@ -145,12 +148,12 @@ def front_end_outputs(result: ReconstructionResult, scene_handle: SceneHandle,
 
 
 def reconstruct_front_end(scene: SceneModel, config: ReconstructionConfig, intrinsics: CameraIntrinsics | None = None,
-                          safety_margin_m: float | None = None) -> FrontEndOutputs:
+                          safety_margin_m: float | None = None, before_sfm=None) -> FrontEndOutputs:
     """The front end's outputs for a simulated scene: its scan rendered and
     reconstructed (both cached); with the planner's `safety_margin_m`, the
     places the scan visited that the planner cannot reach
-    (`check_connectivity`)."""
-    result, _ = reconstruct_scene_scan(scene, config, intrinsics)
+    (`check_connectivity`).  `before_sfm(sequence)` as `reconstruct` calls it."""
+    result, _ = reconstruct_scene_scan(scene, config, intrinsics, before_sfm=before_sfm)
     unreachable = []
     if safety_margin_m is not None:
         unreachable = check_connectivity(
@@ -211,16 +214,17 @@ class ReconstructionFrontEnd(LeafSystem):
 
     @staticmethod
     def for_scene(config: ReconstructionConfig, intrinsics: CameraIntrinsics | None = None,
-                  safety_margin_m: float | None = None) -> "ReconstructionFrontEnd":
+                  safety_margin_m: float | None = None, before_sfm=None) -> "ReconstructionFrontEnd":
         """Front end of the simulated building on input port `scene`: its
         scan is rendered and reconstructed (both cached on disk) when an
         output is first evaluated.  With the planner's `safety_margin_m`,
         the places the scan visited that the planner cannot reach are
-        reported."""
+        reported.  `before_sfm(sequence)` is called when SfM is about to
+        run on the scan."""
         check_render_source(config)
 
         def compute(scene: SceneModel) -> FrontEndOutputs:
-            return reconstruct_front_end(scene, config, intrinsics, safety_margin_m)
+            return reconstruct_front_end(scene, config, intrinsics, safety_margin_m, before_sfm)
 
         return ReconstructionFrontEnd(None, compute=compute)
 

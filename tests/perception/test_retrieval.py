@@ -121,3 +121,39 @@ def test_frame_retrieval_system(tmp_path, monkeypatch):
     system.get_input_port(0).FixValue(context, ["green"])
     out = system.get_output_port(0).Eval(context)
     assert len(out) == 1 and out[0].frames[0].index == 1 and out[0].frames[0].X_WC == "pose1"
+
+
+def test_background_scan_embedding_fills_the_cache_the_retriever_reads(tmp_path, monkeypatch):
+    """The scan's frames embedded by a second process land in the cache
+    under the key the retriever computes, with the values it would compute."""
+    import cv2
+
+    from acdc_drake.perception.backends import make_encoder
+    from acdc_drake.perception.config import PerceptionConfig
+    from acdc_drake.perception.retrieval import BackgroundScanEmbedding, embed_frames_cached
+    from acdc_drake.reconstruction.sequence import ScanSequence
+
+    monkeypatch.setenv("ACDC_CACHE_DIR", str(tmp_path / "cache"))
+    rng = np.random.default_rng(0)
+    (tmp_path / "img").mkdir()
+    names = []
+    for i in range(3):
+        cv2.imwrite(str(tmp_path / "img" / f"{i:05d}.jpg"), rng.integers(0, 255, (48, 64, 3), np.uint8))
+        names.append(f"{i:05d}.jpg")
+    sequence = ScanSequence(name="tiny", image_dir=tmp_path / "img", image_names=names, K=np.eye(3), width=64,
+                            height=48, rate_hz=10.0, odometry=np.tile(np.eye(4), (2, 1, 1)))
+    config = PerceptionConfig(num_threads=1)
+    job = BackgroundScanEmbedding(config, sequence)
+    job._process.join(300)
+    assert job._process.exitcode == 0
+    entries = list((tmp_path / "cache" / "embeddings").glob("*.npy"))
+    assert len(entries) == 1
+    encoder = make_encoder(config)
+    frames = [sequence.read_color(i) for i in range(3)]
+    direct = encoder.embed_images(frames)
+    assert np.array_equal(np.load(entries[0]), direct.astype(np.float32))
+    # The retriever's lookup reads that entry (same key).
+    read = embed_frames_cached(encoder, frames)
+    assert np.array_equal(read, np.load(entries[0]))
+    assert len(list((tmp_path / "cache" / "embeddings").glob("*.npy"))) == 1
+    job.stop()
