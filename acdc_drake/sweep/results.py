@@ -126,7 +126,7 @@ def append_manifest(out_dir: Path, entry: dict) -> None:
     """One line per finished point, synced: a crash right after loses nothing
     and at worst leaves half a line, which reading skips."""
     path = Path(out_dir) / MANIFEST
-    line = json.dumps(entry, sort_keys=True, default=str) + "\n"
+    line = json.dumps(entry, default=str) + "\n"
     with open(path, "a") as f:
         if f.tell() > 0:
             # A line cut short by a crash gets its own line ended first.
@@ -157,15 +157,20 @@ def csv_text(rows: list[dict], columns: list[str]) -> str:
     return buf.getvalue()
 
 
-def write_tables(out_dir: Path, rows: list[dict], timings: list[dict]) -> dict[str, Path]:
-    """results.parquet, results.csv (rows sorted by point) and timings.csv,
-    each written whole under a temporary name."""
+def result_columns(axis_columns: list[str]) -> list[str]:
+    """The results table's columns, in an order fixed by the sweep's axes
+    (not by how a row was stored)."""
+    return ["point", *axis_columns, "status", "error", *METRICS]
+
+
+def write_tables(out_dir: Path, rows: list[dict], timings: list[dict], columns: list[str]) -> dict[str, Path]:
+    """results.parquet, results.csv (`columns`, rows sorted by point) and
+    timings.csv, each written whole under a temporary name."""
     import pyarrow as pa
     import pyarrow.parquet as pq
 
     out_dir = Path(out_dir)
     rows = sorted(rows, key=lambda r: r["point"])
-    columns = columns_of(rows)
     table = pa.table({c: pa.array([r.get(c) for r in rows]) for c in columns})
     files = {"results_parquet": out_dir / "results.parquet", "results_csv": out_dir / "results.csv",
              "timings_csv": out_dir / "timings.csv"}
@@ -176,12 +181,7 @@ def write_tables(out_dir: Path, rows: list[dict], timings: list[dict]) -> dict[s
     return files
 
 
-def axis_columns(rows: list[dict]) -> list[str]:
-    fixed = {"point", "status", "error", *METRICS}
-    return [c for c in columns_of(rows) if c not in fixed]
-
-
-def write_summary_figure(out_dir: Path, rows: list[dict]) -> Path | None:
+def write_summary_figure(out_dir: Path, rows: list[dict], axis_columns: list[str]) -> Path | None:
     """summary.png: each main metric (rows) against each axis (columns):
     every finished point as a dot, the mean per axis value as a bar."""
     import matplotlib
@@ -192,7 +192,7 @@ def write_summary_figure(out_dir: Path, rows: list[dict]) -> Path | None:
     from acdc_drake.core.figures import save_figure
 
     ok = [r for r in rows if r["status"] == "ok"]
-    axes = axis_columns(rows) or ["point"]
+    axes = list(axis_columns) or ["point"]
     metrics = [m for m in MAIN_METRICS if any(isinstance(r.get(m), (int, float)) for r in ok)]
     if not ok or not metrics:
         return None

@@ -203,8 +203,10 @@ def run_sweep(points: list, options: SweepOptions, point_runner=run_point) -> Sw
                                 _Progress(len(points), len(done), failed, options.workers or 0))
         entries = {**{i: manifest[i] for i in done}, **fresh}
         rows = [entries[p.id]["row"] for p in points]
-        files = results.write_tables(out_dir, rows, [entries[p.id]["timing"] for p in points])
-        figure = results.write_summary_figure(out_dir, rows)
+        axes = list(points[0].axes) if points else []
+        files = results.write_tables(out_dir, rows, [entries[p.id]["timing"] for p in points],
+                                     results.result_columns(axes))
+        figure = results.write_summary_figure(out_dir, rows, axes)
         if figure is not None:
             files["summary_png"] = figure
     failed = sum(r["status"] != "ok" for r in rows)

@@ -136,4 +136,10 @@ def test_an_interrupted_sweep_started_again_runs_only_the_missing_points(tmp_pat
     assert (outcome.skipped, outcome.ran) == (1, 2)
     assert len(_attempts(out, "p0000")) == 1  # not run again
     assert [r["point"] for r in _rows(out)] == ["p0000", "p0001", "p0002"]
+    # Rows read back from the manifest keep the table's column order.
+    header = (out / "results.csv").read_text().splitlines()[0].split(",")
+    assert header[:5] == ["point", "prompt", "disturbance_draw", "status", "error"]
+    import pyarrow.parquet as pq
+
+    assert pq.read_table(out / "results.parquet").column_names == header
     assert [r["min_clearance_m"] for r in _rows(out)] == ["0.3", "0.31", "0.32"]
