@@ -4,9 +4,12 @@ Runs `acdc run` on a scenario (default: the embedded default scenario)
 twice, each in a fresh output folder, with its cache in a fresh temporary
 folder (ACDC_CACHE_DIR):
 - cold: nothing cached, every stage computed (scan render, SfM, maps,
-  embeddings, refinement, planning, flight, footage);
-- warm: the same cache with the scan and reconstruction kept and everything
-  after them removed (frame embeddings), so direction onwards is computed.
+  the scan's frame embeddings, refinement, planning, flight, footage);
+- warm: the same cache with what depends on the scan alone kept (the scan,
+  its reconstruction and its frame embeddings, all keyed by the scan's
+  content) and the refined waypoints removed, so the prompt's direction,
+  refinement, planning, flight and footage are computed: a second prompt
+  on a building already scanned.
 
 Records the wall and CPU seconds of each run, the run's own stage timings
 (`summary.json` `timings_s`) and the reconstruction's sub-stages (its
@@ -17,7 +20,9 @@ as it is; without it the bench says so and runs unprofiled):
 the JSON lists the top ten functions by own time and by time including
 callees.  The reconstruction figures of the cold run's scan are re-checked
 by `bench_reconstruction.py` against that cache.  With `--reference F.json`
-(an earlier bench_e2e JSON) it reports how far the waypoints moved.
+(an earlier bench_e2e JSON) it reports how far the waypoints moved; with
+`--reference_cache DIR` (a cache made by earlier code) whether the cold
+run's scan frames and fused trajectory are the same, byte for byte.
 
     .venv/bin/python analysis/bench_e2e.py --out analysis/bench_e2e.json
 
@@ -43,10 +48,10 @@ REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO / "analysis"))
 
 TARGET_COLD_S, TARGET_WARM_S = 600.0, 150.0
-# What the warm run recomputes: the cache entries made after the
-# reconstruction, the frame embeddings (the scan, its poses and maps, and
-# the scene's render assets stay; refinement keeps no cache).
-RECOMPUTED_IN_WARM = ("embeddings",)
+# What the warm run recomputes: the cache entries that depend on the
+# prompt, the refined waypoints (the scan, its poses, maps and frame
+# embeddings, and the scene's render assets stay).
+RECOMPUTED_IN_WARM = ("refinement",)
 PROFILE_RATE_HZ = 20
 
 
@@ -187,6 +192,33 @@ def waypoint_shift(a: list[dict], b: list[dict]) -> dict:
             "max_yaw_deg": round(max(yaw, default=0.0), 1)}
 
 
+def same_as_reference_cache(cache: Path, reference: Path) -> dict:
+    """Whether the scan frames and fused trajectories of `cache` equal, byte
+    for byte, the entries of the same keys in `reference`."""
+    import hashlib
+
+    def digest(folder: Path) -> str:
+        h = hashlib.sha256()
+        for f in sorted(p for p in folder.rglob("*") if p.is_file()):
+            h.update(f.relative_to(folder).as_posix().encode())
+            h.update(f.read_bytes())
+        return h.hexdigest()
+
+    out = {}
+    for kind, pattern in (("scan_frames", "scans/*/image"), ("scan_depth", "scans/*/depth"),
+                          ("fused_trajectory", "poses/*/trajectory.npz")):
+        rows = {}
+        for path in sorted((cache / "reconstruction").glob(pattern)):
+            rel = path.relative_to(cache / "reconstruction")
+            other = reference / "reconstruction" / rel
+            if other.exists():
+                a = digest(path) if path.is_dir() else hashlib.sha256(path.read_bytes()).hexdigest()
+                b = digest(other) if other.is_dir() else hashlib.sha256(other.read_bytes()).hexdigest()
+                rows[str(rel)] = a == b
+        out[kind] = rows or "no entry of the same key in the reference cache"
+    return out
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--out", required=True)
@@ -196,6 +228,8 @@ def main() -> None:
     ap.add_argument("--no-profile", action="store_true", help="do not sample the cold run with py-spy")
     ap.add_argument("--reference", help="an earlier bench_e2e JSON: report how far the waypoints moved")
     ap.add_argument("--keep", help="keep the temporary cache and outputs in this folder")
+    ap.add_argument("--reference_cache", help="a cache made by earlier code: compare the cold run's scan frames and "
+                                              "fused trajectory with its entries of the same keys")
     args = ap.parse_args()
     from provenance import finish, start
 
@@ -209,7 +243,7 @@ def main() -> None:
     if cache.exists():
         shutil.rmtree(cache)
     report: dict = {"scenario": f"{args.scenario_file}:{args.scenario_name}", "scenario_text": args.scenario_text,
-                    "work_dir": str(work) if args.keep else None}
+                    "work_dir": str(work) if args.keep else None, "warm_recomputes": list(RECOMPUTED_IN_WARM)}
     try:
         profile = work / "cold_profile.txt" if profile_ok else None
         cold = run_once("cold", args, cache, work / "out_cold", profile, work / "cold.log")
@@ -217,6 +251,9 @@ def main() -> None:
         report["seconds_total_cold"] = cold["seconds"]
         if profile is not None and profile.exists():
             report["cold_profile"] = summarise_profile(profile)
+        if args.reference_cache:
+            report["reference_cache"] = args.reference_cache
+            report["cold_vs_reference_cache"] = same_as_reference_cache(cache, Path(args.reference_cache))
         if cold["exit_code"] == 0:
             for name in RECOMPUTED_IN_WARM:
                 shutil.rmtree(cache / name, ignore_errors=True)

@@ -180,6 +180,10 @@ def _embed_scan_into_cache(config, sequence, cache_root: str) -> None:
     # Ctrl-C reaches the whole process group; the main process stops this one.
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     os.environ["ACDC_CACHE_DIR"] = cache_root
+    # The encoder's threads share the cores with SfM's: waiting threads
+    # sleep instead of spinning (set before torch loads; no effect on the
+    # values, which keep the configured thread count's arithmetic).
+    os.environ["OMP_WAIT_POLICY"] = "PASSIVE"
     from acdc_drake.perception.backends import make_encoder
     from acdc_drake.perception.encoder import set_torch_threads
 
