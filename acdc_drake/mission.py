@@ -241,7 +241,10 @@ class OnboardCamera(LeafSystem):
     the camera pose where it renders itself (`append_pose`).  Input `scene`
     (the front end's SceneHandle) gives the renderer, made once per
     Context at `intrinsics`; the optional `camera_pitch` input (the gimbal
-    joint's angle, rad) adds to the fixed mount pitch."""
+    joint's angle, rad) adds to the fixed mount pitch.  The optional
+    `cut_region` input (an object with `inside(points)`, or None) cuts the
+    footage where the camera is inside it: a writer with `cut(t)` is told
+    instead of given the frame."""
 
     def __init__(self, writer, fps: float, intrinsics, camera_pitch_rad: float = 0.0,
                  camera_offset_B=(0.08, 0.0, -0.01), state_size: int = 17):
@@ -253,6 +256,7 @@ class OnboardCamera(LeafSystem):
         self._state = self.DeclareVectorInputPort("state", state_size)
         self._gimbal = self.DeclareVectorInputPort("camera_pitch", 1)
         self._scene = self.DeclareAbstractInputPort("scene", AbstractValue.Make(object()))
+        self._cut = self.DeclareAbstractInputPort("cut_region", AbstractValue.Make(object()))
         self._renderer = self.DeclareCacheEntry(
             "renderer", ValueProducer(allocate=lambda: AbstractValue.Make(None),
                                       calc=lambda c, v: v.set_value(self._scene.Eval(c).make_renderer(intrinsics))),
@@ -269,6 +273,10 @@ class OnboardCamera(LeafSystem):
         p_WC = x[:3] + R_WB @ self.offset
         pitch = self.pitch + (float(self._gimbal.Eval(context)[0]) if self._gimbal.HasValue(context) else 0.0)
         X_WC = camera_pose(*p_WC, float(quat_yaw(q)), pitch)
+        region = self._cut.Eval(context) if self._cut.HasValue(context) else None
+        if region is not None and hasattr(self.writer, "cut") and bool(region.inside(p_WC[None])[0]):
+            self.writer.cut(context.get_time())
+            return
         if hasattr(self.writer, "append_pose"):  # it renders the pose itself (in a second process)
             self.writer.append_pose(self._scene.Eval(context), self._intrinsics, X_WC)
         else:
@@ -424,6 +432,8 @@ def MakeMissionDiagram(scenario, *, meshcat=None, setup=None, footage=None):  # 
         builder.Connect(loop.plant.GetOutputPort("state"), camera.GetInputPort("state"))
         builder.Connect(gimbal.GetOutputPort("camera_pitch"), camera.GetInputPort("camera_pitch"))
         builder.Connect(front_end.GetOutputPort("scene"), camera.GetInputPort("scene"))
+        if execution.cut_excluded_rooms:
+            builder.Connect(director.GetOutputPort("excluded_rooms"), camera.GetInputPort("cut_region"))
 
     if meshcat is not None:
         from pydrake.geometry import MeshcatVisualizer, SceneGraph
@@ -503,6 +513,11 @@ def run_mission(scenario, setup, out_dir: Path, meshcat=None) -> MissionResult:
         progress.close()
         writer.close()  # the last frames rendered and encoded
         timings["flight_and_footage"] = time.time() - t1
+        cuts = writer.cut_intervals()
+        if cuts:
+            region = h.director.GetOutputPort("excluded_rooms").Eval(h.director.GetMyContextFromRoot(context))
+            _log(f"footage: cut {sum(b - a for a, b in cuts):.1f} s where the flight crosses "
+                 f"{', '.join(region.rooms)} (excluded): " + ", ".join(f"{a:.1f}-{b:.1f} s" for a, b in cuts))
         _log(f"flight and footage: done in {timings['flight_and_footage']:.1f} s")
     except BaseException:
         writer.abort()
@@ -527,7 +542,8 @@ def run_mission(scenario, setup, out_dir: Path, meshcat=None) -> MissionResult:
         judge = SceneRenderer(setup.scene, CameraIntrinsics(320, 240, setup.intrinsics.fov_x_deg))
         shot_list = h.director.GetOutputPort("shot_list").Eval(h.director.GetMyContextFromRoot(context))
         metrics = judge_flight(plan, flight, setup.scene, judge, pitch_of_time=flown_pitch,
-                               excluded=excluded_truth(setup.scene, getattr(shot_list, "excluded", [])))
+                               excluded=excluded_truth(setup.scene, getattr(shot_list, "excluded", [])),
+                               cut=writer.cut_intervals())
         (out_dir / "metrics.json").write_text(json.dumps(metrics, indent=1))
         files["metrics"] = out_dir / "metrics.json"
         timings["footage_metrics"] = time.time() - t1

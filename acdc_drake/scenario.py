@@ -77,6 +77,11 @@ class ExecutionConfig:
     # positive looks up).
     footage_fps: float = 30.0
     camera_pitch_deg: float = 0.0
+    # Cut the footage while the camera is inside a room the person excluded
+    # ("everything except the kitchen"), which a flight may have to cross to
+    # reach the next shot; the room is told from the scan (the map's places),
+    # and metrics.json says when the footage cut (cut_s).
+    cut_excluded_rooms: bool = True
     # Simulated time after the plan ends, to settle at the last waypoint.
     settle_s: float = 1.5
     # How a disturbance draw varies the hardware-like flight (mass, inertia,

@@ -93,6 +93,19 @@ def _contact_sheet(frames, path: Path) -> None:
     plt.close(fig)
 
 
+def cut_intervals(times, fps: float) -> list[list[float]]:
+    """Frame times left out, merged into [start, end] runs (a frame lasts
+    1/fps)."""
+    out: list[list[float]] = []
+    dt = 1.0 / fps
+    for t in sorted(times):
+        if out and t - out[-1][1] <= 0.5 * dt + 1e-9:
+            out[-1][1] = round(t + dt, 3)
+        else:
+            out.append([round(t, 3), round(t + dt, 3)])
+    return out
+
+
 class FootageRenderProcess:
     """The footage file, rendered in a second process while the flight is
     simulated: the onboard camera hands over poses (`append_pose`), the
@@ -109,6 +122,15 @@ class FootageRenderProcess:
         self.path, self.fps, self.frames = Path(path), float(fps), 0
         self._process = self._poses = self._errors = None
         self._source = None
+        self.cut_times: list[float] = []  # when a frame was left out (cut)
+
+    def cut(self, t: float) -> None:
+        """Leave the frame of time t out of the footage."""
+        self.cut_times.append(float(t))
+
+    def cut_intervals(self) -> list[list[float]]:
+        """The cuts as [start, end] seconds of flight time."""
+        return cut_intervals(self.cut_times, self.fps)
 
     def _start(self, scene_handle, intrinsics) -> None:
         import multiprocessing

@@ -263,15 +263,21 @@ def planned_camera_poses(plan, fps: float, camera_offset_B=(0.08, 0.0, -0.01)):
 
 
 def judge_flight(plan, flight, scene, renderer, fps: float = 5.0, pitch_of_time=None, excluded=None,
-                 subjects=None) -> dict:
+                 subjects=None, cut=None) -> dict:
     """Render label and depth images along the flown camera path (the
     gimbal's pitch as flown, or the plan's) and judge the plan's shots.
-    `subjects` (one TruthSubject per shot) overrides the geometric guess."""
+    `subjects` (one TruthSubject per shot) overrides the geometric guess;
+    `cut` ([start, end] seconds the footage left out) drops those frames:
+    the footage is judged as delivered."""
     from acdc_drake.control.footage import onboard_camera_poses
 
     if pitch_of_time is None and getattr(plan, "pitch", None) is not None:
         pitch_of_time = plan.pitch.evaluate
     times, poses = onboard_camera_poses(flight, fps, True, pitch_of_time if pitch_of_time is not None else 0.0)
+    cut = [list(map(float, c)) for c in (cut or [])]
+    if cut:
+        kept = [k for k, t in enumerate(times) if not any(a <= t < b for a, b in cut)]
+        times, poses = np.asarray(times)[kept], [poses[k] for k in kept]
     frames = render_frames(renderer, scene, times, poses, 1.0 / fps)
     records = list(getattr(plan, "shots", []) or [])
     if not records:  # a plain tour: each waypoint is an establishing shot passed through
@@ -284,6 +290,8 @@ def judge_flight(plan, flight, scene, renderer, fps: float = 5.0, pitch_of_time=
         shots.append(ShotTruth(r["t_start"], r["t_end"], sub, r.get("flown_type", r["shot_type"])))
     out = footage_metrics(frames, shots, excluded)
     out["fps"] = fps
+    out["cut_s"] = cut
+    out["cut_time_s"] = round(float(sum(b - a for a, b in cut)), 3)
     for e, r in zip(out["shots"], records):
         e["requested_type"] = r["shot_type"]
         e["pace"] = r.get("pace", "")

@@ -51,6 +51,26 @@ class EnvironmentDescription:
     # of its best frames over the whole scan, rooms holding them, most
     # first).  Enough to find an object a person names, not to list it.
     object_evidence: dict[str, tuple[float, list[str]]] = field(default_factory=dict)
+    # The map's places (segment_places: (nx, ny) labels on the map's x-y
+    # grid) and the room each place became, so that a point can be told
+    # which room it is in from the scan alone.
+    place_labels: np.ndarray | None = None
+    place_rooms: dict[int, str] = field(default_factory=dict)
+    grid_origin: np.ndarray | None = None
+    grid_resolution: float = 0.0
+
+    def rooms_at(self, points) -> list[str]:
+        """The room (instance name) each point is in, "" where the map puts
+        it in none (or there is no map)."""
+        p = np.atleast_2d(np.asarray(points, float))
+        if self.place_labels is None:
+            return [""] * len(p)
+        idx = np.floor((p[:, :2] - self.grid_origin[:2]) / self.grid_resolution).astype(int)
+        shape = np.array(self.place_labels.shape)
+        ok = np.all((idx >= 0) & (idx < shape), axis=1)
+        labels = np.zeros(len(p), dtype=int)
+        labels[ok] = self.place_labels[idx[ok, 0], idx[ok, 1]]
+        return [self.place_rooms.get(int(lab), "") for lab in labels]
 
     @property
     def objects(self) -> list[str]:
@@ -323,6 +343,8 @@ def describe_scan(
     for r in env.rooms:
         for i in r.frames[:1]:
             name_of[int(place[i])] = r.name
+    env.place_labels, env.place_rooms = labels, dict(name_of)
+    env.grid_origin, env.grid_resolution = np.asarray(tmap.origin, float), float(tmap.resolution)
     k = min(config.object_top_k, len(obj_sim))
     for j, o in enumerate(obj_names):
         top = np.argsort(-obj_sim[:, j])[:k]

@@ -109,6 +109,24 @@ def excluded_places(environment, excluded, positions, spacing_m: float = 0.3) ->
     return np.vstack([pts, pts - np.array([0.0, 0.0, 1.0])])
 
 
+class ExcludedRooms:
+    """Where the camera is inside a room the person excluded, from the scan
+    alone (the reconstructed map's places and the rooms the scan saw in
+    them): the footage leaves those frames out when the flight must pass
+    through such a room."""
+
+    def __init__(self, environment, excluded):
+        wanted = set(excluded or [])
+        self.environment = environment
+        self.rooms = sorted(r.name for r in environment.rooms if r.name in wanted or r.kind in wanted)
+
+    def inside(self, points) -> np.ndarray:
+        """bool per point: in one of the excluded rooms."""
+        if not self.rooms:
+            return np.zeros(len(np.atleast_2d(points)), bool)
+        return np.array([room in self.rooms for room in self.environment.rooms_at(points)])
+
+
 def describe_scan_environment(frame_embeddings, encoder, positions, tmap):
     """The scan's environment description; without a map, frames are grouped
     by the room kind they show (no geodesic distances)."""
@@ -153,6 +171,10 @@ class DirectorSystem(LeafSystem):
         self.DeclareAbstractOutputPort(
             "keep_out_of_view", lambda: AbstractValue.Make(np.zeros((0, 3))), self._calc_keep_out,
             prerequisites_of_calc=ticket)
+        # Where the footage cuts: inside an excluded room (None: nowhere).
+        self.DeclareAbstractOutputPort(
+            "excluded_rooms", lambda: AbstractValue.Make(object()), self._calc_excluded_rooms,
+            prerequisites_of_calc=ticket)
         self.DeclareAbstractOutputPort(
             "environment", lambda: AbstractValue.Make(""),
             lambda c, o: o.set_value(self._direction.Eval(c)[1].text() if self._direction.Eval(c)[1] else ""),
@@ -162,6 +184,11 @@ class DirectorSystem(LeafSystem):
         _, environment, plan = self._direction.Eval(context)
         positions = np.array([X.translation() for X in self._scan.Eval(context).X_WC])
         output.set_value(excluded_places(environment, getattr(plan.shot_list, "excluded", []), positions))
+
+    def _calc_excluded_rooms(self, context, output):
+        _, environment, plan = self._direction.Eval(context)
+        excluded = getattr(plan.shot_list, "excluded", [])
+        output.set_value(ExcludedRooms(environment, excluded) if environment is not None and excluded else None)
 
     def _calc_direction(self, context, value):
         scan = self._scan.Eval(context)
