@@ -34,10 +34,6 @@ class InitialWaypoint:
     # The retrieval's other candidate poses for this waypoint, as
     # (x, y, z, yaw) tuples: refinement duels them against this pose first.
     alternatives: list = field(default_factory=list, repr=False)
-    # Descriptions of what the shot must not show (what the person ruled
-    # out, "a view of the kitchen", "a sofa"): refinement turns away from
-    # views that match them.
-    avoid: list = field(default_factory=list, repr=False)
 
     def X_WC(self) -> RigidTransform:
         return camera_pose(self.x, self.y, self.z, self.yaw, self.pitch, self.roll)

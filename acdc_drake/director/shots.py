@@ -81,26 +81,6 @@ def describe(shot_type: str, subject: Subject, room_objects: list[str], vibe: st
     return f"a wide view of the {room_name_for_encoder(subject.room)}{shown}{style}"
 
 
-def avoid_description(name: str) -> str:
-    """What a shot must not show, in words the encoder matches: a room the
-    person excluded ("bathroom 2" -> "a view of the bathroom") or an object
-    ("sofa" -> "a sofa")."""
-    from acdc_drake.director.knowledge import object_kind, room_kind
-
-    kind = room_name_for_encoder(name)
-    try:
-        room = room_kind(kind)
-    except KeyError:
-        pass
-    else:
-        return f"a view of the {room.encoder_phrases[0] if room.encoder_phrases else kind}"
-    try:
-        phrases = object_kind(name).encoder_phrases
-    except KeyError:
-        phrases = ()
-    return f"a {phrases[0] if phrases else name}"
-
-
 def room_name_for_encoder(instance: str) -> str:
     """"bathroom 2" -> "bathroom": the encoder knows kinds, not instances."""
     head, _, tail = instance.rpartition(" ")

@@ -78,15 +78,11 @@ def direct_scan_plan(prompt: str, scan, encoder, config: DirectorConfig, top_k: 
 
 def initial_waypoints(plan) -> list[InitialWaypoint]:
     """The refinement's input, in visiting order; the name carries the shot
-    type for the stages that do not read the shot list yet, and every
-    waypoint avoids what the person excluded."""
-    from acdc_drake.director.shots import avoid_description
-
-    avoid = list(dict.fromkeys(avoid_description(n) for n in getattr(plan.shot_list, "excluded", None) or []))
+    type for the stages that do not read the shot list yet."""
     return [
         InitialWaypoint(d.description, float(d.position[0]), float(d.position[1]), float(d.position[2]), d.yaw,
                         name=f"wp{k}_{d.shot.shot_type if d.shot else 'view'}_frame{d.frame_index}",
-                        shot_type=d.shot.shot_type if d.shot else "", avoid=list(avoid))
+                        shot_type=d.shot.shot_type if d.shot else "")
         for k, d in enumerate(plan.waypoints)
     ]
 

@@ -52,11 +52,6 @@ class OracleConfig:
     #   + center * cos(centre crop, text) - near * near_fraction - flat * flatness
     #   (the centre term for close shots only, see below).
     text_weight: float = 1.0
-    # A view's similarity to what the shot must avoid (the waypoint's
-    # `avoid`, what the person ruled out) costs this much: equal to
-    # text_weight, so showing an excluded subject costs what showing the
-    # asked one earns.
-    avoid_weight: float = 1.0
     center_weight: float = 0.5
     near_weight: float = 1.0
     flat_weight: float = 0.5

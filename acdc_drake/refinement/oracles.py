@@ -222,7 +222,6 @@ class DescriptionOracle:
         level_weight: float = 0.0,
         shot_priors: dict[str, ShotPriors] | None = None,
         default_shot: str = "",
-        avoid_weight: float = 1.0,
     ):
         if not 0.0 < center_crop_fraction <= 1.0:
             raise AcdcInputError(
@@ -247,15 +246,6 @@ class DescriptionOracle:
             "close", (float(eye_level_band_m[0]), float(eye_level_band_m[1])), center_weight, center_crop_fraction
         )
         self._texts: dict[str, np.ndarray] = {}
-        self.avoid_weight = float(avoid_weight)
-        self.avoid: tuple[str, ...] = ()
-
-    def avoiding(self, descriptions) -> "DescriptionOracle":
-        """The same oracle, also scoring down views that match any of
-        `descriptions` (what the shot must not show)."""
-        other = copy.copy(self)
-        other.avoid = tuple(d for d in (descriptions or []) if d and d.strip())
-        return other
 
     def for_shot(self, shot_type: str) -> "DescriptionOracle":
         """The same oracle (sharing its encoder and text memo) with the
@@ -297,8 +287,6 @@ class DescriptionOracle:
             out["median_depth_m"] = 0.0 if md is None else md
         if self.level_weight:
             out["tilt"] = horizon_tilt(view)
-        if self.avoid and self.avoid_weight:
-            out["avoid"] = max(float(full @ self._text(a)) for a in self.avoid)
         return out
 
     def score(self, view: View, description: str) -> float:
@@ -313,7 +301,6 @@ class DescriptionOracle:
             + pr.floor_weight * min(k.get("floor_area_m2", 0.0) / pr.floor_area_ref_m2, 1.0)
             + pr.depth_weight * min(k.get("median_depth_m", 0.0) / pr.depth_ref_m, 1.0)
             - self.level_weight * k.get("tilt", 0.0)
-            - self.avoid_weight * k.get("avoid", 0.0)
         )
 
     def prefer(self, a: View, b: View, description: str) -> int:
@@ -353,14 +340,6 @@ class NoisyOracle:
         self.temperature = float(temperature)
         self.flip_probability = float(flip_probability)
         self.rng = np.random.default_rng(seed)
-
-    def avoiding(self, descriptions) -> "NoisyOracle":
-        """The base oracle's `avoiding`, under the same noise stream."""
-        if not hasattr(self.base, "avoiding"):
-            return self
-        other = copy.copy(self)
-        other.base = self.base.avoiding(descriptions)
-        return other
 
     def prefer(self, a: View, b: View, description: str) -> int:
         if hasattr(self.base, "score"):

@@ -170,7 +170,6 @@ def make_oracle(config: RefinementConfig, encoder=None, reference_image=None, em
             encoder, o.text_weight, o.center_weight, o.near_weight, o.flat_weight, o.near_distance_m,
             o.center_crop_fraction, o.height_weight, (o.eye_level_min_m, o.eye_level_max_m),
             level_weight=o.level_weight, shot_priors=make_shot_priors(o), default_shot=o.default_shot_type,
-            avoid_weight=o.avoid_weight,
         )
     elif o.kind == "reference_view":
         if reference_image is None:
@@ -281,15 +280,12 @@ def refine_pose(
     on_iteration=None,
     alternatives: list[np.ndarray] | None = None,
     shot_type: str = "",
-    avoid: list[str] | None = None,
 ) -> RefinementResult:
     """Refine one waypoint (`config.algorithm`); returns the final incumbent.
     `alternatives`: other start poses (the retrieval's other candidates),
     dueled against `initial` first when `config.use_alternatives`; those in
     collision or outside the map are skipped.  `shot_type` selects the
-    oracle's shot-specific priors (oracles without them ignore it);
-    `avoid`, descriptions of what the view must not show (an oracle that
-    cannot score them reads them as words after the description)."""
+    oracle's shot-specific priors (oracles without them ignore it)."""
     t_start = time.perf_counter()
     validate_config(config)
     space = make_space(config)
@@ -310,11 +306,6 @@ def refine_pose(
     sampler = make_sampler(config, space, tmap, anchor=anchors)
     if hasattr(oracle, "for_shot"):
         oracle = oracle.for_shot(shot_type)
-    if avoid:
-        if hasattr(oracle, "avoiding"):
-            oracle = oracle.avoiding(avoid)
-        else:
-            description = f"{description}, not showing {' or '.join(avoid)}"
     held: dict[bytes, View] = {}  # the incumbent's view is rendered once
     renders = [0]
 

@@ -71,13 +71,10 @@ def shot_type_of(wp: InitialWaypoint) -> str:
 def waypoint_key(wp: InitialWaypoint) -> dict:
     """What a waypoint's refinement depends on, besides the views, the
     oracle and the config."""
-    key = {"description": wp.description, "pose": [round(float(v), 6) for v in (wp.x, wp.y, wp.z, wp.yaw, wp.pitch,
-                                                                                wp.roll)],
-           "shot_type": shot_type_of(wp),
-           "alternatives": [[round(float(v), 6) for v in a[:4]] for a in (wp.alternatives or [])]}
-    if wp.avoid:  # absent when empty: a shot that avoids nothing keys as before
-        key["avoid"] = list(wp.avoid)
-    return key
+    return {"description": wp.description, "pose": [round(float(v), 6) for v in (wp.x, wp.y, wp.z, wp.yaw, wp.pitch,
+                                                                                 wp.roll)],
+            "shot_type": shot_type_of(wp),
+            "alternatives": [[round(float(v), 6) for v in a[:4]] for a in (wp.alternatives or [])]}
 
 
 def waypoint_seed(wp: InitialWaypoint) -> int:
@@ -94,7 +91,7 @@ def _refine_one(wp: InitialWaypoint, views, oracle, config: RefinementConfig, tm
     alternatives = [waypoint_to_row(InitialWaypoint(wp.description, *a[:4]), config.six_dof)
                     for a in (wp.alternatives or [])]
     result = refine_pose(row, wp.description, views, oracle, config, tmap, rng, label=label,
-                         alternatives=alternatives, shot_type=shot_type_of(wp), avoid=list(wp.avoid or []))
+                         alternatives=alternatives, shot_type=shot_type_of(wp))
     return row_to_waypoint(result.refined, wp, config.six_dof, result)
 
 

@@ -269,24 +269,3 @@ def test_make_views_renders_at_the_supersampled_size_and_reports_the_view_size()
     assert np.allclose(v.K, CameraIntrinsics(40, 30, 90.0).K())
     assert make_views(config, SizedRenderer, 40, 30, 90.0, YawPoseSpace(), with_depth=False).render(
         np.array([0, 0, 1.0, 0.0])).depth is None
-
-
-def test_a_view_of_what_the_shot_avoids_loses():
-    """View a matches the red description better than view b but shows the
-    excluded green subject over half the frame: it wins without `avoid`
-    and loses with it."""
-    a_img = np.zeros((48, 64, 3), np.uint8)
-    a_img[:, :32] = [230, 20, 20]
-    a_img[:, 32:] = [30, 200, 30]
-    b_img = np.zeros((48, 64, 3), np.uint8)
-    b_img[:] = [150, 50, 150]
-    a, b = View(a_img), View(b_img)
-    base = DescriptionOracle(ColourEncoder(), center_weight=0.0, flat_weight=0.0)
-    avoiding = base.avoiding(["green"])
-    assert "avoid" not in base.terms(a, "red")
-    assert avoiding.terms(a, "red")["avoid"] > avoiding.terms(b, "red")["avoid"]
-    assert base.prefer(a, b, "red") == 0
-    assert avoiding.prefer(a, b, "red") == 1
-    # The noise wrapper passes it on; the oracle it came from is unchanged.
-    noisy = NoisyOracle(base, temperature=1e-6).avoiding(["green"])
-    assert noisy.base.avoid == ("green",) and base.avoid == ()
