@@ -183,6 +183,7 @@ RULES: dict[str, object] = {
     "director.num_waypoints": between(0, 50, why="0 lets the director choose"),
     "director.max_waypoints": between(1, 50),
     "director.min_room_frames": COUNT,
+    "director.cut_margin_m": between(0, 3, unit="m", why="the footage cuts this far around an excluded room"),
     "director.chat_timeout_s": gt(0, 3600, unit="s"),
     "director.chat_max_retries": between(0, 20),
     # refinement

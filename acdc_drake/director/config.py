@@ -24,6 +24,11 @@ class DirectorConfig:
     follow_up_plan: str = ""
     # A room counts as seen when at least this many scan frames show it.
     min_room_frames: int = 3
+    # Where the footage cuts across an excluded room (execution.
+    # cut_excluded_rooms): inside it and this far around it, since from its
+    # doorway the camera still sees it.  Half a metre covers a doorway's
+    # depth and the map's doorway cells, whose place a voxel may misjudge.
+    cut_margin_m: float = 0.5
     # Chat backend: base URL (…/v1), model and API key; empty values fall
     # back to ACDC_LLM_BASE_URL, ACDC_LLM_MODEL, ACDC_LLM_API_KEY.
     chat_base_url: str = ""

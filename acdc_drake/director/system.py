@@ -106,21 +106,35 @@ def excluded_places(environment, excluded, positions, spacing_m: float = 0.3) ->
 
 
 class ExcludedRooms:
-    """Where the camera is inside a room the person excluded, from the scan
-    alone (the reconstructed map's places and the rooms the scan saw in
-    them): the footage leaves those frames out when the flight must pass
-    through such a room."""
+    """Where the camera is inside a room the person excluded, or within
+    `margin_m` of it (in its doorway, still seeing it), from the scan alone:
+    the reconstructed map's places and the rooms the scan saw in them.  The
+    footage leaves those frames out when the flight must cross such a room."""
 
-    def __init__(self, environment, excluded):
+    def __init__(self, environment, excluded, margin_m: float = 0.5):
+        from scipy import ndimage
+
         wanted = set(excluded or [])
-        self.environment = environment
         self.rooms = sorted(r.name for r in environment.rooms if r.name in wanted or r.kind in wanted)
+        self.mask = None
+        if self.rooms and environment.place_labels is not None:
+            places = [p for p, room in environment.place_rooms.items() if room in self.rooms]
+            mask = np.isin(environment.place_labels, places)
+            reach = int(np.ceil(margin_m / environment.grid_resolution))
+            if reach > 0:
+                mask = ndimage.binary_dilation(mask, iterations=reach)
+            self.mask, self.origin, self.res = mask, environment.grid_origin, environment.grid_resolution
 
     def inside(self, points) -> np.ndarray:
-        """bool per point: in one of the excluded rooms."""
-        if not self.rooms:
-            return np.zeros(len(np.atleast_2d(points)), bool)
-        return np.array([room in self.rooms for room in self.environment.rooms_at(points)])
+        """bool per point: in (or within the margin of) an excluded room."""
+        p = np.atleast_2d(np.asarray(points, float))
+        if self.mask is None:
+            return np.zeros(len(p), bool)
+        idx = np.floor((p[:, :2] - self.origin[:2]) / self.res).astype(int)
+        ok = np.all((idx >= 0) & (idx < np.array(self.mask.shape)), axis=1)
+        out = np.zeros(len(p), bool)
+        out[ok] = self.mask[idx[ok, 0], idx[ok, 1]]
+        return out
 
 
 def describe_scan_environment(frame_embeddings, encoder, positions, tmap):
@@ -184,7 +198,8 @@ class DirectorSystem(LeafSystem):
     def _calc_excluded_rooms(self, context, output):
         _, environment, plan = self._direction.Eval(context)
         excluded = getattr(plan.shot_list, "excluded", [])
-        output.set_value(ExcludedRooms(environment, excluded) if environment is not None and excluded else None)
+        output.set_value(ExcludedRooms(environment, excluded, self.config.cut_margin_m)
+                         if environment is not None and excluded else None)
 
     def _calc_direction(self, context, value):
         scan = self._scan.Eval(context)

@@ -28,12 +28,15 @@ def _two_rooms():
 def test_rooms_at_and_excluded_rooms():
     env = _two_rooms()
     assert env.rooms_at([[0.5, 1.0, 1.2], [3.0, 1.0, 1.2], [9.0, 9.0, 1.0]]) == ["kitchen", "hall", ""]
-    region = ExcludedRooms(env, ["kitchen"])
+    region = ExcludedRooms(env, ["kitchen"], margin_m=0.5)
     assert region.rooms == ["kitchen"]
-    assert region.inside([[0.5, 1.0, 1.2], [3.0, 1.0, 1.2]]).tolist() == [True, False]
+    # Inside, within the margin of its doorway side (x = 2 m), and beyond it.
+    assert region.inside([[0.5, 1.0, 1.2], [2.3, 1.0, 1.2], [2.8, 1.0, 1.2]]).tolist() == [True, True, False]
+    assert ExcludedRooms(env, ["kitchen"], margin_m=0.0).inside([[2.3, 1.0, 1.2]]).tolist() == [False]
     # Excluded by kind, and nothing excluded.
     assert ExcludedRooms(env, ["corridor"]).inside([[3.0, 1.0, 1.2]]).tolist() == [True]
     assert not ExcludedRooms(env, []).inside([[0.5, 1.0, 1.2]]).any()
+    assert not ExcludedRooms(EnvironmentDescription(env.rooms, env.frame_room), ["kitchen"]).inside([[0.5, 1, 1]]).any()
     # Without a map, no room is known: nothing is cut.
     bare = EnvironmentDescription(env.rooms, env.frame_room)
     assert bare.rooms_at([[0.5, 1.0, 1.2]]) == [""]
@@ -75,7 +78,7 @@ def _film(x_position, region):
 
 
 def test_camera_cuts_inside_an_excluded_room_only():
-    region = ExcludedRooms(_two_rooms(), ["kitchen"])
+    region = ExcludedRooms(_two_rooms(), ["kitchen"], margin_m=0.0)
     inside, outside = _film(0.5, region), _film(3.0, region)
     assert len(inside.frames) == 0 and len(inside.cut_times) == 5
     assert len(outside.frames) == 5 and outside.cut_times == []
