@@ -193,9 +193,18 @@ def extract_features(database: Path, image_dir: Path, image_names: list[str], K:
     parts = [database] + [database.with_name(f"{database.stem}_part{k}.db") for k in range(1, processes)]
     info_log = pycolmap.logging.minloglevel == 0
     ctx = multiprocessing.get_context("spawn")
-    with ctx.Pool(processes) as pool:
+    pool = ctx.Pool(processes)
+    try:
         pool.starmap(_extract_chunk, [(str(db), str(image_dir), names, K, config, info_log)
                                       for db, names in zip(parts, chunks)])
+    except BaseException:
+        pool.terminate()
+        raise
+    finally:
+        # The workers exit by themselves once done (a terminated one would
+        # print the stack trace of glog's signal handler).
+        pool.close()
+        pool.join()
     for part in parts[1:]:
         append_database(database, part)
         part.unlink()

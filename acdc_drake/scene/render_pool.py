@@ -55,7 +55,11 @@ def render_in_processes(scene, intrinsics, jobs: Sequence, write: Callable, proc
         for done, _ in enumerate(pool.imap_unordered(_run, jobs, chunksize=8), start=1):
             if on_done:
                 on_done(done)
-        pool.close()
-    finally:
+    except BaseException:
         pool.terminate()
+        raise
+    finally:
+        # Done: the workers exit by themselves (a terminated one would print
+        # the stack trace of glog's signal handler).
+        pool.close()
         pool.join()
