@@ -194,8 +194,12 @@ def waypoint_shift(a: list[dict], b: list[dict]) -> dict:
 
 def same_as_reference_cache(cache: Path, reference: Path) -> dict:
     """Whether the scan frames and fused trajectories of `cache` equal, byte
-    for byte, the entries of the same keys in `reference`."""
+    for byte, the entries of the same keys in `reference`; for a fused
+    trajectory also the largest pose difference and whether the same
+    frames registered."""
     import hashlib
+
+    import numpy as np
 
     def digest(folder: Path) -> str:
         h = hashlib.sha256()
@@ -215,6 +219,12 @@ def same_as_reference_cache(cache: Path, reference: Path) -> dict:
                 a = digest(path) if path.is_dir() else hashlib.sha256(path.read_bytes()).hexdigest()
                 b = digest(other) if other.is_dir() else hashlib.sha256(other.read_bytes()).hexdigest()
                 rows[str(rel)] = a == b
+                if path.suffix == ".npz":
+                    with np.load(path) as x, np.load(other) as y:
+                        rows[str(rel)] = {"identical_bytes": a == b,
+                                          "max_pose_difference": float(np.abs(x["T_WC"] - y["T_WC"]).max()),
+                                          "same_frames_registered": bool(np.array_equal(x["registered"],
+                                                                                         y["registered"]))}
         out[kind] = rows or "no entry of the same key in the reference cache"
     return out
 

@@ -44,12 +44,16 @@ def direct_scan_plan(prompt: str, scan, encoder, config: DirectorConfig, top_k: 
     """(initial waypoints, environment description, `DirectorPlan`)."""
     import numpy as np
 
-    from acdc_drake.perception.retrieval import FrameRetriever
+    from acdc_drake.perception.retrieval import FrameRetriever, LazyFrames, scan_embedding_key
 
     log = log or (lambda m: print(f"[director] {m}", file=sys.stderr, flush=True))
-    frames = [scan.frame(i) for i in range(scan.num_frames)]
+    # Decoded only where needed: to embed them (when not cached) or to show
+    # them to a chat model.
+    frames = LazyFrames(scan.frame, scan.num_frames)
+    sequence = getattr(scan, "sequence", None)
+    key = scan_embedding_key(sequence) if hasattr(sequence, "content_hash") else None
     log(f"embedding {len(frames)} scan frames")
-    retriever = FrameRetriever(encoder, frames, scan.X_WC)
+    retriever = FrameRetriever(encoder, frames, scan.X_WC, key=key)
     positions = np.array([X.translation() for X in scan.X_WC])
     environment = describe_scan_environment(retriever.frame_embeddings, encoder, positions, tmap)
     log(environment.text())

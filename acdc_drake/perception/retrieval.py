@@ -13,7 +13,7 @@ from __future__ import annotations
 import hashlib
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Sequence
+from collections.abc import Sequence
 
 import numpy as np
 
@@ -65,18 +65,49 @@ def scan_cache_key(encoder_identity: str, frames: Sequence[np.ndarray]) -> str:
     return h.hexdigest()[:24]
 
 
+def scan_embedding_key(sequence) -> str:
+    """What a scan's frame embeddings depend on besides the encoder: the
+    scan's content hash (its frames' bytes), so that a cached entry is
+    found without decoding a frame."""
+    return f"scan:{sequence.name}:{sequence.content_hash()}:{sequence.num_frames}"
+
+
+class LazyFrames(Sequence):
+    """The frames of a scan, decoded when read (`read(i)` gives frame i)."""
+
+    def __init__(self, read, count: int):
+        self._read, self._count = read, int(count)
+
+    def __len__(self) -> int:
+        return self._count
+
+    def __getitem__(self, i):
+        if isinstance(i, slice):
+            return [self._read(k) for k in range(*i.indices(self._count))]
+        if not -self._count <= i < self._count:
+            raise IndexError(i)
+        return self._read(i % self._count)
+
+
 def embed_frames_cached(
-    encoder: ImageTextEncoder, frames: Sequence[np.ndarray], enabled: bool = True, root: Path | None = None
+    encoder: ImageTextEncoder, frames: Sequence[np.ndarray], enabled: bool = True, root: Path | None = None,
+    key: str | None = None,
 ) -> np.ndarray:
     """Frame embeddings, read from or written to
-    `cache_dir()/embeddings/<hash>.npy`."""
-    frames = check_images(frames, "scan frames")
+    `cache_dir()/embeddings/<hash>.npy`: the hash of the encoder and `key`
+    (`scan_embedding_key`; the frames, a `LazyFrames`, are then decoded
+    only to embed them), else of the encoder and every frame's pixels."""
     if not enabled:
-        return encoder.embed_images(frames)
+        return encoder.embed_images(check_images(frames, "scan frames"))
     from acdc_drake.core.outputs import entry_lock, write_atomically
 
+    if key is None:
+        frames = check_images(frames, "scan frames")
+        name = scan_cache_key(encoder.identity(), frames)
+    else:
+        name = hashlib.sha256(f"{encoder.identity()}|{key}".encode()).hexdigest()[:24]
     root = Path(root) if root is not None else cache_dir() / "embeddings"
-    path = root / f"{scan_cache_key(encoder.identity(), frames)}.npy"
+    path = root / f"{name}.npy"
 
     def cached():
         try:
@@ -92,8 +123,9 @@ def embed_frames_cached(
     with entry_lock(path):
         emb = cached()
         if emb is None:
-            with heartbeat("perception", f"embedding {len(frames)} scan frames"):
-                emb = np.asarray(encoder.embed_images(frames), dtype=np.float32)
+            images = check_images(frames, "scan frames")
+            with heartbeat("perception", f"embedding {len(images)} scan frames"):
+                emb = np.asarray(encoder.embed_images(images), dtype=np.float32)
             write_atomically(path, lambda tmp: np.save(tmp, emb), suffix=".npy")
     return emb
 
@@ -107,12 +139,13 @@ class FrameRetriever:
         frames: Sequence[np.ndarray],
         poses: Sequence | None = None,
         cache: bool = True,
+        key: str | None = None,
     ):
         if poses is not None and len(poses) != len(frames):
             raise AcdcInputError(f"scan: {len(frames)} frames but {len(poses)} poses; give one pose per frame")
         self.encoder = encoder
         self.poses = list(poses) if poses is not None else None
-        self.frame_embeddings = embed_frames_cached(encoder, frames, enabled=cache)
+        self.frame_embeddings = embed_frames_cached(encoder, frames, enabled=cache, key=key)
 
     def similarities(self, descriptions: Sequence[str]) -> np.ndarray:
         texts = check_texts(descriptions, "descriptions")
@@ -189,5 +222,5 @@ def _embed_scan_into_cache(config, sequence, cache_root: str) -> None:
 
     set_torch_threads(config.num_threads)
     encoder = make_encoder(config)
-    frames = [sequence.read_color(i) for i in range(sequence.num_frames)]
-    embed_frames_cached(encoder, frames)
+    embed_frames_cached(encoder, LazyFrames(sequence.read_color, sequence.num_frames),
+                        key=scan_embedding_key(sequence))

@@ -130,7 +130,7 @@ def test_background_scan_embedding_fills_the_cache_the_retriever_reads(tmp_path,
 
     from acdc_drake.perception.backends import make_encoder
     from acdc_drake.perception.config import PerceptionConfig
-    from acdc_drake.perception.retrieval import BackgroundScanEmbedding, embed_frames_cached
+    from acdc_drake.perception.retrieval import BackgroundScanEmbedding, LazyFrames, embed_frames_cached, scan_embedding_key
     from acdc_drake.reconstruction.sequence import ScanSequence
 
     monkeypatch.setenv("ACDC_CACHE_DIR", str(tmp_path / "cache"))
@@ -152,8 +152,15 @@ def test_background_scan_embedding_fills_the_cache_the_retriever_reads(tmp_path,
     frames = [sequence.read_color(i) for i in range(3)]
     direct = encoder.embed_images(frames)
     assert np.array_equal(np.load(entries[0]), direct.astype(np.float32))
-    # The retriever's lookup reads that entry (same key).
-    read = embed_frames_cached(encoder, frames)
+    # The retriever's lookup reads that entry (same key) without decoding a frame.
+    def no_decoding(i):
+        raise AssertionError("a cached scan's frames were decoded")
+
+    key = scan_embedding_key(sequence)
+    read = embed_frames_cached(encoder, LazyFrames(no_decoding, 3), key=key)
     assert np.array_equal(read, np.load(entries[0]))
     assert len(list((tmp_path / "cache" / "embeddings").glob("*.npy"))) == 1
+    # A scan whose frames differ has another key.
+    (tmp_path / "img" / "00001.jpg").write_bytes((tmp_path / "img" / "00000.jpg").read_bytes())
+    assert scan_embedding_key(sequence) != key
     job.stop()
