@@ -139,43 +139,6 @@ def reconstruct(
     return _load(entry, sequence)
 
 
-def _match_scans_timed(sequence, T_odo, config):
-    from acdc_drake.reconstruction.scan_matching import match_scans
-
-    t0 = time.perf_counter()
-    matches = match_scans(sequence, T_odo, config)
-    return matches, time.perf_counter() - t0
-
-
-def _start_scan_matching(sequence, T_odo, config: ReconstructionConfig):
-    """The depth-scan alignment running in a second process: (pool,
-    pending result).  Its matches do not depend on where it runs."""
-    import multiprocessing
-
-    pool = multiprocessing.get_context("spawn").Pool(1)
-    return pool, pool.apply_async(_match_scans_timed, (sequence, T_odo, config.scan_matching))
-
-
-def _finish_scan_matching(started):
-    """(matches, seconds the alignment took) once it is done; an error in
-    it is raised here."""
-    pool, pending = started
-    try:
-        return pending.get()
-    except BaseException:
-        pool.terminate()
-        raise
-    finally:
-        pool.close()
-        pool.join()
-
-
-def _stop_scan_matching(started) -> None:
-    if started is not None:
-        started[0].terminate()
-        started[0].join()
-
-
 def _compute_poses(sequence: ScanSequence, config: ReconstructionConfig) -> ReconstructionResult:
     """SfM, scan matching and the pose graph: the fused trajectory, with no
     map yet (`traversability` is None)."""
@@ -184,93 +147,85 @@ def _compute_poses(sequence: ScanSequence, config: ReconstructionConfig) -> Reco
     n = sequence.num_frames
     T_odo = integrate_odometry(sequence.T_W0, sequence.odometry)
     sfm_frames = select_keyframes(sequence.odometry, config.sfm)
-    # The depth scans are aligned beside SfM (they need only the odometry):
-    # SfM's mapper leaves a core idle.
-    scan_alignment = _start_scan_matching(sequence, T_odo, config) if config.scan_matching.enabled else None
-    try:
-        _progress(f"SfM on {len(sfm_frames)} keyframes of {n} frames (features, matching, mapping)")
-        with tempfile.TemporaryDirectory(prefix="acdc_sfm_") as work, colmap_log(config.sfm.colmap_info_log), \
-                heartbeat("reconstruction", "SfM"):
-            models = run_sfm(
-                sequence.image_dir,
-                [sequence.image_names[i] for i in sfm_frames],
-                sequence.K,
-                Path(work),
-                config.sfm,
-                T_odo[sfm_frames, :3, 3],
-            )
-            # Back from SfM input indices to frame indices.
-            for m in models:
-                m.frame_poses = {int(sfm_frames[k]): T for k, T in m.frame_poses.items()}
-            stats["sfm_mapper_model_sizes"] = [len(m.frame_poses) for m in models]
-            # Keep only the parts of the models whose motion agrees with the
-            # odometry; a frame counts as registered only inside such a part.
-            models = _odometry_consistent_parts(models, T_odo, config)
-            stats["sfm_consistent_mapper_frames"] = len(set().union(*(m.frame_poses for m in models))) if models else 0
-            # Both left-over steps: frame -> SfM image name, and the check a
-            # part with a new frame must pass.
-            name_of_frame = {int(f): sequence.image_names[f] for f in sfm_frames}
-
-            def stays_one_part(part, q):
-                return _stays_one_part(part, T_odo, config)
-
-            if config.sfm.register_leftover_frames:
-                # Frames the mapper left out (or posed inconsistently): absolute
-                # pose against the parts' 3D points, then the same check again.
-                models, added = register_leftover_frames(
-                    models,
-                    Path(work) / "database.db",
-                    name_of_frame,
-                    config.sfm.leftover_min_inliers,
-                    config.sfm.leftover_min_inlier_ratio,
-                    is_consistent=stays_one_part,
-                    triangulate_min_angle_deg=config.sfm.leftover_triangulate_min_angle_deg,
-                    triangulate_max_error_px=config.sfm.leftover_triangulate_max_error_px,
-                )
-                stats["sfm_leftover_frames_posed"] = added
-                models = _odometry_consistent_parts(models, T_odo, config)
-            if config.sfm.leftover_depth_registration and sequence.depth_paths is not None:
-                # Still left over: RGB-D registration against the parts' frames'
-                # depth, then the same check again.
-                models, added = register_leftover_frames_with_depth(
-                    models,
-                    Path(work) / "database.db",
-                    name_of_frame,
-                    sequence.read_depth,
-                    config.sfm.leftover_min_inliers,
-                    config.sfm.leftover_min_inlier_ratio,
-                    is_consistent=stays_one_part,
-                    max_depth_m=config.sfm.leftover_depth_max_m,
-                    max_relative_depth_step=config.sfm.leftover_depth_max_relative_step,
-                    scale_frames=config.sfm.leftover_depth_scale_frames,
-                    T_odometry=T_odo,
-                    fit_window=int(round(config.sfm.leftover_fit_window_s * sequence.rate_hz)),
-                    max_fit_rmse_m=config.sfm.leftover_max_fit_rmse_m,
-                    max_scale_ratio=config.sfm.leftover_max_scale_ratio,
-                )
-                stats["sfm_leftover_frames_posed_with_depth"] = added
-                models = _odometry_consistent_parts(models, T_odo, config)
+    _progress(f"SfM on {len(sfm_frames)} keyframes of {n} frames (features, matching, mapping)")
+    with tempfile.TemporaryDirectory(prefix="acdc_sfm_") as work, colmap_log(config.sfm.colmap_info_log), \
+            heartbeat("reconstruction", "SfM"):
+        models = run_sfm(
+            sequence.image_dir,
+            [sequence.image_names[i] for i in sfm_frames],
+            sequence.K,
+            Path(work),
+            config.sfm,
+            T_odo[sfm_frames, :3, 3],
+        )
+        # Back from SfM input indices to frame indices.
         for m in models:
-            m.reconstruction = None  # pycolmap objects are not needed downstream
-        t1 = time.perf_counter()
-        stats["sfm_seconds"] = t1 - t0
-        stats["sfm_model_sizes"] = [len(m.frame_poses) for m in models]
-        num_registered = len(set().union(*(m.frame_poses for m in models))) if models else 0
-        _progress(f"SfM registered {num_registered} of {len(sfm_frames)} keyframes in {len(models)} part(s), {t1 - t0:.0f} s")
-    except BaseException:
-        _stop_scan_matching(scan_alignment)
-        raise
+            m.frame_poses = {int(sfm_frames[k]): T for k, T in m.frame_poses.items()}
+        stats["sfm_mapper_model_sizes"] = [len(m.frame_poses) for m in models]
+        # Keep only the parts of the models whose motion agrees with the
+        # odometry; a frame counts as registered only inside such a part.
+        models = _odometry_consistent_parts(models, T_odo, config)
+        stats["sfm_consistent_mapper_frames"] = len(set().union(*(m.frame_poses for m in models))) if models else 0
+        # Both left-over steps: frame -> SfM image name, and the check a
+        # part with a new frame must pass.
+        name_of_frame = {int(f): sequence.image_names[f] for f in sfm_frames}
+
+        def stays_one_part(part, q):
+            return _stays_one_part(part, T_odo, config)
+
+        if config.sfm.register_leftover_frames:
+            # Frames the mapper left out (or posed inconsistently): absolute
+            # pose against the parts' 3D points, then the same check again.
+            models, added = register_leftover_frames(
+                models,
+                Path(work) / "database.db",
+                name_of_frame,
+                config.sfm.leftover_min_inliers,
+                config.sfm.leftover_min_inlier_ratio,
+                is_consistent=stays_one_part,
+                triangulate_min_angle_deg=config.sfm.leftover_triangulate_min_angle_deg,
+                triangulate_max_error_px=config.sfm.leftover_triangulate_max_error_px,
+            )
+            stats["sfm_leftover_frames_posed"] = added
+            models = _odometry_consistent_parts(models, T_odo, config)
+        if config.sfm.leftover_depth_registration and sequence.depth_paths is not None:
+            # Still left over: RGB-D registration against the parts' frames'
+            # depth, then the same check again.
+            models, added = register_leftover_frames_with_depth(
+                models,
+                Path(work) / "database.db",
+                name_of_frame,
+                sequence.read_depth,
+                config.sfm.leftover_min_inliers,
+                config.sfm.leftover_min_inlier_ratio,
+                is_consistent=stays_one_part,
+                max_depth_m=config.sfm.leftover_depth_max_m,
+                max_relative_depth_step=config.sfm.leftover_depth_max_relative_step,
+                scale_frames=config.sfm.leftover_depth_scale_frames,
+                T_odometry=T_odo,
+                fit_window=int(round(config.sfm.leftover_fit_window_s * sequence.rate_hz)),
+                max_fit_rmse_m=config.sfm.leftover_max_fit_rmse_m,
+                max_scale_ratio=config.sfm.leftover_max_scale_ratio,
+            )
+            stats["sfm_leftover_frames_posed_with_depth"] = added
+            models = _odometry_consistent_parts(models, T_odo, config)
+    for m in models:
+        m.reconstruction = None  # pycolmap objects are not needed downstream
+    t1 = time.perf_counter()
+    stats["sfm_seconds"] = t1 - t0
+    stats["sfm_model_sizes"] = [len(m.frame_poses) for m in models]
+    num_registered = len(set().union(*(m.frame_poses for m in models))) if models else 0
+    _progress(f"SfM registered {num_registered} of {len(sfm_frames)} keyframes in {len(models)} part(s), {t1 - t0:.0f} s")
     matches = []
     num_scans = 0
-    if scan_alignment is not None:
-        from acdc_drake.reconstruction.scan_matching import scan_frames
+    if config.scan_matching.enabled:
+        from acdc_drake.reconstruction.scan_matching import match_scans, scan_frames
 
-        _progress("aligning the depth scans (started beside SfM)")
+        _progress("aligning the depth scans")
         with heartbeat("reconstruction", "aligning the depth scans"):
-            matches, seconds = _finish_scan_matching(scan_alignment)
+            matches = match_scans(sequence, T_odo, config.scan_matching)
         num_scans = len(scan_frames(sequence, config.scan_matching))
-        stats["scan_matching_seconds"] = seconds
-        stats["scan_matching_wait_seconds"] = time.perf_counter() - t1
+        stats["scan_matching_seconds"] = time.perf_counter() - t1
         stats["num_scans"] = num_scans
         stats["num_scan_matches"] = len(matches)
         stats["num_scan_loop_matches"] = sum(1 for m in matches if m.j - m.i > sequence.rate_hz * 5)
