@@ -19,6 +19,23 @@ def _session_cache(tmp_path_factory):
     yield
 
 
+@pytest.fixture(autouse=True)
+def _fresh_interrupt_state(monkeypatch):
+    """Each test starts with no signal recorded and leaves the signal
+    handlers as it found them: `acdc_drake.cli.main` installs handlers that
+    record a SIGINT for the rest of the process, so a test that interrupts
+    on purpose would stop every command-line test after it."""
+    import signal
+
+    from acdc_drake.core import errors
+
+    monkeypatch.setattr(errors, "_signals_received", [])
+    saved = {s: signal.getsignal(s) for s in (signal.SIGINT, signal.SIGTERM)}
+    yield
+    for s, handler in saved.items():
+        signal.signal(s, handler)
+
+
 @pytest.fixture(scope="session")
 def shared_dir() -> Path:
     if not SHARED.is_dir():
