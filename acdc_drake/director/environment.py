@@ -59,18 +59,22 @@ class EnvironmentDescription:
     grid_origin: np.ndarray | None = None
     grid_resolution: float = 0.0
 
+    def on_place_grid(self, grid: np.ndarray, points, outside=0) -> np.ndarray:
+        """The value of `grid` (laid out as `place_labels`) at each point's
+        x-y cell, `outside` for points off the map."""
+        p = np.atleast_2d(np.asarray(points, float))
+        idx = np.floor((p[:, :2] - self.grid_origin[:2]) / self.grid_resolution).astype(int)
+        ok = np.all((idx >= 0) & (idx < np.array(grid.shape)), axis=1)
+        out = np.full(len(p), outside, dtype=grid.dtype)
+        out[ok] = grid[idx[ok, 0], idx[ok, 1]]
+        return out
+
     def rooms_at(self, points) -> list[str]:
         """The room (instance name) each point is in, "" where the map puts
         it in none (or there is no map)."""
-        p = np.atleast_2d(np.asarray(points, float))
         if self.place_labels is None:
-            return [""] * len(p)
-        idx = np.floor((p[:, :2] - self.grid_origin[:2]) / self.grid_resolution).astype(int)
-        shape = np.array(self.place_labels.shape)
-        ok = np.all((idx >= 0) & (idx < shape), axis=1)
-        labels = np.zeros(len(p), dtype=int)
-        labels[ok] = self.place_labels[idx[ok, 0], idx[ok, 1]]
-        return [self.place_rooms.get(int(lab), "") for lab in labels]
+            return [""] * len(np.atleast_2d(points))
+        return [self.place_rooms.get(int(lab), "") for lab in self.on_place_grid(self.place_labels, points)]
 
     @property
     def objects(self) -> list[str]:

@@ -119,26 +119,20 @@ class ExcludedRooms:
         from scipy import ndimage
 
         wanted = set(excluded or [])
+        self.environment = environment
         self.rooms = sorted(r.name for r in environment.rooms if r.name in wanted or r.kind in wanted)
         self.mask = None
         if self.rooms and environment.place_labels is not None:
             places = [p for p, room in environment.place_rooms.items() if room in self.rooms]
             mask = np.isin(environment.place_labels, places)
             reach = int(np.ceil(margin_m / environment.grid_resolution))
-            if reach > 0:
-                mask = ndimage.binary_dilation(mask, iterations=reach)
-            self.mask, self.origin, self.res = mask, environment.grid_origin, environment.grid_resolution
+            self.mask = ndimage.binary_dilation(mask, iterations=reach) if reach > 0 else mask
 
     def inside(self, points) -> np.ndarray:
         """bool per point: in (or within the margin of) an excluded room."""
-        p = np.atleast_2d(np.asarray(points, float))
         if self.mask is None:
-            return np.zeros(len(p), bool)
-        idx = np.floor((p[:, :2] - self.origin[:2]) / self.res).astype(int)
-        ok = np.all((idx >= 0) & (idx < np.array(self.mask.shape)), axis=1)
-        out = np.zeros(len(p), bool)
-        out[ok] = self.mask[idx[ok, 0], idx[ok, 1]]
-        return out
+            return np.zeros(len(np.atleast_2d(points)), bool)
+        return self.environment.on_place_grid(self.mask, points, outside=False)
 
 
 def describe_scan_environment(frame_embeddings, encoder, positions, tmap):

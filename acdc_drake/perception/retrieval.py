@@ -195,7 +195,7 @@ class BackgroundScanEmbedding:
 
         ctx = multiprocessing.get_context("spawn")
         self._process = ctx.Process(target=_embed_scan_into_cache, name="scan embedding", daemon=True,
-                                    args=(config, sequence, str(cache_dir())))
+                                    args=(config, sequence))
         self._process.start()
 
     def stop(self) -> None:
@@ -206,13 +206,12 @@ class BackgroundScanEmbedding:
         self._process.join(5.0)
 
 
-def _embed_scan_into_cache(config, sequence, cache_root: str) -> None:
+def _embed_scan_into_cache(config, sequence) -> None:
     import os
     import signal
 
     # Ctrl-C reaches the whole process group; the main process stops this one.
     signal.signal(signal.SIGINT, signal.SIG_IGN)
-    os.environ["ACDC_CACHE_DIR"] = cache_root
     # The encoder's threads share the cores with SfM's: waiting threads
     # sleep instead of spinning (set before torch loads; no effect on the
     # values, which keep the configured thread count's arithmetic).

@@ -185,26 +185,17 @@ def extract_features(database: Path, image_dir: Path, image_names: list[str], K:
     if processes == 1:
         _extract_with_pycolmap(database, image_dir, image_names, K, config, threads=1)
         return
-    import multiprocessing
     import pycolmap
+
+    from acdc_drake.core.processes import spawned_pool
 
     bounds = np.linspace(0, len(image_names), processes + 1).round().astype(int)
     chunks = [image_names[a:b] for a, b in zip(bounds[:-1], bounds[1:])]
     parts = [database] + [database.with_name(f"{database.stem}_part{k}.db") for k in range(1, processes)]
     info_log = pycolmap.logging.minloglevel == 0
-    ctx = multiprocessing.get_context("spawn")
-    pool = ctx.Pool(processes)
-    try:
+    with spawned_pool(processes) as pool:
         pool.starmap(_extract_chunk, [(str(db), str(image_dir), names, K, config, info_log)
                                       for db, names in zip(parts, chunks)])
-    except BaseException:
-        pool.terminate()
-        raise
-    finally:
-        # The workers exit by themselves once done (a terminated one would
-        # print the stack trace of glog's signal handler).
-        pool.close()
-        pool.join()
     for part in parts[1:]:
         append_database(database, part)
         part.unlink()

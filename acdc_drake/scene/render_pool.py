@@ -9,9 +9,10 @@ runs beside it, such as the exploration scan.
 
 from __future__ import annotations
 
-import multiprocessing
 import os
 from typing import Callable, Sequence
+
+from acdc_drake.core.processes import spawned_pool
 
 _renderer = None
 _write = None
@@ -48,18 +49,8 @@ def render_in_processes(scene, intrinsics, jobs: Sequence, write: Callable, proc
             if on_done:
                 on_done(done)
         return
-    ctx = multiprocessing.get_context("spawn")
-    pool = ctx.Pool(processes, initializer=_start_worker, initargs=(scene, intrinsics, write))
-    try:
+    with spawned_pool(processes, _start_worker, (scene, intrinsics, write)) as pool:
         # Small chunks keep the processes equally busy to the end.
         for done, _ in enumerate(pool.imap_unordered(_run, jobs, chunksize=8), start=1):
             if on_done:
                 on_done(done)
-    except BaseException:
-        pool.terminate()
-        raise
-    finally:
-        # Done: the workers exit by themselves (a terminated one would print
-        # the stack trace of glog's signal handler).
-        pool.close()
-        pool.join()
