@@ -151,6 +151,19 @@ def computed_once(final: Path, write, ready=None, suffix: str = "") -> Path:
     return final
 
 
+def loaded_or_computed(entry: Path, load, compute):
+    """`load()` of a cache entry (None when it is absent or unreadable),
+    else `compute()`, which computes the value and writes the entry (under
+    a temporary name, renamed) and returns the value.  One process computes
+    a key at a time, under its `entry_lock`; the others wait and load it."""
+    value = load()
+    if value is not None:
+        return value
+    with entry_lock(entry):
+        value = load()
+        return value if value is not None else compute()
+
+
 @contextmanager
 def entry_lock(entry: Path):
     """Holds an exclusive lock on a cache entry's name while it is computed,

@@ -99,7 +99,7 @@ def embed_frames_cached(
     only to embed them), else of the encoder and every frame's pixels."""
     if not enabled:
         return encoder.embed_images(check_images(frames, "scan frames"))
-    from acdc_drake.core.outputs import entry_lock, write_atomically
+    from acdc_drake.core.outputs import loaded_or_computed, write_atomically
 
     if key is None:
         frames = check_images(frames, "scan frames")
@@ -116,18 +116,15 @@ def embed_frames_cached(
             return None  # unreadable entry: embed again
         return emb if emb is not None and emb.shape == (len(frames), encoder.dim) else None
 
-    emb = cached()
-    if emb is not None:
+    def compute():
+        images = check_images(frames, "scan frames")
+        with heartbeat("perception", f"embedding {len(images)} scan frames"):
+            emb = np.asarray(encoder.embed_images(images), dtype=np.float32)
+        write_atomically(path, lambda tmp: np.save(tmp, emb), suffix=".npy")
         return emb
+
     # One process embeds a scan; another wanting it waits and reads it.
-    with entry_lock(path):
-        emb = cached()
-        if emb is None:
-            images = check_images(frames, "scan frames")
-            with heartbeat("perception", f"embedding {len(images)} scan frames"):
-                emb = np.asarray(encoder.embed_images(images), dtype=np.float32)
-            write_atomically(path, lambda tmp: np.save(tmp, emb), suffix=".npy")
-    return emb
+    return loaded_or_computed(path, cached, compute)
 
 
 class FrameRetriever:

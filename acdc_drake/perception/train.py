@@ -119,17 +119,11 @@ def _scene_views(kind: str, seed: int, cfg: EncoderTrainingConfig, tower: Effici
         except Exception:
             return None  # absent or unreadable: render again
 
-    hit = cached()
-    if hit is not None:
-        return hit
-    from acdc_drake.core.outputs import entry_lock, write_atomically
+    from acdc_drake.core.outputs import loaded_or_computed, write_atomically
 
     # One process renders a scene's views; another wanting them waits and reads them.
-    with entry_lock(path):
-        hit = cached()
-        if hit is not None:
-            return hit
-        return _render_scene_views(scene, kind, seed, cfg, tower, path, write_atomically)
+    return loaded_or_computed(path, cached,
+                              lambda: _render_scene_views(scene, kind, seed, cfg, tower, path, write_atomically))
 
 
 def _render_scene_views(scene, kind: str, seed: int, cfg: EncoderTrainingConfig, tower, path, write_atomically):

@@ -164,7 +164,7 @@ def interior_mask(scene: SceneModel, origin: np.ndarray, shape, resolution: floa
 def load_or_compute_traversability(scene: SceneModel, resolution: float = 0.1) -> TraversabilityMap:
     """The scene's map, from the on-disk cache keyed by scene content hash."""
     path = cache_dir() / "traversability" / f"{scene.name}_{scene.content_hash()}_{resolution:.3f}.npz"
-    from acdc_drake.core.outputs import entry_lock
+    from acdc_drake.core.outputs import loaded_or_computed
 
     def load():
         try:
@@ -172,16 +172,13 @@ def load_or_compute_traversability(scene: SceneModel, resolution: float = 0.1) -
         except Exception:
             return None  # unreadable entry: recompute
 
-    tmap = load()
-    if tmap is not None:
-        return tmap
-    # One process computes a scene's map; others wait and read it.
-    with entry_lock(path):
-        tmap = load()
-        if tmap is None:
-            from acdc_drake.core.progress import heartbeat
+    def compute():
+        from acdc_drake.core.progress import heartbeat
 
-            with heartbeat("scene", f"traversability map of {scene.name}"):
-                tmap = compute_traversability(scene, resolution)
-            tmap.save(path)
-    return tmap
+        with heartbeat("scene", f"traversability map of {scene.name}"):
+            tmap = compute_traversability(scene, resolution)
+        tmap.save(path)
+        return tmap
+
+    # One process computes a scene's map; others wait and read it.
+    return loaded_or_computed(path, load, compute)
