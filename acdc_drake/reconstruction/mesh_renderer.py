@@ -134,6 +134,7 @@ class MeshRenderer:
         self._world = self._sg.world_frame_id()
         self._color_camera = ColorRenderCamera(camera_core(_ENGINE, self.intrinsics, _NEAR, _FAR))
         self._depth_camera = depth_camera(_ENGINE, self.intrinsics, _NEAR, _FAR)
+        self._other_depth_cameras: dict = {}
 
     def render_color(self, X_WC: RigidTransform) -> np.ndarray:
         """(H, W, 3) uint8 RGB."""
@@ -141,7 +142,14 @@ class MeshRenderer:
         image = query.RenderColorImage(self._color_camera, self._world, X_WC)
         return np.array(image.data[:, :, :3], copy=True)
 
-    def render_depth(self, X_WC: RigidTransform) -> np.ndarray:
-        """(H, W) float32 metres along the optical axis; inf where nothing."""
+    def render_depth(self, X_WC: RigidTransform, intrinsics: CameraIntrinsics | None = None) -> np.ndarray:
+        """(H, W) float32 metres along the optical axis; inf where nothing.
+        `intrinsics`: another image size than the colour's."""
+        camera = self._depth_camera
+        if intrinsics is not None and intrinsics != self.intrinsics:
+            key = (intrinsics.width, intrinsics.height, intrinsics.fov_x_deg)
+            if key not in self._other_depth_cameras:
+                self._other_depth_cameras[key] = depth_camera(_ENGINE, intrinsics, _NEAR, _FAR)
+            camera = self._other_depth_cameras[key]
         query = self._sg.get_query_output_port().Eval(self._sg_ctx)
-        return depth_metres(query.RenderDepthImage(self._depth_camera, self._world, X_WC))
+        return depth_metres(query.RenderDepthImage(camera, self._world, X_WC))

@@ -99,16 +99,31 @@ def _camera_relative_points(view: View, stride: int) -> np.ndarray | None:
     return np.asarray(view.R_WC, dtype=float) @ p_C
 
 
-def height_above_floor(view: View, percentile: float = 99.0, stride: int = 4) -> float | None:
-    """The camera's height above the lowest surface in view: the
-    `percentile` of the pixels' drop below the camera along world -z (the
-    floor is the lowest thing a room shows; the percentile ignores a few
-    stray pixels).  None without depth, intrinsics or attitude, or when no
-    pixel has a depth."""
+def height_above_floor(view: View, percentile: float = 99.0, stride: int = 4, room=None) -> float | None:
+    """The camera's height above the floor.  With `room` (a
+    `refinement.room.RoomFloor`, the map's view of the waypoint's room) and
+    the view's pose: above the room's floor, as the depth pixels near the
+    map's floor height place it.  Otherwise above the lowest surface in
+    view: the `percentile` of the pixels' drop below the camera along
+    world -z (the floor is the lowest thing a room shows; the percentile
+    ignores a few stray pixels).  None without depth, intrinsics or
+    attitude, or when no pixel has a depth."""
     p_W = _camera_relative_points(view, stride)
     if p_W is None or p_W.shape[1] == 0:
         return None
+    if room is not None and view.pose is not None:
+        camera_z = float(view.pose[2])
+        return camera_z - floor_height_seen(p_W, camera_z, room.floor_z)
     return float(np.percentile(-p_W[2], percentile))
+
+
+def floor_height_seen(p_W: np.ndarray, camera_z: float, map_floor_z: float, band_m: float = 0.15) -> float:
+    """The floor's height as the view's depth places it: the median height
+    of the pixels within `band_m` of the map's floor height (the map's
+    voxels put it only to within a voxel); the map's where none is near."""
+    z = camera_z + p_W[2]
+    near = np.abs(z - map_floor_z) <= band_m
+    return float(np.median(z[near])) if near.any() else float(map_floor_z)
 
 
 def height_outside_band(height_m: float | None, low_m: float, high_m: float) -> float:
@@ -118,27 +133,35 @@ def height_outside_band(height_m: float | None, low_m: float, high_m: float) -> 
     return float(max(0.0, low_m - height_m) + max(0.0, height_m - high_m))
 
 
-def floor_points(view: View, tolerance_m: float = 0.1, stride: int = 2) -> np.ndarray | None:
+def floor_points(view: View, tolerance_m: float = 0.1, stride: int = 2, room=None) -> np.ndarray | None:
     """Horizontal offsets (x, y, in metres from the camera) of the pixels
     that see the floor: those whose drop below the camera lies within
     `tolerance_m` of the camera's height above the floor
-    (`height_above_floor`).  From the depth image and the camera's attitude
-    only; None without them."""
+    (`height_above_floor`).  With `room` and the view's pose, only the
+    pixels over the room's floor count: a view out through a doorway shows
+    the next room's floor, not its own.  From the depth image and the
+    camera's attitude only; None without them."""
     p_W = _camera_relative_points(view, stride)
     if p_W is None:
         return None
     if p_W.shape[1] == 0:
         return np.zeros((0, 2))
     drop = -p_W[2]
+    if room is not None and view.pose is not None:
+        camera_z = float(view.pose[2])
+        h = camera_z - floor_height_seen(p_W, camera_z, room.floor_z)
+        keep = (np.abs(drop - h) <= tolerance_m) & room.contains(p_W[:2].T + np.asarray(view.pose[:2], dtype=float))
+        return p_W[:2, keep].T
     h = float(np.percentile(drop, 99.0))
     return p_W[:2, drop >= h - tolerance_m].T
 
 
-def visible_floor_area(view: View, cell_m: float = 0.25, tolerance_m: float = 0.1) -> float | None:
+def visible_floor_area(view: View, cell_m: float = 0.25, tolerance_m: float = 0.1, room=None) -> float | None:
     """Floor area in view (m^2): the `cell_m` grid cells that floor pixels
-    fall in.  Counting cells rather than pixels weighs far floor (few
-    pixels per square metre) like near floor."""
-    pts = floor_points(view, tolerance_m)
+    (`floor_points`, of `room` when given) fall in.  Counting cells rather
+    than pixels weighs far floor (few pixels per square metre) like near
+    floor."""
+    pts = floor_points(view, tolerance_m, room=room)
     if pts is None:
         return None
     if len(pts) == 0:
@@ -208,6 +231,10 @@ class DescriptionOracle:
     """Encoder score against the description plus composition terms and,
     per shot type (`for_shot`), cinematic priors."""
 
+    # Names how the score is computed beyond the config's weights; part of
+    # the refinement cache's key, so a change of rule refines anew.
+    SCORE_RULES = "floor-of-the-map-room"
+
     def __init__(
         self,
         encoder,
@@ -246,6 +273,9 @@ class DescriptionOracle:
             "close", (float(eye_level_band_m[0]), float(eye_level_band_m[1])), center_weight, center_crop_fraction
         )
         self._texts: dict[str, np.ndarray] = {}
+        # The waypoint's room from the map (`for_room`); None: the floor
+        # is the lowest surface in view and any floor pixel counts.
+        self.room = None
 
     def for_shot(self, shot_type: str) -> "DescriptionOracle":
         """The same oracle (sharing its encoder and text memo) with the
@@ -254,6 +284,13 @@ class DescriptionOracle:
             return self
         other = copy.copy(self)
         other.priors = self.shot_priors.get(shot_type) or self.shot_priors[self.default_shot]
+        return other
+
+    def for_room(self, room) -> "DescriptionOracle":
+        """The same oracle judging height and floor against `room` (a
+        `refinement.room.RoomFloor`, or None for the view-only rule)."""
+        other = copy.copy(self)
+        other.room = room
         return other
 
     @property
@@ -278,9 +315,9 @@ class DescriptionOracle:
         out["near"] = near_fraction(view.depth, self.near_distance_m)
         out["flat"] = flat_fraction(view.color)
         if self.height_weight:
-            out["height_off"] = height_outside_band(height_above_floor(view), *pr.eye_level_band_m)
+            out["height_off"] = height_outside_band(height_above_floor(view, room=self.room), *pr.eye_level_band_m)
         if pr.floor_weight:
-            area = visible_floor_area(view)
+            area = visible_floor_area(view, room=self.room)
             out["floor_area_m2"] = 0.0 if area is None else area
         if pr.depth_weight:
             md = median_depth(view)

@@ -27,6 +27,7 @@ from acdc_drake.refinement.oracles import (
     View,
     VlmOracle,
 )
+from acdc_drake.refinement.room import room_floor_at
 from acdc_drake.refinement.spaces import SixDofPoseSpace, YawPoseSpace
 from acdc_drake.refinement.trust_region import LocalStep, TrustRegionSampler, clearance_feasibility, within_offset
 
@@ -217,7 +218,10 @@ class RendererViews:
     anti-aliasing, and without it a camera moved by 1 cm or turned by half
     a degree changes the image embedding about as much as a turn of a few
     degrees (aliased edges and textures), which the search then chases.
-    Depth keeps the pixel nearest each block's centre."""
+    Depth is rendered at the view's own size (its pixel centres are the
+    blocks' centres); it feeds the composition terms, which do not alias
+    that way, and costs a quarter of the pixels.  A renderer without
+    intrinsics gives its depth at the colour's size, subsampled."""
 
     def __init__(self, renderer, space, with_depth: bool = True, supersample: int = 1):
         if int(supersample) < 1:
@@ -226,12 +230,14 @@ class RendererViews:
         self.supersample = int(supersample)
         self.renders = 0
         self.K = None
+        self.view_intrinsics = None
         intrinsics = getattr(renderer, "intrinsics", None)
         if intrinsics is not None:
             from acdc_drake.core.camera import CameraIntrinsics
 
             k = self.supersample
-            self.K = CameraIntrinsics(intrinsics.width // k, intrinsics.height // k, intrinsics.fov_x_deg).K()
+            self.view_intrinsics = CameraIntrinsics(intrinsics.width // k, intrinsics.height // k, intrinsics.fov_x_deg)
+            self.K = self.view_intrinsics.K()
 
     def render(self, pose: np.ndarray) -> View:
         X_WC = self.space.to_transform(pose)
@@ -239,7 +245,9 @@ class RendererViews:
         k = self.supersample
         color = box_downsample(self.renderer.render_color(X_WC), k)
         depth = None
-        if self.with_depth:
+        if self.with_depth and k > 1 and self.view_intrinsics is not None:
+            depth = self.renderer.render_depth(X_WC, self.view_intrinsics)
+        elif self.with_depth:
             depth = self.renderer.render_depth(X_WC)[k // 2 :: k, k // 2 :: k][: color.shape[0], : color.shape[1]]
         return View(color, depth, np.asarray(pose, dtype=float).copy(), K=self.K, R_WC=X_WC.rotation().matrix())
 
@@ -306,6 +314,10 @@ def refine_pose(
     sampler = make_sampler(config, space, tmap, anchor=anchors)
     if hasattr(oracle, "for_shot"):
         oracle = oracle.for_shot(shot_type)
+    if hasattr(oracle, "for_room"):
+        # The room the waypoint films, from the map: the wide-shot priors
+        # count its floor only, and the height band holds above its floor.
+        oracle = oracle.for_room(room_floor_at(tmap, initial[:3]))
     held: dict[bytes, View] = {}  # the incumbent's view is rendered once
     renders = [0]
 

@@ -197,7 +197,8 @@ def refinement_identity(handle, oracle, views) -> str | None:
         return None
     size = getattr(getattr(views, "renderer", None), "intrinsics", None)
     size = f"{size.width}x{size.height}:{size.fov_x_deg}" if size is not None else ""
-    return f"{what}|{who}|{size}|{type(judge).__name__}"
+    rules = getattr(judge, "SCORE_RULES", "")
+    return f"{what}|{who}|{size}|{type(judge).__name__}{':' + rules if rules else ''}"
 
 
 class PoseRefiner(LeafSystem):

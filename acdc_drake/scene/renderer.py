@@ -353,6 +353,7 @@ class SceneRenderer:
         # Depth does not depend on lights, but the room's engine draws in the
         # cheap order for this camera.
         self._depth_cameras = {e: depth_camera(e, intrinsics, NEAR_M, FAR_M) for e in engines}
+        self._other_depth_cameras: dict = {}
         self._default_engine = engines[0]
         self._label_camera = ColorRenderCamera(camera_core(LABEL_RENDERER, intrinsics, NEAR_M, FAR_M))
 
@@ -382,10 +383,18 @@ class SceneRenderer:
         image = self._query(engine).RenderColorImage(self._color_cameras[engine], self._world, X_WC)
         return np.array(image.data[:, :, :3], copy=True)
 
-    def render_depth(self, X_WC: RigidTransform) -> np.ndarray:
-        """(H, W) float32 metres along the optical axis; inf where nothing."""
+    def render_depth(self, X_WC: RigidTransform, intrinsics: CameraIntrinsics | None = None) -> np.ndarray:
+        """(H, W) float32 metres along the optical axis; inf where nothing.
+        `intrinsics`: another image size than the colour's (a supersampled
+        view's depth needs no more pixels than the view)."""
         engine = self._engine_for(X_WC)
-        return depth_metres(self._query(engine).RenderDepthImage(self._depth_cameras[engine], self._world, X_WC))
+        camera = self._depth_cameras[engine]
+        if intrinsics is not None and intrinsics != self.intrinsics:
+            key = (engine, intrinsics.width, intrinsics.height, intrinsics.fov_x_deg)
+            if key not in self._other_depth_cameras:
+                self._other_depth_cameras[key] = depth_camera(engine, intrinsics, NEAR_M, FAR_M)
+            camera = self._other_depth_cameras[key]
+        return depth_metres(self._query(engine).RenderDepthImage(camera, self._world, X_WC))
 
     def render_label(self, X_WC: RigidTransform) -> np.ndarray:
         """(H, W) int32: index into `instances`, or -1 where no object."""

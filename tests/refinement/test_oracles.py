@@ -229,12 +229,14 @@ def test_supersampled_views_average_blocks_and_keep_the_view_camera():
             img[::2, ::2] = 200  # one bright pixel per 2 x 2 block
             return img
 
-        def render_depth(self, X_WC):
-            return np.arange(48, dtype=np.float32).reshape(6, 8)
+        def render_depth(self, X_WC, intrinsics=None):
+            size = intrinsics or self.intrinsics
+            return np.arange(size.width * size.height, dtype=np.float32).reshape(size.height, size.width)
 
     v = RendererViews(CheckerRenderer(), YawPoseSpace(), supersample=2).render(np.array([0, 0, 1.0, 0.0]))
     assert v.color.shape == (3, 4, 3) and np.all(v.color == 50)
-    assert v.depth.shape == (3, 4) and v.depth[0, 0] == 9.0  # the pixel at (1, 1), nearest the block centre
+    # Depth is rendered at the view's size, not subsampled from the colour's.
+    assert v.depth.shape == (3, 4) and np.array_equal(v.depth, np.arange(12, dtype=np.float32).reshape(3, 4))
     assert np.allclose(v.K, CameraIntrinsics(4, 3, 90.0).K())
     assert v.R_WC.shape == (3, 3)
     assert np.array_equal(box_downsample(v.color, 1), v.color)
@@ -258,8 +260,9 @@ def test_make_views_renders_at_the_supersampled_size_and_reports_the_view_size()
         def render_color(self, X_WC):
             return np.full((self.intrinsics.height, self.intrinsics.width, 3), 90, np.uint8)
 
-        def render_depth(self, X_WC):
-            return np.ones((self.intrinsics.height, self.intrinsics.width), np.float32)
+        def render_depth(self, X_WC, intrinsics=None):
+            size = intrinsics or self.intrinsics
+            return np.ones((size.height, size.width), np.float32)
 
     config = RefinementConfig(render_supersample=3)
     views = make_views(config, SizedRenderer, 40, 30, 90.0, YawPoseSpace())
