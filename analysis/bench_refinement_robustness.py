@@ -608,7 +608,7 @@ def main(argv=None) -> int:
     ap.add_argument("--trans-lengthscale", type=float, default=0.0, help="kernel translation lengthscale (m; 0: config default)")
     ap.add_argument("--rot-lengthscale-deg", type=float, default=0.0, help="kernel yaw lengthscale (deg; 0: config default)")
     ap.add_argument("--outputscale", type=float, default=0.0, help="kernel outputscale (0: config default)")
-    ap.add_argument("--supersample", type=int, default=0, help="render supersampling factor (0: config default)")
+    ap.add_argument("--supersample", type=float, default=0, help="render supersampling factor (0: config default)")
     ap.add_argument("--max-offset", type=float, default=-1.0,
                     help="refinement.max_offset_m, candidates' bound around the start (0: unbounded; "
                     "negative: config default)")

@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
 import time
 from pathlib import Path
@@ -76,6 +77,10 @@ def run_scenario(name: str, args, log) -> dict:
     scenario.perception.num_threads = 1
     rc = scenario.refinement
     rc.progress = False
+    if args.render_supersample > 0:
+        rc.render_supersample = args.render_supersample
+    if args.stop_after >= 0:
+        rc.stop_after_unchanged = args.stop_after
     validate_config(rc)
     setup = build_scene(scenario)
     t0 = time.perf_counter()
@@ -142,7 +147,9 @@ def run_scenario(name: str, args, log) -> dict:
             f"{entry['height_m']:.2f} m, floor {entry.get('floor_fraction_retrieved', float('nan')):.3f} -> "
             f"{entry.get('floor_fraction_refined', float('nan')):.3f}, {entry['comparisons']} comparisons "
             f"({entry['stop_reason']}), {entry['seconds_per_waypoint']:.1f} s wall, {cpu_s:.1f} s cpu")
-    return {"prompt": scenario.prompt, "scene": scenario.scene, "waypoints": out}
+    return {"prompt": scenario.prompt, "scene": scenario.scene, "waypoints": out,
+            "settings": {"render_supersample": rc.render_supersample, "stop_after_unchanged": rc.stop_after_unchanged,
+                         "iterations": rc.iterations, "render_size": [w, h]}}
 
 
 def refined_waypoints(args, log=print) -> dict:
@@ -167,6 +174,8 @@ def refined_waypoints(args, log=print) -> dict:
         "cpu_seconds_per_waypoint_max": float(np.max(cpu)),
         "cpu_seconds_per_waypoint_median": float(np.median(cpu)),
         "median_comparisons": float(np.median([w["comparisons"] for w in wps])),
+        # Cores this process may run on (`taskset -c 0` for the one-core figure).
+        "cores_allowed": len(os.sched_getaffinity(0)),
     }
     summary["targets"] = {
         "establishing_within_0_95_1_75m": summary["establishing_within_band"] == len(est),
@@ -182,6 +191,10 @@ def main(argv=None) -> int:
     ap.add_argument("--out", default=str(REPO / "analysis" / "bench_refinement_shots.json"), help="JSON file for the results")
     ap.add_argument("--scenarios", default=",".join(SCENARIOS),
                     help="comma-separated scenarios of scenarios/default.yaml whose waypoints are refined")
+    ap.add_argument("--render-supersample", type=float, default=0,
+                    help="refinement.render_supersample for every scenario (0: the scenario's)")
+    ap.add_argument("--stop-after", type=int, default=-1,
+                    help="refinement.stop_after_unchanged for every scenario (negative: the scenario's)")
     args = ap.parse_args(argv)
     from provenance import finish, start
 

@@ -239,11 +239,12 @@ class RefinementConfig:
     # rendered only to be averaged away by the encoder's resize.
     render_width: int = 288
     render_height: int = 224
-    # Views are rendered at this multiple of that size and averaged down
-    # (anti-aliasing; see RendererViews): without it the similarity jumps
-    # under centimetre moves as edges alias, and the final approach chases
-    # that noise.  A render costs about in proportion to its pixels.
-    render_supersample: int = 2
+    # Views are rendered at this multiple of that size (need not be whole)
+    # and averaged down (anti-aliasing; see RendererViews): without it the
+    # similarity jumps under centimetre moves as edges alias, and the final
+    # approach chases that noise.  A render costs about in proportion to
+    # its pixels.
+    render_supersample: float = 2.0
     seed: int = 0
     # Show a progress bar per waypoint on stderr.
     progress: bool = True

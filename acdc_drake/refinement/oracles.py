@@ -327,6 +327,13 @@ class DescriptionOracle:
         return out
 
     def score(self, view: View, description: str) -> float:
+        # Memoised on the view: the incumbent is scored again in every duel.
+        key = ("score", id(self.priors), id(self.room), description)
+        if key not in view.cache:
+            view.cache[key] = self._score(view, description)
+        return view.cache[key]
+
+    def _score(self, view: View, description: str) -> float:
         k = self.terms(view, description)
         pr = self.priors
         return (

@@ -196,59 +196,68 @@ def make_views(config: RefinementConfig, make_renderer, width: int, height: int,
     times that size, and RendererViews averages it down."""
     from acdc_drake.core.camera import CameraIntrinsics
 
-    k = int(config.render_supersample)
-    renderer = make_renderer(CameraIntrinsics(int(width) * k, int(height) * k, float(fov_x_deg)))
-    return RendererViews(renderer, space, with_depth=with_depth, supersample=k)
+    k = float(config.render_supersample)
+    renderer = make_renderer(CameraIntrinsics(int(round(width * k)), int(round(height * k)), float(fov_x_deg)))
+    return RendererViews(renderer, space, with_depth=with_depth, supersample=k, view_size=(int(width), int(height)))
 
 
-def box_downsample(image: np.ndarray, k: int) -> np.ndarray:
-    """Mean of each k x k block (supersampling anti-aliasing)."""
-    if k == 1:
+def area_downsample(image: np.ndarray, width: int, height: int) -> np.ndarray:
+    """`image` averaged down to width x height: each output pixel is the
+    mean of the input area it covers (for an integer factor k, of its k x k
+    block), rounded to uint8 (OpenCV's area resize)."""
+    if image.shape[1] == width and image.shape[0] == height:
         return image
-    h, w = (image.shape[0] // k) * k, (image.shape[1] // k) * k
-    blocks = image[:h, :w].reshape(h // k, k, w // k, k, *image.shape[2:]).astype(np.float32)
-    return np.clip(np.rint(blocks.mean(axis=(1, 3))), 0, 255).astype(np.uint8)
+    import cv2
+
+    return cv2.resize(np.ascontiguousarray(image), (int(width), int(height)), interpolation=cv2.INTER_AREA)
 
 
 class RendererViews:
     """Views of a pose row from one long-lived `SceneRenderer`.
 
     With `supersample` k > 1 the renderer renders k times the view's size
-    and each k x k block of colour is averaged: the renderer does no
-    anti-aliasing, and without it a camera moved by 1 cm or turned by half
-    a degree changes the image embedding about as much as a turn of a few
-    degrees (aliased edges and textures), which the search then chases.
-    Depth is rendered at the view's own size (its pixel centres are the
-    blocks' centres); it feeds the composition terms, which do not alias
-    that way, and costs a quarter of the pixels.  A renderer without
-    intrinsics gives its depth at the colour's size, subsampled."""
+    (k need not be whole) and the colour is averaged down by area: the
+    renderer does no anti-aliasing, and without it a camera moved by 1 cm
+    or turned by half a degree changes the image embedding about as much
+    as a turn of a few degrees (aliased edges and textures), which the
+    search then chases.  Depth is rendered at the view's own size: it
+    feeds the composition terms, which do not alias that way, and costs
+    fewer pixels.  A renderer without intrinsics gives its depth at the
+    colour's size, sampled at the view's pixel centres."""
 
-    def __init__(self, renderer, space, with_depth: bool = True, supersample: int = 1):
-        if int(supersample) < 1:
+    def __init__(self, renderer, space, with_depth: bool = True, supersample: float = 1, view_size=None):
+        if not float(supersample) >= 1:
             raise AcdcInputError(f"refinement.render_supersample must be at least 1, got {supersample}")
         self.renderer, self.space, self.with_depth = renderer, space, with_depth
-        self.supersample = int(supersample)
+        self.supersample = float(supersample)
         self.renders = 0
         self.K = None
         self.view_intrinsics = None
+        self.view_size = tuple(view_size) if view_size is not None else None
         intrinsics = getattr(renderer, "intrinsics", None)
         if intrinsics is not None:
             from acdc_drake.core.camera import CameraIntrinsics
 
-            k = self.supersample
-            self.view_intrinsics = CameraIntrinsics(intrinsics.width // k, intrinsics.height // k, intrinsics.fov_x_deg)
+            if self.view_size is None:
+                k = self.supersample
+                self.view_size = (int(round(intrinsics.width / k)), int(round(intrinsics.height / k)))
+            self.view_intrinsics = CameraIntrinsics(*self.view_size, intrinsics.fov_x_deg)
             self.K = self.view_intrinsics.K()
 
     def render(self, pose: np.ndarray) -> View:
         X_WC = self.space.to_transform(pose)
         self.renders += 1
-        k = self.supersample
-        color = box_downsample(self.renderer.render_color(X_WC), k)
+        full = self.renderer.render_color(X_WC)
+        w, h = self.view_size or (int(round(full.shape[1] / self.supersample)), int(round(full.shape[0] / self.supersample)))
+        color = area_downsample(full, w, h)
         depth = None
-        if self.with_depth and k > 1 and self.view_intrinsics is not None:
+        if self.with_depth and self.view_intrinsics is not None and self.supersample > 1:
             depth = self.renderer.render_depth(X_WC, self.view_intrinsics)
         elif self.with_depth:
-            depth = self.renderer.render_depth(X_WC)[k // 2 :: k, k // 2 :: k][: color.shape[0], : color.shape[1]]
+            d = self.renderer.render_depth(X_WC)
+            rows = np.minimum(((np.arange(h) + 0.5) * d.shape[0] / h).astype(int), d.shape[0] - 1)
+            cols = np.minimum(((np.arange(w) + 0.5) * d.shape[1] / w).astype(int), d.shape[1] - 1)
+            depth = d[np.ix_(rows, cols)]
         return View(color, depth, np.asarray(pose, dtype=float).copy(), K=self.K, R_WC=X_WC.rotation().matrix())
 
 

@@ -218,7 +218,7 @@ def test_bad_height_settings_are_clear_errors():
 
 def test_supersampled_views_average_blocks_and_keep_the_view_camera():
     from acdc_drake.core.camera import CameraIntrinsics
-    from acdc_drake.refinement.refiner import RendererViews, box_downsample
+    from acdc_drake.refinement.refiner import RendererViews, area_downsample
     from acdc_drake.refinement.spaces import YawPoseSpace
 
     class CheckerRenderer:
@@ -239,7 +239,7 @@ def test_supersampled_views_average_blocks_and_keep_the_view_camera():
     assert v.depth.shape == (3, 4) and np.array_equal(v.depth, np.arange(12, dtype=np.float32).reshape(3, 4))
     assert np.allclose(v.K, CameraIntrinsics(4, 3, 90.0).K())
     assert v.R_WC.shape == (3, 3)
-    assert np.array_equal(box_downsample(v.color, 1), v.color)
+    assert np.array_equal(area_downsample(v.color, 4, 3), v.color)
     with pytest.raises(AcdcInputError, match="render_supersample"):
         RendererViews(CheckerRenderer(), YawPoseSpace(), supersample=0)
 
@@ -272,3 +272,11 @@ def test_make_views_renders_at_the_supersampled_size_and_reports_the_view_size()
     assert np.allclose(v.K, CameraIntrinsics(40, 30, 90.0).K())
     assert make_views(config, SizedRenderer, 40, 30, 90.0, YawPoseSpace(), with_depth=False).render(
         np.array([0, 0, 1.0, 0.0])).depth is None
+    # A fractional factor renders at the rounded size and averages it down
+    # to the view's exact size; depth comes at the view's size.
+    asked.clear()
+    v = make_views(RefinementConfig(render_supersample=1.5), SizedRenderer, 40, 30, 90.0, YawPoseSpace()).render(
+        np.array([0, 0, 1.0, 0.0]))
+    assert (asked[0].width, asked[0].height) == (60, 45)
+    assert v.color.shape == (30, 40, 3) and np.all(v.color == 90) and v.depth.shape == (30, 40)
+    assert np.allclose(v.K, CameraIntrinsics(40, 30, 90.0).K())
