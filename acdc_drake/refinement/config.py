@@ -185,6 +185,13 @@ class RefinementConfig:
     # in the robustness study's similarity curves, so stopping rarely cuts
     # a run that was still going to improve.
     stop_after_unchanged: int = 30
+    # Shot types whose waypoint keeps the retrieved pose.  An orbit circles
+    # the subject the planner finds at the view's centre, with its heading
+    # locked on it; the retrieved frame was chosen for showing that subject,
+    # while the image priors move the view's centre off it (wide priors
+    # towards the room, the centre crop towards whatever fills it), and the
+    # orbit then circles the wrong point (bench_shots, part 1).
+    unrefined_shot_types: list[str] = field(default_factory=lambda: ["orbit"])
     # Duel the retrieval's other candidates for the waypoint (when the
     # director passes them) against the retrieved pose first, one
     # comparison each, and refine the winner.

@@ -33,6 +33,7 @@ from acdc_drake.refinement.trust_region import LocalStep, TrustRegionSampler
 
 STOP_ITERATIONS = "iterations"
 STOP_UNCHANGED = "unchanged"
+STOP_NOT_REFINED = "shot type not refined"  # refinement.unrefined_shot_types
 
 
 @dataclass

@@ -17,7 +17,7 @@ import numpy as np
 
 from acdc_drake.core.errors import AcdcInputError
 from acdc_drake.refinement.config import RefinementConfig
-from acdc_drake.refinement.dts import RefinementTrace, dueling_thompson_refine
+from acdc_drake.refinement.dts import STOP_NOT_REFINED, RefinementTrace, dueling_thompson_refine
 from acdc_drake.refinement.gp import KernelParams, PreferenceGP, ProductKernel
 from acdc_drake.refinement.oracles import (
     DescriptionOracle,
@@ -66,6 +66,9 @@ def validate_config(config: RefinementConfig) -> None:
         (config.max_resample_rounds >= 1, "max_resample_rounds", "at least 1"),
         (config.max_offset_m >= 0, "max_offset_m", "0 (unbounded) or a positive distance"),
         (config.render_supersample >= 1, "render_supersample", "at least 1"),
+        (isinstance(config.unrefined_shot_types, list) and all(isinstance(t, str) and t.strip()
+                                                                for t in config.unrefined_shot_types),
+         "unrefined_shot_types", "a list of shot type names"),
         (config.kernel.trans_lengthscale_m > 0, "kernel.trans_lengthscale_m", "positive"),
         (config.kernel.rot_lengthscale_rad > 0, "kernel.rot_lengthscale_rad", "positive"),
         (config.kernel.outputscale > 0, "kernel.outputscale", "positive"),
@@ -308,6 +311,9 @@ def refine_pose(
     space = make_space(config)
     initial = np.asarray(initial, dtype=float)
     check_initial_pose(initial, space, tmap, f"{label} initial pose")
+    if shot_type and shot_type in config.unrefined_shot_types:
+        trace = RefinementTrace(incumbents=[initial.copy()], stop_reason=STOP_NOT_REFINED)
+        return RefinementResult(initial.copy(), initial.copy(), trace, 0, time.perf_counter() - t_start)
     rng = np.random.default_rng(config.seed) if rng is None else rng
     gp = make_gp(config, space)
     ours = config.algorithm != "algorithm1"

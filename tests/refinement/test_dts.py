@@ -165,3 +165,19 @@ def test_bad_contraction_config_names_the_field(kw, match):
     with pytest.raises(AcdcInputError, match=match):
         validate_config(config(**kw))
     validate_config(config(**{k: v for k, v in kw.items() if k != "trust_shrink_per_win"}))  # fixed region: mins unused
+
+
+def test_orbit_waypoints_keep_the_retrieved_pose_unless_asked(box_map):
+    from acdc_drake.refinement.dts import STOP_NOT_REFINED
+
+    views = PoseViews()
+    start = np.array([1.4, 2.7, 1.0, -2.0])
+    res = refine_pose(start, "a view", views, UtilityOracle(), config(seed=0), box_map, shot_type="orbit")
+    assert np.array_equal(res.refined, start) and res.trace.stop_reason == STOP_NOT_REFINED
+    assert res.renders == 0 and views.renders == 0 and not res.trace.duels
+    # Other shot types, or an empty list, refine as usual.
+    moved = refine_pose(start, "a view", PoseViews(), UtilityOracle(), config(seed=0, unrefined_shot_types=[]),
+                        box_map, shot_type="orbit")
+    assert len(moved.trace.duels) > 0 and not np.array_equal(moved.refined, start)
+    with pytest.raises(AcdcInputError, match="unrefined_shot_types"):
+        validate_config(config(unrefined_shot_types=["orbit", ""]))
