@@ -194,7 +194,8 @@ class PlannerWaypoints(LeafSystem):
 
         value.set_value(([
             self._Waypoint(np.array([refined[k].x, refined[k].y, refined[k].z]), float(refined[k].yaw),
-                           refined[k].description, extra={"pitch": float(getattr(refined[k], "pitch", 0.0))},
+                           refined[k].description, extra={"pitch": float(getattr(refined[k], "pitch", 0.0)),
+                                  "subject_bearing": getattr(refined[k], "subject_bearing", None)},
                            shot=shot_from_director(shots[k], refined[k].description) if shots[k] is not None
                            else shot_from_refined(refined[k]))
             for k in keep

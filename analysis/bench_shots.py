@@ -248,7 +248,7 @@ def shot_flight(sb: SceneBench, shot_type: str, args) -> dict:
         return {"scene": sb.kind, "shot_type": shot_type, "skipped": "no director waypoint in the subject's room",
                 "director_misses": misses}
     yaw, frame, text = first.yaw, d.frame_index, first.description
-    refine_s = 0.0
+    refine_s, extra = 0.0, {}
     if not args.unrefined:
         # The shot is planned at the refined pose, as in a run; the
         # refinement's priors are the shot type's.
@@ -256,7 +256,8 @@ def shot_flight(sb: SceneBench, shot_type: str, args) -> dict:
         refined = sb.refine([dataclasses.replace(first, shot_type=shot_type)], args.iterations)[0]
         refine_s = time.perf_counter() - t0
         p, yaw = np.array([refined.x, refined.y, refined.z]), refined.yaw
-    wp = Waypoint(p, yaw, text, shot=ShotPlan(shot_type, pace, PACE_HOLD_S[pace]))
+        extra = {"subject_bearing": refined.subject_bearing}  # where the refinement found the subject
+    wp = Waypoint(p, yaw, text, extra=extra, shot=ShotPlan(shot_type, pace, PACE_HOLD_S[pace]))
     t0 = time.process_time()
     plan = plan_tour([wp], sb.tmap, sb.scenario.planning)
     plan_cpu = time.process_time() - t0

@@ -50,6 +50,10 @@ class RefinedWaypoint(InitialWaypoint):
     incumbents: list = field(default_factory=list, repr=False)  # pose rows per iteration
     stop_reason: str = ""  # why refinement stopped (RefinementTrace.stop_reason)
     wall_s: float = 0.0  # refinement time of this waypoint
+    # Where the refined view shows its subject, [u, v] as fractions of the
+    # width and height from the top left (refinement.grounding); None: at
+    # the view's centre.  The planner places a moving shot's subject there.
+    subject_bearing: list | None = None
 
 
 @dataclass

@@ -138,8 +138,8 @@ def plan_shot_tour(waypoints, tmap, config: PlannerConfig | None = None, vehicle
         if shot.pitch_rad == 0.0 and pitch:
             shot = ShotPlan(shot.shot_type, shot.pace, shot.hold_s, shot.subject, float(np.clip(pitch, -np.pi / 2, 0)),
                             shot.label)
-        subject = shot.subject if shot.subject is not None else place_subject(tmap, wp.position, wp.yaw, shot.pitch_rad,
-                                                                               fov_x_deg, aspect)
+        subject = shot.subject if shot.subject is not None else place_subject(
+            tmap, wp.position, wp.yaw, shot.pitch_rad, fov_x_deg, aspect, bearing=wp.extra.get("subject_bearing"))
         geo = builder.build(wp.position, wp.yaw, shot, subject)
         for note in geo.notes:
             log.warning("%s: %s", describe_waypoint(k, wp), note)

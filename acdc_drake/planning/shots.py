@@ -82,14 +82,18 @@ def pace_limits(pace: str, paces: PaceConfig) -> PaceLimits:
 
 # ---- the subject, from the reconstruction -----------------------------------
 def view_rays(yaw: float, pitch: float, fov_x_deg: float, aspect: float, window_x: float, window_y: float,
-              n: int = 9) -> np.ndarray:
-    """(n*n, 3) unit world directions over the central window (fractions of
-    the frame's width and height) of a camera with this heading and pitch."""
+              n: int = 9, center=(0.0, 0.0)) -> np.ndarray:
+    """(n*n, 3) unit world directions over a window of the frame of a
+    camera with this heading and pitch: half-widths `window_x`, `window_y`
+    and `center` in units of the frame's half-width and half-height (0 at
+    the centre, +1 at the right and bottom edges)."""
     from acdc_drake.core.camera import camera_rotation
 
     tx = math.tan(math.radians(fov_x_deg) / 2)
     ty = tx * aspect
-    u, v = np.meshgrid(np.linspace(-window_x, window_x, n) * tx, np.linspace(-window_y, window_y, n) * ty)
+    cx, cy = float(center[0]), float(center[1])
+    u, v = np.meshgrid(np.linspace(cx - window_x, cx + window_x, n) * tx,
+                       np.linspace(cy - window_y, cy + window_y, n) * ty)
     d_C = np.stack([u.ravel(), v.ravel(), np.ones(n * n)], axis=1)
     d_C /= np.linalg.norm(d_C, axis=1, keepdims=True)
     return d_C @ camera_rotation(yaw, pitch).T
@@ -111,11 +115,15 @@ def ray_depths(tmap, origin, directions, max_range_m: float = 8.0) -> np.ndarray
 
 
 def place_subject(tmap, position, yaw: float, pitch: float = 0.0, fov_x_deg: float = 90.0,
-                  aspect: float = 0.75) -> np.ndarray:
-    """The point a refined view is about, from the map alone.
+                  aspect: float = 0.75, bearing=None) -> np.ndarray:
+    """The point a refined view is about, from the map.
 
-    Rays over the middle of the view (40 % of the width, the full height)
-    are cast into the traversability map (built from the scan).  A hit is
+    Rays over the middle of the view (40 % of the width, the full height),
+    or, with `bearing` ([u, v], fractions of the width and height where
+    the refinement's encoder found the subject, refinement.grounding),
+    over the half-size window around it, are cast into the traversability
+    map (built from the scan); "near the view's centre" below then means
+    near that bearing.  A hit is
     on furniture when its voxel column has free space above it and it is
     not the floor (walls reach the ceiling; the floor is the lowest free
     level under the camera).  The subject is the piece of furniture the
@@ -127,7 +135,12 @@ def place_subject(tmap, position, yaw: float, pitch: float = 0.0, fov_x_deg: flo
     nothing at all is hit."""
     position = np.asarray(position, float)
     res = tmap.resolution
-    dirs = view_rays(yaw, pitch, fov_x_deg, aspect, 0.4, 1.0, 15)
+    if bearing is None:
+        centre, window, inner = (0.0, 0.0), (0.4, 1.0), (0.3, 0.6)
+    else:
+        centre = (float(np.clip(2.0 * bearing[0] - 1.0, -1, 1)), float(np.clip(2.0 * bearing[1] - 1.0, -1, 1)))
+        window, inner = (0.5, 0.5), (0.3, 0.3)
+    dirs = view_rays(yaw, pitch, fov_x_deg, aspect, *window, 15, center=centre)
     depth = ray_depths(tmap, position, dirs)
     hit = np.isfinite(depth)
     if hit.any():
@@ -142,7 +155,7 @@ def place_subject(tmap, position, yaw: float, pitch: float = 0.0, fov_x_deg: flo
         if furniture.sum() >= 3:
             # The seed: the nearest furniture hit among the rays nearest the
             # view's centre (the inner third of the window).
-            central = np.abs(dirs[hit] @ view_rays(yaw, pitch, fov_x_deg, aspect, 0.0, 0.0, 1)[0])
+            central = np.abs(dirs[hit] @ view_rays(yaw, pitch, fov_x_deg, aspect, 0.0, 0.0, 1, center=centre)[0])
             near_centre = furniture & (central >= np.quantile(central[furniture], 0.67))
             k = int(np.flatnonzero(near_centre)[np.argmin(depth[hit][near_centre])])
             centre = furniture_centre(tmap, idx[k], floor_z)
@@ -151,11 +164,11 @@ def place_subject(tmap, position, yaw: float, pitch: float = 0.0, fov_x_deg: flo
             d = depth[hit][furniture]
             near = d <= np.median(d)
             return np.median(pts[furniture][near], axis=0)
-    dirs = view_rays(yaw, pitch, fov_x_deg, aspect, 0.3, 0.6)
+    dirs = view_rays(yaw, pitch, fov_x_deg, aspect, *inner, center=centre)
     depth = ray_depths(tmap, position, dirs)
     hit = np.isfinite(depth)
     if not hit.any():
-        return position + 1.5 * view_rays(yaw, pitch, fov_x_deg, aspect, 0.0, 0.0, 1)[0]
+        return position + 1.5 * view_rays(yaw, pitch, fov_x_deg, aspect, 0.0, 0.0, 1, center=centre)[0]
     near = hit & (depth <= np.median(depth[hit]))
     return np.median(position + dirs[near] * depth[near, None], axis=0)
 

@@ -192,6 +192,12 @@ class RefinementConfig:
     # towards the room, the centre crop towards whatever fills it), and the
     # orbit then circles the wrong point (bench_shots, part 1).
     unrefined_shot_types: list[str] = field(default_factory=lambda: ["orbit"])
+    # Shot types that move around their subject: after refinement the
+    # encoder finds the subject in the refined view (the best of a 3 x 3
+    # lattice of half-size windows against the description), and the
+    # planner places the subject along that bearing instead of the view's
+    # centre, where a table or a sofa seen from eye level rarely is.
+    ground_subject_shot_types: list[str] = field(default_factory=lambda: ["orbit", "reveal", "dolly_in", "top_down"])
     # Duel the retrieval's other candidates for the waypoint (when the
     # director passes them) against the retrieved pose first, one
     # comparison each, and refine the winner.

@@ -69,6 +69,9 @@ def validate_config(config: RefinementConfig) -> None:
         (isinstance(config.unrefined_shot_types, list) and all(isinstance(t, str) and t.strip()
                                                                 for t in config.unrefined_shot_types),
          "unrefined_shot_types", "a list of shot type names"),
+        (isinstance(config.ground_subject_shot_types, list) and all(isinstance(t, str) and t.strip()
+                                                                     for t in config.ground_subject_shot_types),
+         "ground_subject_shot_types", "a list of shot type names"),
         (config.kernel.trans_lengthscale_m > 0, "kernel.trans_lengthscale_m", "positive"),
         (config.kernel.rot_lengthscale_rad > 0, "kernel.rot_lengthscale_rad", "positive"),
         (config.kernel.outputscale > 0, "kernel.outputscale", "positive"),

@@ -29,6 +29,7 @@ from acdc_drake.core.errors import AcdcInputError
 from acdc_drake.core.outputs import entry_lock
 from acdc_drake.core.waypoints import InitialWaypoint, RefinedWaypoint
 from acdc_drake.refinement.config import RefinementConfig
+from acdc_drake.refinement.grounding import subject_bearing
 from acdc_drake.refinement.refiner import RefinementResult, make_space, refine_pose, validate_config
 from acdc_drake.refinement.spaces import SixDofPoseSpace, YawPoseSpace
 
@@ -92,7 +93,13 @@ def _refine_one(wp: InitialWaypoint, views, oracle, config: RefinementConfig, tm
                     for a in (wp.alternatives or [])]
     result = refine_pose(row, wp.description, views, oracle, config, tmap, rng, label=label,
                          alternatives=alternatives, shot_type=shot_type_of(wp))
-    return row_to_waypoint(result.refined, wp, config.six_dof, result)
+    refined = row_to_waypoint(result.refined, wp, config.six_dof, result)
+    encoder = getattr(getattr(oracle, "base", oracle), "encoder", None)
+    if shot_type_of(wp) in config.ground_subject_shot_types and encoder is not None:
+        # A judge without an image encoder (a hosted VLM) leaves the
+        # subject at the view's centre.
+        refined.subject_bearing = subject_bearing(views.render(result.refined).color, wp.description, encoder)
+    return refined
 
 
 def refine_waypoints(

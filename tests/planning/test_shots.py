@@ -208,3 +208,23 @@ def test_heading_exports_as_the_controller_sees_it(flights, tmp_path):
     tau = t - breaks[k]
     y = c[k, 0] + c[k, 1] * tau + c[k, 2] * tau**2 + c[k, 3] * tau**3
     assert np.allclose(y, [pp.value(x)[0, 0] for x in t], atol=1e-9)
+
+
+def test_a_subject_off_the_view_centre_is_placed_along_the_bearing_refinement_found(tmap):
+    # The table of room a lies far to one side of the view, outside the rays
+    # around the centre; along the bearing where the refinement's encoder
+    # saw it, it is found.
+    from acdc_drake.core.camera import camera_rotation
+
+    p, table = np.array([3.0, 1.0, 1.3]), np.array([1.2, 2.2, 0.5])
+    to_table = math.atan2(table[1] - p[1], table[0] - p[0])
+    for turn in (0.7,):  # 40 deg: the whole table beyond the rays around the centre
+        yaw = to_table + turn
+        d_C = camera_rotation(yaw, 0.0).T @ (table - p)
+        assert d_C[2] > 0
+        bearing = [0.5 + 0.5 * d_C[0] / d_C[2], 0.5 + 0.5 * d_C[1] / (0.75 * d_C[2])]  # 90 deg wide, 4:3
+        assert 0.0 < bearing[0] < 0.2 or 0.8 < bearing[0] < 1.0, bearing
+        centred = place_subject(tmap, p, yaw)
+        found = place_subject(tmap, p, yaw, bearing=bearing)
+        assert np.linalg.norm(found[:2] - [1.2, 2.2]) < 0.15, found
+        assert np.linalg.norm(centred[:2] - [1.2, 2.2]) > 0.5, centred
