@@ -10,12 +10,12 @@ import pytest
 from acdc_drake.director.chat import ChatClient, ChatDirectorModel
 from acdc_drake.director.director import (
     Candidate, OfflineDirectorModel, check_prompt_is_understood, direct, shortest_open_path, tour_order)
-from acdc_drake.director.environment import (
-    EnvironmentDescription, FlightMap, SeenRoom, describe_scan, segment_places)
+from acdc_drake.director.environment import EnvironmentDescription, FlightMap, SeenRoom, describe_scan
 from acdc_drake.core.errors import AcdcInputError
 from acdc_drake.director.grounding import shot_list_for
 from acdc_drake.director.parsing import parse
 from acdc_drake.director.shots import validate_shot_list
+from acdc_drake.scene.places import segment_places
 from acdc_drake.scene.traversability import TraversabilityMap
 
 
