@@ -64,8 +64,11 @@ class OracleConfig:
     # attitude) lies outside [eye_level_min_m, eye_level_max_m].  A tour is
     # filmed from about chest height; the encoder score alone does not care
     # about height and lets wide views sink towards the floor.  0 disables
-    # it.
-    height_weight: float = 0.5
+    # it.  2 per metre outweighs what a wide shot's floor term gains by
+    # sinking in a small room (a level camera sees the floor nearer the
+    # lower it is): at 0.5 a washroom view of the default run sank to
+    # 0.88 m.
+    height_weight: float = 2.0
     eye_level_min_m: float = 1.0
     eye_level_max_m: float = 1.7
     # Cinematic priors by shot type, computed from the rendered view and
