@@ -60,8 +60,10 @@ class OracleConfig:
     # Share of the image (per side) kept in the centre crop.
     center_crop_fraction: float = 0.6
     # Camera height: score -= height_weight * metres by which the camera's
-    # height above the visible floor (from the depth image and the camera's
-    # attitude) lies outside [eye_level_min_m, eye_level_max_m].  A tour is
+    # height above the floor lies outside [eye_level_min_m,
+    # eye_level_max_m]: above the waypoint's room's floor where the map
+    # gives it (refinement/room.py), else above the lowest surface in view
+    # (from the depth image and the camera's attitude).  A tour is
     # filmed from about chest height; the encoder score alone does not care
     # about height and lets wide views sink towards the floor.  0 disables
     # it.  2 per metre outweighs what a wide shot's floor term gains by
