@@ -78,10 +78,13 @@ class OracleConfig:
     # comes from the director's shot list; a waypoint without one is an
     # establishing shot.  Types listed in wide_shot_types are scored as
     # wide views of the room, those in close_shot_types as close shots;
-    # others count as establishing.
+    # others count as establishing.  A top-down flies above its subject:
+    # wide priors drew its start away from the subject to take in the
+    # room, and the planner then found no top-down over what the view
+    # showed (bench_shots, cottage), so it is scored as a close shot.
     default_shot_type: str = "establishing"
     wide_shot_types: list[str] = field(default_factory=lambda: ["establishing", "reveal", "pan", "orbit", "rise"])
-    close_shot_types: list[str] = field(default_factory=lambda: ["close", "dolly_in"])
+    close_shot_types: list[str] = field(default_factory=lambda: ["close", "dolly_in", "top_down"])
     # Height bands [low, high] (m above the visible floor) that replace the
     # eye-level band for a shot type: a top-down view is taken from under
     # the ceiling, a low-angle one from near the floor.
