@@ -91,3 +91,22 @@ def chat_stub():
     stub = ChatStub()
     yield stub
     stub.close()
+
+
+@pytest.fixture(scope="session")
+def two_room_voxel_map():
+    """A hand-made traversability map: two 4 x 4 m rooms side by side along
+    x (x 0.5-4.5 and 5.5-9.5 m), split by a 1 m wall with a 1 m doorway
+    2 m high; the floor slab fills the lowest voxel layer, the ceiling is
+    at 3 m."""
+    import numpy as np
+    from scipy import ndimage
+
+    from acdc_drake.scene.traversability import TraversabilityMap
+
+    occ = np.ones((100, 50, 32), bool)
+    occ[5:45, 5:45, 1:30] = False
+    occ[55:95, 5:45, 1:30] = False
+    occ[45:55, 20:30, 1:21] = False  # doorway below its lintel
+    dist = (ndimage.distance_transform_edt(~occ) * 0.1).astype(np.float32)
+    return TraversabilityMap(origin=np.zeros(3), resolution=0.1, occupied=occ, distance_m=dist)

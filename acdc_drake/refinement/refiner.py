@@ -10,7 +10,7 @@ from __future__ import annotations
 import math
 import sys
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Protocol
 
 import numpy as np
@@ -289,6 +289,9 @@ class RefinementResult:
     trace: RefinementTrace
     renders: int
     wall_s: float = 0.0  # refinement of this waypoint, renders and oracle included
+    # The refined pose's view, as the last duel rendered it (None when no
+    # duel was fought); spares a later stage rendering it again.
+    final_view: View | None = field(default=None, repr=False)
 
 
 def refine_pose(
@@ -394,4 +397,5 @@ def refine_pose(
     finally:
         if bar is not None:
             bar.close()
-    return RefinementResult(initial.copy(), trace.final.copy(), trace, renders[0], time.perf_counter() - t_start)
+    return RefinementResult(initial.copy(), trace.final.copy(), trace, renders[0], time.perf_counter() - t_start,
+                            held.get(trace.final.tobytes()))

@@ -98,7 +98,8 @@ def _refine_one(wp: InitialWaypoint, views, oracle, config: RefinementConfig, tm
     if shot_type_of(wp) in config.ground_subject_shot_types and encoder is not None:
         # A judge without an image encoder (a hosted VLM) leaves the
         # subject at the view's centre.
-        refined.subject_bearing = subject_bearing(views.render(result.refined).color, wp.description, encoder)
+        view = result.final_view if result.final_view is not None else views.render(result.refined)
+        refined.subject_bearing = subject_bearing(view.color, wp.description, encoder)
     return refined
 
 

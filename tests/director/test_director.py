@@ -233,18 +233,6 @@ def test_shortest_open_path_is_exact_for_small_tours():
 
 
 # ---- the scan description ----------------------------------------------------------------
-def _two_room_map() -> TraversabilityMap:
-    """Two 4 x 4 m rooms split by a wall with a 1 m doorway 2 m high; 3 m ceiling."""
-    occ = np.ones((100, 50, 32), bool)
-    occ[5:45, 5:45, 1:30] = False
-    occ[55:95, 5:45, 1:30] = False
-    occ[45:55, 20:30, 1:21] = False  # doorway below its lintel
-    from scipy import ndimage
-
-    dist = (ndimage.distance_transform_edt(~occ) * 0.1).astype(np.float32)
-    return TraversabilityMap(origin=np.zeros(3), resolution=0.1, occupied=occ, distance_m=dist)
-
-
 class _WordEncoder:
     """Texts and 'frames' embedded by the words they contain."""
 
@@ -258,8 +246,8 @@ class _WordEncoder:
         return np.array(out)
 
 
-def test_places_split_at_doorways_and_frames_take_their_place():
-    tmap = _two_room_map()
+def test_places_split_at_doorways_and_frames_take_their_place(two_room_voxel_map):
+    tmap = two_room_voxel_map
     labels = segment_places(tmap)
     assert len(np.unique(labels[labels > 0])) == 2
     enc = _WordEncoder()

@@ -43,7 +43,11 @@ def test_bad_lattice_is_refused():
 class PatchViews:
     """Every pose shows the subject in the lower right of the frame."""
 
+    def __init__(self):
+        self.renders = 0
+
     def render(self, pose):
+        self.renders += 1
         return View(view_with_bright_patch(70, 46), None, np.array(pose, dtype=float))
 
 
@@ -63,6 +67,11 @@ def test_moving_shots_carry_the_bearing_and_held_shots_do_not(box_map):
     assert out[0].subject_bearing == pytest.approx([0.75, 0.75], abs=0.01)
     assert out[1].subject_bearing is None
     # A judge without an image encoder leaves the subject at the view's centre.
+    # A refined moving shot is grounded in the view its last duel rendered.
+    views = PatchViews()
+    dolly = refine_waypoints([InitialWaypoint("the sofa", 1.0, 1.0, 1.3, 0.0, name="c", shot_type="dolly_in")],
+                             views, KeepOracle(), config, box_map)[0]
+    assert dolly.subject_bearing == pytest.approx([0.75, 0.75], abs=0.01) and views.renders == dolly.renders
     bare = KeepOracle()
     bare.encoder = None
     assert refine_waypoints(wps[:1], PatchViews(), bare, config, box_map)[0].subject_bearing is None

@@ -5,32 +5,17 @@ import math
 
 import numpy as np
 import pytest
-from scipy import ndimage
-
 from acdc_drake.refinement.config import RefinementConfig
 from acdc_drake.refinement.oracles import View, height_above_floor, visible_floor_area
 from acdc_drake.refinement.refiner import make_oracle, refine_pose
 from acdc_drake.refinement.room import RoomFloor, room_floor_at
 from acdc_drake.scene.places import floor_heights
-from acdc_drake.scene.traversability import TraversabilityMap
 
 from .test_shot_priors import BoxRoomViews, ConstantEncoder
 
 
-def two_room_map() -> TraversabilityMap:
-    """Two 4 x 4 m rooms side by side along x (x 0.5-4.5 and 5.5-9.5 m),
-    split by a 1 m wall with a doorway 2 m high; the floor slab fills the
-    lowest voxel layer, the ceiling is at 3 m."""
-    occ = np.ones((100, 50, 32), bool)
-    occ[5:45, 5:45, 1:30] = False
-    occ[55:95, 5:45, 1:30] = False
-    occ[45:55, 20:30, 1:21] = False  # doorway below its lintel
-    dist = (ndimage.distance_transform_edt(~occ) * 0.1).astype(np.float32)
-    return TraversabilityMap(origin=np.zeros(3), resolution=0.1, occupied=occ, distance_m=dist)
-
-
-def test_the_room_is_the_map_place_around_the_waypoint_with_its_floor():
-    tmap = two_room_map()
+def test_the_room_is_the_map_place_around_the_waypoint_with_its_floor(two_room_voxel_map):
+    tmap = two_room_voxel_map
     heights = floor_heights(tmap)
     assert heights[20, 20] == pytest.approx(0.05) and np.isnan(heights[0, 0])  # solid outside the building
     room = room_floor_at(tmap, [2.5, 2.5, 1.4])
